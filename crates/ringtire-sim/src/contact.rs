@@ -270,8 +270,32 @@ impl RoadProfile {
         }
     }
 
+    /// As [`Self::seg`], searching linearly from the cursor `hint` (updated): O(1) for the
+    /// nearly sorted queries of the station loop. Same index as the binary search: the largest
+    /// i ≤ len − 2 with d[i] ≤ x (0 if none).
+    #[inline]
+    fn seg_from(&self, x: f64, hint: &mut usize) -> usize {
+        let d = &self.distance_m;
+        let last = d.len() - 2;
+        let mut i = (*hint).min(last);
+        while i < last && d[i + 1] <= x {
+            i += 1;
+        }
+        while i > 0 && d[i] > x {
+            i -= 1;
+        }
+        *hint = i;
+        i
+    }
+
     /// Height at distance x (m), linear interpolation, end values held.
     pub fn height(&self, x: f64) -> f64 {
+        let mut hint = self.seg(x);
+        self.height_from(x, &mut hint)
+    }
+
+    #[inline]
+    fn height_from(&self, x: f64, hint: &mut usize) -> f64 {
         let d = &self.distance_m;
         let h = &self.height_m;
         if x <= d[0] {
@@ -280,13 +304,14 @@ impl RoadProfile {
         if x >= d[d.len() - 1] {
             return h[h.len() - 1];
         }
-        let i = self.seg(x);
+        let i = self.seg_from(x, hint);
         let t = (x - d[i]) / (d[i + 1] - d[i]);
         h[i] + t * (h[i + 1] - h[i])
     }
 
     /// ∫_{d0}^{x} h dx (m²), with the end values held outside the samples.
-    fn integral(&self, x: f64) -> f64 {
+    #[inline]
+    fn integral_from(&self, x: f64, hint: &mut usize) -> f64 {
         let d = &self.distance_m;
         let h = &self.height_m;
         let n = d.len();
@@ -296,23 +321,32 @@ impl RoadProfile {
         if x >= d[n - 1] {
             return self.cum[n - 1] + (x - d[n - 1]) * h[n - 1];
         }
-        let i = self.seg(x);
-        let hx = self.height(x);
+        let i = self.seg_from(x, hint);
+        let hx = self.height_from(x, hint);
         self.cum[i] + 0.5 * (h[i] + hx) * (x - d[i])
     }
 
     /// Mean height over [x − w/2, x + w/2] (m) and its derivative d/dx (-).
     #[inline]
     pub fn cell_mean(&self, x: f64, w: f64) -> (f64, f64) {
+        let mut hint = self.seg(x - 0.5 * w.max(0.0));
+        self.cell_mean_from(x, w, &mut hint)
+    }
+
+    /// [`Self::cell_mean`] with a segment cursor `hint` carried between calls (any start value
+    /// gives the same result; queries in increasing x make each lookup O(1)).
+    #[inline]
+    pub fn cell_mean_from(&self, x: f64, w: f64, hint: &mut usize) -> (f64, f64) {
         if w <= 0.0 {
-            return (self.height(x), 0.0);
+            return (self.height_from(x, hint), 0.0);
         }
         let a = x - 0.5 * w;
         let b = x + 0.5 * w;
-        (
-            (self.integral(b) - self.integral(a)) / w,
-            (self.height(b) - self.height(a)) / w,
-        )
+        let ia = self.integral_from(a, hint);
+        let ha = self.height_from(a, hint);
+        let ib = self.integral_from(b, hint);
+        let hb = self.height_from(b, hint);
+        ((ib - ia) / w, (hb - ha) / w)
     }
 }
 
@@ -338,6 +372,27 @@ mod tests {
         let e = RoadProfile::from_csv_str("distance_m,height_m\n0,0\n0,1\n").unwrap_err();
         assert!(e.to_string().contains("line 3"), "{e}");
         assert!(RoadProfile::from_csv_str("a,b\n0,0\n").is_err());
+    }
+
+    #[test]
+    fn cursor_lookup_equals_binary_search() {
+        let p = RoadProfile::cleat(0.3, 0.02, 0.01).unwrap();
+        let mut hint = 0;
+        // sweep forward and back, through the samples and past both ends
+        let xs: Vec<f64> = (0..4000)
+            .map(|i| -1.0 + i as f64 * 7.3e-4)
+            .chain((0..4000).map(|i| 2.0 - i as f64 * 9.1e-4))
+            .chain(p.distance_m.clone())
+            .collect();
+        for &x in &xs {
+            let mut h = hint;
+            assert_eq!(p.seg_from(x, &mut h), p.seg(x), "x = {x}");
+            let a = p.cell_mean_from(x, 0.01, &mut hint);
+            let mut fresh = 0;
+            let b = p.cell_mean_from(x, 0.01, &mut fresh);
+            assert_eq!(a, b, "x = {x}");
+            assert_eq!(a, p.cell_mean(x, 0.01));
+        }
     }
 
     #[test]

@@ -499,21 +499,26 @@ impl ModalBlock {
     /// `out = E z + (V⁻¹ Γ0) f` (zero-order hold), first `ncol` entries of `f`.
     #[inline]
     pub fn step(&self, z: &[f64], f: &[f64], out: &mut [f64]) {
+        self.step_k::<false>(z, f, out);
+    }
+
+    /// [`ModalBlock::step`], fused multiply-add when `F` (see [`crate::kern`]).
+    #[inline(always)]
+    pub(crate) fn step_k<const F: bool>(&self, z: &[f64], f: &[f64], out: &mut [f64]) {
+        use crate::kern::mla;
         let s = self.s;
-        let out = &mut out[..s];
-        for (p, e) in self.e.iter().enumerate() {
-            let (a, b) = (z[2 * p], z[2 * p + 1]);
-            out[2 * p] = e[0] * a + e[1] * b;
-            out[2 * p + 1] = e[2] * a + e[3] * b;
+        let (out, z) = (&mut out[..s], &z[..s]);
+        for ((o, zz), e) in out.chunks_exact_mut(2).zip(z.chunks_exact(2)).zip(&self.e) {
+            o[0] = mla::<F>(e[0], zz[0], e[1] * zz[1]);
+            o[1] = mla::<F>(e[2], zz[0], e[3] * zz[1]);
         }
-        for j in 0..self.ncol {
+        for (j, col) in self.g0t.chunks_exact(s).enumerate().take(self.ncol) {
             let fj = f[j];
             if fj == 0.0 {
                 continue;
             }
-            let col = &self.g0t[j * s..(j + 1) * s];
             for (o, c) in out.iter_mut().zip(col) {
-                *o += c * fj;
+                *o = mla::<F>(*c, fj, *o);
             }
         }
     }

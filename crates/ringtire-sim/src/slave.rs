@@ -30,6 +30,7 @@ use crate::blocks::{BlockFrame, Coord};
 use crate::contact::{ContactParams, Road};
 use crate::error::SimError;
 use crate::expm::ExpmScratch;
+use crate::kern;
 use crate::linear::{ContinuousBlock, DiscreteBlock, ModalBlock, dot4};
 use crate::model;
 use ringtire::params::TireParams;
@@ -214,6 +215,9 @@ struct Block {
     modal: Option<ModalBlock>,
     /// rows of V giving belt ur, ut (cos, sin) and their rates from z, for the contact gather
     grow: [usize; 8],
+    /// those 8 rows of V (dense blocks: of the identity) stored by columns, `gv8[k·8 + i]`
+    /// (n = 0: odd rows zero), for the one-pass gather [`kern::gather8`]
+    gv8: Vec<f64>,
     /// full wheel-including block, row-major (nr+nw)²: K̃, C, M, for couplings / outputs / energy
     kf: Vec<f64>,
     cf: Vec<f64>,
@@ -252,6 +256,9 @@ pub struct TireSlave {
     odd_h: f64,
     // contact tables: P stations × K = 2N+1 coefficients
     kc: usize,
+    /// K padded with zeros to a multiple of [`kern::LANES`]: stride of `trig` and length of the
+    /// belt coefficient vectors a_ur, a_vr, a_ut, a_vt, a_w, q_r, q_t
+    kp: usize,
     phi: Vec<f64>,
     sinp: Vec<f64>,
     /// 1/sin φ_j (no division in the station loop)
@@ -282,6 +289,19 @@ pub struct TireSlave {
     a_ur_prev: Vec<f64>,
     delta: Vec<f64>,
     press: Vec<f64>,
+    /// per station: road gap R + (R − h_j)/sin φ_j and road slope h'(X_j) of this evaluation
+    gap: Vec<f64>,
+    dhs: Vec<f64>,
+    /// contact stations of this evaluation (first `nc` entries) and their slip arguments
+    cl: Vec<usize>,
+    c_ur: Vec<f64>,
+    c_arg: Vec<f64>,
+    /// road-profile segment cursor (a search hint only; results do not depend on it)
+    road_hint: usize,
+    /// run the steps in the AVX2+FMA instantiation; true only if the CPU reported both
+    /// features (checked in `new` and `set_simd`), which is what makes the `unsafe` calls of
+    /// the `#[target_feature]` functions sound
+    simd: bool,
     acc: Vec<f64>,
     /// RK4 reference scratch: x0, k1..k4
     rk: Vec<f64>,
@@ -298,6 +318,18 @@ const MAGIC: &[u8; 8] = b"RTSIMST\x01";
 const MAX_DIM: usize = 16;
 /// 2: the modal coordinates z follow x (bit-identical continuation after a restore).
 const VERSION: u32 = 2;
+
+/// AVX2 and FMA present (runtime check; the result is cached by std).
+fn simd_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf29ce484222325;
@@ -443,6 +475,7 @@ impl TireSlave {
                     d + ix[2],
                     d + ix[3],
                 ],
+                gv8: vec![0.0; 16 * d],
                 kf: vec![0.0; nf * nf],
                 cf: vec![0.0; nf * nf],
                 mf: vec![0.0; nf * nf],
@@ -477,9 +510,10 @@ impl TireSlave {
                 }
             }
         };
-        let mut trig = vec![0.0; p * kc];
+        let kp = kern::padded(kc);
+        let mut trig = vec![0.0; p * kp];
         for j in 0..p {
-            trig_row(phi[j], &mut trig[j * kc..(j + 1) * kc], None);
+            trig_row(phi[j], &mut trig[j * kp..j * kp + kc], None);
         }
         let mut sens_trig = vec![0.0; 16 * kc];
         for (i, &a) in cfg.sensor_angles_rad.iter().enumerate() {
@@ -516,6 +550,7 @@ impl TireSlave {
             started: false,
             odd_h: f64::NAN,
             kc,
+            kp,
             phi,
             sinp,
             inv_sinp,
@@ -524,22 +559,29 @@ impl TireSlave {
             trig,
             sens_trig,
             load_trig,
-            a_ur: vec![0.0; kc],
-            a_vr: vec![0.0; kc],
-            a_ut: vec![0.0; kc],
-            a_vt: vec![0.0; kc],
+            a_ur: vec![0.0; kp],
+            a_vr: vec![0.0; kp],
+            a_ut: vec![0.0; kp],
+            a_vt: vec![0.0; kp],
             a_sr: vec![0.0; kc],
             a_st: vec![0.0; kc],
             a_ar: vec![0.0; kc],
-            q_r: vec![0.0; kc],
-            q_t: vec![0.0; kc],
-            a_w: vec![0.0; kc],
+            q_r: vec![0.0; kp],
+            q_t: vec![0.0; kp],
+            a_w: vec![0.0; kp],
             ur_last: vec![f64::INFINITY; p],
             drift_at: vec![0.0; p],
             drift: 0.0,
-            a_ur_prev: vec![0.0; kc],
+            a_ur_prev: vec![0.0; kp],
             delta: vec![0.0; p],
             press: vec![0.0; p],
+            gap: vec![0.0; p],
+            dhs: vec![0.0; p],
+            cl: vec![0; p],
+            c_ur: vec![0.0; p],
+            c_arg: vec![0.0; p],
+            road_hint: 0,
+            simd: simd_available(),
             acc: vec![0.0; xo],
             rk: vec![0.0; 5 * xo],
             aug: vec![0.0; maxaug * maxaug],
@@ -552,7 +594,7 @@ impl TireSlave {
         };
         s.h_int = s.step_rule();
         s.rebuild(p0, 0.0)?;
-        s.update_outputs();
+        s.refresh();
         Ok(s)
     }
 
@@ -632,6 +674,19 @@ impl TireSlave {
                     message: format!("expm harmonic {}: {e:?}", b.n),
                 })?;
             b.modal = ModalBlock::new(&b.cont, &b.disc, b.ncol, Some((&m, &k)));
+            let s = 2 * d;
+            b.gv8.fill(0.0);
+            for (i, &row) in b.grow.iter().enumerate() {
+                if b.n == 0 && i % 2 == 1 {
+                    continue;
+                }
+                for k in 0..s {
+                    b.gv8[k * 8 + i] = match &b.modal {
+                        Some(md) => md.row(row)[k],
+                        None => f64::from(k == row),
+                    };
+                }
+            }
         }
         self.z_valid = false;
         self.omega_max = wmax;
@@ -695,7 +750,7 @@ impl TireSlave {
 
     /// Recompute the outputs from the current state and inputs.
     pub fn refresh_outputs(&mut self) {
-        self.update_outputs();
+        self.refresh();
     }
 
     /// Offsets `(state offset, coordinate count)` of harmonic n in [`TireSlave::state`].
@@ -762,7 +817,7 @@ impl TireSlave {
             // Parameters were validated at construction; the rebuild cannot fail then.
             let _ = self.rebuild(p0, 0.0);
         }
-        self.update_outputs();
+        self.refresh();
     }
 
     fn check_inputs(&self) -> Result<(), SimError> {
@@ -830,6 +885,49 @@ impl TireSlave {
     /// Advance from `t_s` (must equal [`TireSlave::time`] within 1e-9 relative) by `h_s` > 0.
     /// No allocation unless the pressure or spin input moved beyond its tolerance.
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<(), SimError> {
+        #[cfg(target_arch = "x86_64")]
+        if self.simd {
+            // SAFETY: `simd` is true only when the CPU reported AVX2 and FMA (see the field).
+            return unsafe { self.do_step_avx2(t_s, h_s) };
+        }
+        self.do_step_impl::<false>(t_s, h_s)
+    }
+
+    /// [`TireSlave::do_step`] compiled for AVX2 + FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn do_step_avx2(&mut self, t_s: f64, h_s: f64) -> Result<(), SimError> {
+        self.do_step_impl::<true>(t_s, h_s)
+    }
+
+    /// Outputs at the current state, in the same instantiation as the steps (so that a
+    /// restored or refreshed slave reports bit-identical outputs).
+    fn refresh(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        if self.simd {
+            // SAFETY: as in `do_step`.
+            unsafe { self.update_outputs_avx2() };
+            return;
+        }
+        self.update_outputs::<false>();
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn update_outputs_avx2(&mut self) {
+        self.update_outputs::<true>();
+    }
+
+    /// Use the AVX2+FMA instantiation of the steps if the CPU has it (`on`), or the baseline
+    /// x86-64 one; returns what is used now. Both are the same arithmetic up to round-off
+    /// (fused vs separate multiply-add); for tests and benchmarks.
+    pub fn set_simd(&mut self, on: bool) -> bool {
+        self.simd = on && simd_available();
+        self.simd
+    }
+
+    #[inline(always)]
+    fn do_step_impl<const F: bool>(&mut self, t_s: f64, h_s: f64) -> Result<(), SimError> {
         if !(h_s.is_finite() && h_s > 0.0) {
             return Err(SimError::Step {
                 message: format!("step size h = {h_s} must be finite and > 0"),
@@ -846,7 +944,7 @@ impl TireSlave {
             (nf as u64, h_s - nf * self.h_int)
         };
         for _ in 0..nfull {
-            self.substep_modal(self.h_int);
+            self.substep_modal::<F>(self.h_int);
         }
         if rem > 0.0 {
             if self.odd_h != rem {
@@ -860,13 +958,13 @@ impl TireSlave {
                 self.odd_h = rem;
             }
             self.sync_physical();
-            self.substep(true, rem);
+            self.substep::<F>(true, rem);
             self.z_valid = false;
             self.ensure_modal();
         }
         self.sync_physical();
         self.time = t_s + h_s;
-        self.update_outputs();
+        self.update_outputs::<F>();
         Ok(())
     }
 
@@ -922,31 +1020,13 @@ impl TireSlave {
         }
     }
 
-    /// As [`Self::gather`], from the modal coordinates: rows of V times z.
-    #[inline]
-    fn gather_modal(&mut self) {
+    /// As [`Self::gather`], from the modal coordinates: the 8 belt rows of V times z, one
+    /// pass per block.
+    #[inline(always)]
+    fn gather_modal<const F: bool>(&mut self) {
         for b in &self.blocks {
             let s = 2 * b.d;
-            let z = &self.z[b.xo..b.xo + s];
-            let mut gv = [0.0f64; 8];
-            match &b.modal {
-                Some(m) => {
-                    for (i, g) in gv.iter_mut().enumerate() {
-                        if b.n == 0 && i % 2 == 1 {
-                            continue;
-                        }
-                        *g = dot4(m.row(b.grow[i]), z);
-                    }
-                }
-                None => {
-                    for (i, g) in gv.iter_mut().enumerate() {
-                        if b.n == 0 && i % 2 == 1 {
-                            continue;
-                        }
-                        *g = z[b.grow[i]];
-                    }
-                }
-            }
+            let gv = kern::gather8::<F>(&b.gv8, &self.z[b.xo..b.xo + s]);
             let g = |i: usize| gv[i];
             if b.n == 0 {
                 self.a_ur[0] = g(0);
@@ -993,22 +1073,26 @@ impl TireSlave {
         }
     }
 
-    /// Station loop: fills q_r, q_t (generalised coefficients), δ, pressure; returns nothing.
-    fn contact_forces(&mut self, modal: bool) {
-        self.q_r.iter_mut().for_each(|v| *v = 0.0);
-        self.q_t.iter_mut().for_each(|v| *v = 0.0);
+    /// Station loop: fills q_r, q_t (generalised coefficients), δ and the pressure. In
+    /// phases, each a straight loop that vectorises: gather the belt coefficients; road gap per
+    /// station; skip bound and u_r at the remaining stations, collecting the contact stations;
+    /// rates, pressure and slip there; friction saturation of all of them; projection.
+    #[inline(always)]
+    fn contact_forces<const F: bool>(&mut self, modal: bool) {
+        self.q_r.fill(0.0);
+        self.q_t.fill(0.0);
         self.contact_energy = 0.0;
         if !self.cfg.contact.enabled {
-            self.delta.iter_mut().for_each(|v| *v = f64::NEG_INFINITY);
-            self.press.iter_mut().for_each(|v| *v = 0.0);
+            self.delta.fill(f64::NEG_INFINITY);
+            self.press.fill(0.0);
             return;
         }
         if modal {
-            self.gather_modal();
+            self.gather_modal::<F>();
         } else {
             self.gather();
         }
-        let kc = self.kc;
+        let (kc, kp) = (self.kc, self.kp);
         let c = &self.cfg.contact;
         let r = self.cfg.params.geometry.belt_radius_m;
         let inp = &self.inputs;
@@ -1036,27 +1120,41 @@ impl TireSlave {
         // (outputs, RK4) every station is evaluated (exact δ for the patch edges).
         if modal {
             let mut dd = 0.0;
-            for k in 0..kc {
-                dd += (self.a_ur[k] - self.a_ur_prev[k]).abs();
+            for (a, b) in self.a_ur[..kc].iter().zip(&self.a_ur_prev[..kc]) {
+                dd += (a - b).abs();
             }
             self.a_ur_prev.copy_from_slice(&self.a_ur);
             // + 1 nm for the round-off of the station dot products
             self.drift += dd + 1e-9;
         }
-        for j in 0..self.phi.len() {
-            let t = &self.trig[j * kc..(j + 1) * kc];
-            let sp = self.sinp[j];
-            let cp = self.cosp[j];
-            let xj = r * cp;
-            let (mut h, mut dh) = (inp.road_height_m + slope * xj, 0.0);
-            if let Road::Profile(prof) = &self.cfg.road {
-                let (ph, pd) = prof.cell_mean(base + xj, cell);
-                h += ph;
-                dh = pd;
+        let np = self.phi.len();
+        // road height h_j = road_height + tan(slope)·x_j (+ profile cell mean) and the gap
+        match &self.cfg.road {
+            Road::Flat => {
+                for j in 0..np {
+                    let h = inp.road_height_m + slope * (r * self.cosp[j]);
+                    self.gap[j] = r + (r - h) * self.inv_sinp[j];
+                    self.dhs[j] = 0.0;
+                }
             }
-            let isp = self.inv_sinp[j];
-            let gap = r + (r - h) * isp;
-            if modal && self.skip_enabled {
+            Road::Profile(prof) => {
+                // stations are ordered by x_j = R cos φ_j (increasing): a monotone cursor
+                let mut hint = self.road_hint;
+                for j in 0..np {
+                    let xj = r * self.cosp[j];
+                    let (ph, pd) = prof.cell_mean_from(base + xj, cell, &mut hint);
+                    let h = inp.road_height_m + slope * xj + ph;
+                    self.gap[j] = r + (r - h) * self.inv_sinp[j];
+                    self.dhs[j] = pd;
+                }
+                self.road_hint = hint;
+            }
+        }
+        let skip = modal && self.skip_enabled;
+        let mut nc = 0;
+        for j in 0..np {
+            let gap = self.gap[j];
+            if skip {
                 let bound = gap + self.ur_last[j] + (self.drift - self.drift_at[j]);
                 if bound <= 0.0 {
                     self.delta[j] = bound;
@@ -1064,7 +1162,7 @@ impl TireSlave {
                     continue;
                 }
             }
-            let ur = dot4(t, &self.a_ur);
+            let ur = kern::dot::<F>(&self.trig[j * kp..(j + 1) * kp], &self.a_ur);
             self.station_eval_count += 1;
             if modal {
                 // the bound chains along hot-path states only (a_ur_prev is one of them)
@@ -1073,37 +1171,51 @@ impl TireSlave {
             }
             let delta = ur + gap;
             self.delta[j] = delta;
-            if delta <= 0.0 {
-                self.press[j] = 0.0;
-                continue;
+            self.press[j] = 0.0;
+            if delta > 0.0 {
+                self.cl[nc] = j;
+                self.c_ur[nc] = ur;
+                nc += 1;
             }
-            let vr = dot4(t, &self.a_vr);
-            let vw = dot4(t, &self.a_w);
+        }
+        for i in 0..nc {
+            let j = self.cl[i];
+            let t = &self.trig[j * kp..(j + 1) * kp];
+            let (vr, vw) = kern::dot2::<F>(t, &self.a_vr, &self.a_w);
+            let delta = self.delta[j];
             // δ̇ at the fixed station: u̇_r − ḣ/sinφ, ḣ = h'(X)·v (road moving under the tyre).
-            let ddelta = vr - dh * vframe * isp;
+            let ddelta = vr - self.dhs[j] * vframe * self.inv_sinp[j];
             let p = (kt * delta + ct * ddelta).max(0.0);
             self.press[j] = p;
             self.contact_energy += 0.5 * kt * delta * delta * self.w[j];
-            let vslip = vframe - sp * (om * (r + ur) + vw) + cp * vr;
-            let fr = -mu * p * (vslip * ireg).tanh();
-            let qr = (-p + fr * cp) * self.w[j];
-            let qt = (-fr * sp) * self.w[j];
-            // iterator form: no bounds checks, so the two axpys vectorise
-            for ((a, b), &tk) in self.q_r.iter_mut().zip(self.q_t.iter_mut()).zip(t) {
-                *a += qr * tk;
-                *b += qt * tk;
-            }
+            let vslip = vframe - self.sinp[j] * (om * (r + self.c_ur[i]) + vw) + self.cosp[j] * vr;
+            self.c_arg[i] = vslip * ireg;
+        }
+        // friction saturation tanh(v_slip/v_reg), all contact stations at once
+        for a in self.c_arg[..nc].iter_mut() {
+            *a = kern::tanh::<F>(*a);
+        }
+        for i in 0..nc {
+            let j = self.cl[i];
+            let p = self.press[j];
+            let fr = -mu * p * self.c_arg[i];
+            let qr = (-p + fr * self.cosp[j]) * self.w[j];
+            let qt = (-fr * self.sinp[j]) * self.w[j];
+            kern::axpy2::<F>(
+                &self.trig[j * kp..(j + 1) * kp],
+                qr,
+                qt,
+                &mut self.q_r,
+                &mut self.q_t,
+            );
         }
     }
 
-    /// Total generalised force at the current state: constant part + contact.
-    fn total_forces(&mut self) {
-        self.total_forces_from(false);
-    }
-
-    /// As [`Self::total_forces`], gathering the belt state from z (`modal`) or from x.
-    fn total_forces_from(&mut self, modal: bool) {
-        self.contact_forces(modal);
+    /// Total generalised force at the current state: constant part + contact, gathering the
+    /// belt state from z (`modal`) or from x.
+    #[inline(always)]
+    fn total_forces_from<const F: bool>(&mut self, modal: bool) {
+        self.contact_forces::<F>(modal);
         self.f.copy_from_slice(&self.fconst);
         for b in &self.blocks {
             let fo = b.fo;
@@ -1126,6 +1238,27 @@ impl TireSlave {
     /// equal sub-steps over `[t, t + h]`. Explicit, so it needs `ω_max·h/n_sub < 2.8` for
     /// stability; used for cross-checks and as the dense-step baseline in the benchmarks.
     pub fn do_step_reference(&mut self, t_s: f64, h_s: f64, n_sub: usize) -> Result<(), SimError> {
+        #[cfg(target_arch = "x86_64")]
+        if self.simd {
+            // SAFETY: as in `do_step`.
+            return unsafe { self.do_step_reference_avx2(t_s, h_s, n_sub) };
+        }
+        self.do_step_reference_impl::<false>(t_s, h_s, n_sub)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn do_step_reference_avx2(&mut self, t_s: f64, h_s: f64, n_sub: usize) -> Result<(), SimError> {
+        self.do_step_reference_impl::<true>(t_s, h_s, n_sub)
+    }
+
+    #[inline(always)]
+    fn do_step_reference_impl<const F: bool>(
+        &mut self,
+        t_s: f64,
+        h_s: f64,
+        n_sub: usize,
+    ) -> Result<(), SimError> {
         if !(h_s.is_finite() && h_s > 0.0) || n_sub == 0 {
             return Err(SimError::Step {
                 message: format!("reference step h = {h_s}, n_sub = {n_sub}"),
@@ -1139,7 +1272,7 @@ impl TireSlave {
             let s0 = self.travel;
             self.rk[..nx].copy_from_slice(&self.x);
             for stage in 0..4 {
-                self.total_forces();
+                self.total_forces_from::<F>(false);
                 let ko = (stage + 1) * nx;
                 for b in &self.blocks {
                     let s = 2 * b.d;
@@ -1171,7 +1304,7 @@ impl TireSlave {
         }
         self.z_valid = false;
         self.time = t_s + h_s;
-        self.update_outputs();
+        self.update_outputs::<F>();
         Ok(())
     }
 
@@ -1202,14 +1335,15 @@ impl TireSlave {
     }
 
     /// One exact sub-step of `h_int` in modal coordinates (contact gathered from z).
-    fn substep_modal(&mut self, h: f64) {
-        self.total_forces_from(true);
+    #[inline(always)]
+    fn substep_modal<const F: bool>(&mut self, h: f64) {
+        self.total_forces_from::<F>(true);
         for b in &self.blocks {
             let s = 2 * b.d;
             let r = b.xo..b.xo + s;
             let f = &self.f[b.fo..b.fo + b.d];
             match &b.modal {
-                Some(m) => m.step(&self.z[r.clone()], f, &mut self.zn[r]),
+                Some(m) => m.step_k::<F>(&self.z[r.clone()], f, &mut self.zn[r]),
                 None => b
                     .disc
                     .step(&self.z[r.clone()], f, None, b.ncol, &mut self.zn[r]),
@@ -1220,8 +1354,9 @@ impl TireSlave {
     }
 
     /// Dense exact sub-step on x (reference path and odd remainder steps).
-    fn substep(&mut self, odd: bool, h: f64) {
-        self.total_forces();
+    #[inline(always)]
+    fn substep<const F: bool>(&mut self, odd: bool, h: f64) {
+        self.total_forces_from::<F>(false);
         for b in &self.blocks {
             let s = 2 * b.d;
             let disc = if odd { &b.odd } else { &b.disc };
@@ -1237,9 +1372,10 @@ impl TireSlave {
         self.travel += self.inputs.hub_vx_mps * h;
     }
 
-    fn update_outputs(&mut self) {
+    #[inline(always)]
+    fn update_outputs<const F: bool>(&mut self) {
         // Contact at the current state (consistent with the state at t + h).
-        self.total_forces();
+        self.total_forces_from::<F>(false);
         for b in &self.blocks {
             let s = 2 * b.d;
             b.cont.rhs(
@@ -1536,7 +1672,7 @@ impl TireSlave {
         self.x.copy_from_slice(&v[HDR..HDR + nx]);
         self.z.copy_from_slice(&v[HDR + nx..]);
         self.z_valid = true;
-        self.update_outputs();
+        self.refresh();
         Ok(())
     }
 }

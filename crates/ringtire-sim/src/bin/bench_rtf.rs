@@ -57,34 +57,47 @@ fn flops(s: &TireSlave, n: usize, evaluated: f64) -> (f64, usize) {
 }
 
 fn main() {
+    // optional arguments: the harmonic counts to run (default 8 16 32 64); `--no-rk4` skips the
+    // baseline (for profiling one configuration)
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let rk4 = !args.iter().any(|a| a == "--no-rk4");
+    let mut ns: Vec<usize> = args.iter().filter_map(|a| a.parse().ok()).collect();
+    if ns.is_empty() {
+        ns = vec![8, 16, 32, 64];
+    }
     let v = 30.0 / 3.6;
     println!(
         "N   states  wall_per_sim_s[ms]  RTF     us/step  est_flop/step  GFLOP/s  contact_stations evaluated/substep"
     );
     let mut base16 = None;
-    for &n in &[8usize, 16, 32, 64] {
+    for &n in &ns {
         let mut s = setup(n);
         let mut t = s.time();
         let steps_per = (1e-3 / s.internal_step()).round();
         let e0 = s.station_evaluations();
-        let reps = 3;
-        let mut best = f64::MAX;
+        // best of many short windows (100 communication steps = 0.1 s simulated each): on a
+        // shared machine the shortest window is the one least disturbed by other processes
+        let (reps, win) = (40, 100);
+        let mut times = Vec::with_capacity(reps);
         for _ in 0..reps {
             let t0 = Instant::now();
-            for _ in 0..1000 {
+            for _ in 0..win {
                 roll(&mut s, t, v, -0.015);
                 s.do_step(t, 1e-3).expect("step");
                 t = s.time();
             }
-            best = best.min(t0.elapsed().as_secs_f64());
+            times.push(t0.elapsed().as_secs_f64() * 1000.0 / win as f64);
         }
+        times.sort_by(f64::total_cmp);
+        let best = times[0];
+        let median = times[reps / 2];
         // stations evaluated per internal sub-step (the output evaluation, all P stations once
         // per communication step, is spread over its sub-steps)
-        let evaluated = (s.station_evaluations() - e0) as f64 / (reps as f64 * 1000.0 * steps_per);
+        let evaluated = (s.station_evaluations() - e0) as f64 / ((reps * win) as f64 * steps_per);
         let (fl, pc) = flops(&s, n, evaluated);
         let us = best / (1000.0 * steps_per) * 1e6;
         println!(
-            "{n:<3} {:<7} {:<19.2} {:<7.1} {:<8.3} {:<14.0} {:<8.2} {pc:<16} {evaluated:<6.1} of {} (modal blocks {}/{})",
+            "{n:<3} {:<7} {:<19.2} {:<7.1} {:<8.3} {:<14.0} {:<8.2} {pc:<16} {evaluated:<6.1} of {} (modal blocks {}/{}; median window {:.3} us/step)",
             s.state().len(),
             best * 1e3,
             1.0 / best,
@@ -93,9 +106,10 @@ fn main() {
             fl / (us * 1e3),
             s.station_angles().len(),
             s.modal_blocks(),
-            n + 1
+            n + 1,
+            median / (1000.0 * steps_per) * 1e6
         );
-        if n == 16 {
+        if n == 16 && rk4 {
             base16 = Some((best, s.clone()));
         }
     }
