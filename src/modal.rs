@@ -486,6 +486,17 @@ pub(crate) fn classify(block: &HarmonicBlock, shape: &DVector<C64>) -> (u8, Opti
     (if ip >= 0.0 { 1 } else { 2 }, None)
 }
 
+/// Frequency, label and structural energy share of one mode ([`structural_modes`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StructuralMode {
+    /// n, family, direction and frequency as in [`structural_frequencies`].
+    pub key: ModeKey,
+    /// Share of the modal kinetic energy (diagonal of M, as the family classifier weighs it) in
+    /// the belt and sidewall coordinates [-]: 1 without wheel or cavity DOFs, < 0.5 for a wheel
+    /// or cavity mode (family 0).
+    pub structural_fraction: f64,
+}
+
 /// Fast path for fitters: undamped frequencies and labels of all harmonics into `out` (cleared
 /// first), sorted by (n, frequency) like [`modes`].
 ///
@@ -494,9 +505,12 @@ pub(crate) fn classify(block: &HarmonicBlock, shape: &DVector<C64>) -> (u8, Opti
 /// makes the complex form real symmetric, Ω = 0 is a symmetric eigenproblem and Ω ≠ 0 the
 /// Hermitian-definite linearisation (K' ≻ 0) with fixed-size matrices and no heap use; families
 /// are then labelled by order within each n and direction (f_n1 < f_n2 < extensional), which is
-/// what the shape classifier of [`modes`] gives for these models (tested). Otherwise (wheel
-/// free, hub compliance, cavity, nonuniformity, or K' not positive definite) the harmonic goes
-/// through [`block_modes`] with damping switched off.
+/// what the shape classifier of [`modes`] gives for these models (tested). In-extensible at
+/// Ω = 0, the other models (hub compliance or wheel free, cavity, nonuniformity) are still real
+/// symmetric problems of at most 4 coordinates per cos/sin member, solved with eigenvectors by
+/// Jacobi rotations and labelled by the classifier's rules (tested against [`modes`]).
+/// Otherwise (extensible with those models, Ω ≠ 0 with them, or K' not positive definite) the
+/// harmonic goes through [`block_modes`] with damping switched off.
 pub fn structural_frequencies(
     params: &TireParams,
     op: &OperatingPoint,
@@ -504,6 +518,32 @@ pub fn structural_frequencies(
     out: &mut Vec<ModeKey>,
 ) {
     out.clear();
+    structural_impl(params, op, opts, &mut |k, _| out.push(k));
+}
+
+/// [`structural_frequencies`] with each mode's structural kinetic-energy share (for a fitter
+/// that must tell structural from wheel/cavity modes quantitatively).
+pub fn structural_modes(
+    params: &TireParams,
+    op: &OperatingPoint,
+    opts: &ModelOptions,
+    out: &mut Vec<StructuralMode>,
+) {
+    out.clear();
+    structural_impl(params, op, opts, &mut |key, structural_fraction| {
+        out.push(StructuralMode {
+            key,
+            structural_fraction,
+        })
+    });
+}
+
+fn structural_impl(
+    params: &TireParams,
+    op: &OperatingPoint,
+    opts: &ModelOptions,
+    push: &mut dyn FnMut(ModeKey, f64),
+) {
     if params.validate().is_err() || op.validate().is_err() {
         return;
     }
@@ -511,25 +551,60 @@ pub fn structural_frequencies(
         && params.extensions.cavity.is_none()
         && params.extensions.nonuniformity.is_none();
     let mut undamped: Option<TireParams> = None;
+    let mut scratch: Vec<ModeKey> = Vec::with_capacity(8);
     for n in 0..=opts.harmonics {
-        if simple && fast::harmonic(params, op, opts, n, out) {
+        if simple {
+            // scratch: a harmonic that falls back must not leave partial results behind
+            scratch.clear();
+            if fast::harmonic(params, op, opts, n, &mut scratch) {
+                for &k in &scratch {
+                    push(k, 1.0);
+                }
+                continue;
+            }
+        }
+        if !simple && fast::inextensible_static(params, op, opts, n, push) {
             continue;
         }
-        let p = undamped.get_or_insert_with(|| {
-            let mut p = params.clone();
-            p.damping.model = crate::params::DampingModel::None;
-            p
-        });
+        let p = match params.damping.model {
+            crate::params::DampingModel::None => params,
+            _ => &*undamped.get_or_insert_with(|| {
+                let mut p = params.clone();
+                p.damping.model = crate::params::DampingModel::None;
+                p
+            }),
+        };
         let block = assemble(p, op, opts, n);
         if let Ok(ms) = block_modes(&block) {
-            out.extend(ms.iter().map(|m| ModeKey {
-                n: m.n,
-                family: m.family,
-                direction: m.direction,
-                freq_hz: m.freq_hz,
-            }));
+            for m in &ms {
+                push(
+                    ModeKey {
+                        n: m.n,
+                        family: m.family,
+                        direction: m.direction,
+                        freq_hz: m.freq_hz,
+                    },
+                    structural_share(&block, &m.shape),
+                );
+            }
         }
     }
+}
+
+/// Share of Σ M_ii |shape_i|² in belt and sidewall coordinates (the weights of [`classify`]).
+fn structural_share(block: &HarmonicBlock, shape: &DVector<C64>) -> f64 {
+    let (mut ring, mut tot) = (0.0, 0.0);
+    for (i, d) in block.dofs.iter().enumerate() {
+        let e = block.m[(i, i)] * shape[i].norm_sqr();
+        tot += e;
+        if matches!(
+            d.kind,
+            DofKind::BeltR | DofKind::BeltT | DofKind::SideR | DofKind::SideT
+        ) {
+            ring += e;
+        }
+    }
+    if tot > 0.0 { ring / tot } else { 1.0 }
 }
 
 #[allow(clippy::needless_range_loop)] // dense small-matrix kernels read best with indices
@@ -731,6 +806,245 @@ mod fast {
         Some(d)
     }
 
+    /// Ω = 0, in-extensible, any extension, without assembling: the real half-size system of
+    /// the phase-changed coordinates of [`harmonic`] reduced to (V, V_s) = (u_θ, u_sθ) amplitudes
+    /// (u_r = −nV, D§5.4), plus the wheel coordinate (x* at n = 1, γ at n = 0; hub compliance or
+    /// wheel free) and the cavity amplitude a (n ≥ 1), with the terms of `harmonic::assemble`:
+    /// cavity ½k(a − u_r)² + ½m(nc/R_cav)²a² (per length, ×πR), wheel springs k_sr2, k_sθ2 (+ hub).
+    /// A nonuniformity (Δm, k at θ0) splits the cos/sin pair: rotating the angle origin to θ0
+    /// (which leaves the axisymmetric part unchanged) puts Δm on u_θ of one member (shape A) and
+    /// Δm, k on u_r of the other (shape B: n²Δm, n²k on V), each solved as its own real system.
+    /// Labels as the shape classifier of `modes`: family 0 when wheel + cavity hold more than half
+    /// of Σ M_ii x_i², else 1 if V·V_s ≥ 0 (belt and sidewall in phase), 2 otherwise.
+    /// `false` (nothing pushed) when not applicable or not solvable here.
+    pub(super) fn inextensible_static(
+        params: &TireParams,
+        op: &OperatingPoint,
+        opts: &ModelOptions,
+        n: usize,
+        push: &mut dyn FnMut(ModeKey, f64),
+    ) -> bool {
+        if !opts.inextensible || op.omega(params) != 0.0 {
+            return false;
+        }
+        let c = coeffs(params, op.pressure_pa, 0.0, n, true);
+        let nf = n as f64;
+        let f = c.f;
+        // phase-changed 4×4 (ur, ut', usr, ust') as in `harmonic`, reduced by ur = −nV, usr = −nV_s
+        let k4 = [
+            [c.krr, nf * c.krt, -c.kr1, 0.0],
+            [nf * c.krt, c.ktt, 0.0, -c.kt1],
+            [-c.kr1, 0.0, c.srr, nf * c.srt],
+            [0.0, -c.kt1, nf * c.srt, c.stt],
+        ];
+        let t = [[-nf, 0.0], [1.0, 0.0], [0.0, -nf], [0.0, 1.0]];
+        let mut kk = [[0.0f64; 4]; 4];
+        for i in 0..2 {
+            for j in 0..2 {
+                let mut sum = 0.0;
+                for p in 0..4 {
+                    for q in 0..4 {
+                        sum += t[p][i] * k4[p][q] * t[q][j];
+                    }
+                }
+                kk[i][j] = f * sum;
+            }
+        }
+        let mut mm = [0.0f64; 4];
+        mm[0] = f * c.rho_b * (1.0 + nf * nf);
+        mm[1] = f * c.rho_s * (1.0 + nf * nf);
+        let mut d = 2;
+        let mut extra = [false; 4];
+        let e = &params.extensions;
+        if crate::harmonic::wheel_present(params, opts) && n <= 1 {
+            let wp = &params.wheel;
+            let hub = e.hub_compliance.as_ref();
+            if n == 0 {
+                let rw = wp.spring_radius_m;
+                mm[d] = wp.inertia_kg_m2;
+                kk[d][d] =
+                    2.0 * PI * c.kt2 * rw * rw + hub.map_or(0.0, |h| h.rotational_nm_per_rad);
+                kk[1][d] = -2.0 * PI * c.kt2 * rw;
+            } else {
+                mm[d] = wp.mass_kg;
+                kk[d][d] = PI * (c.kr2 + c.kt2) + hub.map_or(0.0, |h| h.translational_n_per_m);
+                // usr = −nV_s couples through −πk_r2, ust' = V_s through the J-term πk_θ2
+                kk[1][d] = PI * (nf * c.kr2 + c.kt2);
+            }
+            kk[d][1] = kk[1][d];
+            extra[d] = true;
+            d += 1;
+        }
+        if let (Some(cav), true) = (e.cavity.as_ref(), n >= 1) {
+            let r = params.geometry.belt_radius_m;
+            let wc = nf * cav.speed_of_sound_mps / cav.radius_m;
+            let mc = f * r * cav.modal_mass_kg_per_m;
+            let kc = f * r * cav.coupling_n_per_m2;
+            mm[d] = mc;
+            kk[d][d] = mc * wc * wc + kc;
+            // −k·a·u_r with u_r = −nV
+            kk[0][d] = nf * kc;
+            kk[d][0] = nf * kc;
+            kk[0][0] += nf * nf * kc;
+            extra[d] = true;
+            d += 1;
+        }
+        // (Δm on V, Δk on V) per reported member
+        let mut variants = [(0.0f64, 0.0f64); 2];
+        let count = match (e.nonuniformity.as_ref(), n) {
+            (Some(u), 0) => {
+                variants[0] = (u.mass_kg, 0.0);
+                1
+            }
+            (Some(u), _) => {
+                variants[0] = (u.mass_kg, 0.0);
+                variants[1] = (nf * nf * u.mass_kg, nf * nf * u.radial_stiffness_n_per_m);
+                2
+            }
+            (None, _) => 1,
+        };
+        // Equal members (n = 1 without a spring, or Δm = k = 0) stay a degenerate doublet,
+        // which `modes` reports once.
+        let count = if count == 2 && variants[0] == variants[1] {
+            1
+        } else {
+            count
+        };
+        let scale = {
+            let kmax = kk.iter().flatten().fold(0.0f64, |s, v| s.max(v.abs()));
+            let mmin = mm[..d].iter().fold(f64::INFINITY, |s, v| s.min(*v));
+            (kmax / mmin).sqrt()
+        };
+        let mut found = [(0.0f64, 0u8, 0.0f64); 8];
+        let mut len = 0;
+        for &(dm, dk) in &variants[..count] {
+            let mut mv = mm;
+            mv[0] += dm;
+            let mut a = [[0.0f64; 4]; 4];
+            for i in 0..d {
+                if mv[i].is_nan() || mv[i] <= 0.0 {
+                    return false;
+                }
+                for j in 0..d {
+                    let kij = kk[i][j] + if i == 0 && j == 0 { dk } else { 0.0 };
+                    a[i][j] = kij / (mv[i] * mv[j]).sqrt();
+                }
+            }
+            let mut v = [[0.0f64; 4]; 4];
+            if !jacobi(&mut a, &mut v, d) {
+                return false;
+            }
+            for col in 0..d {
+                let lam = a[col][col];
+                if !lam.is_finite() {
+                    return false;
+                }
+                if lam <= 0.0 || lam.sqrt() < 1e-6 * scale {
+                    continue;
+                }
+                // x = M^-½ v; energies M_ii x_i² = v_i²
+                let (mut ring, mut tot) = (0.0, 0.0);
+                for i in 0..d {
+                    let e = v[i][col] * v[i][col];
+                    tot += e;
+                    if !extra[i] {
+                        ring += e;
+                    }
+                }
+                let share = if tot > 0.0 { ring / tot } else { 1.0 };
+                let family = if share < 0.5 {
+                    0
+                } else if v[0][col] * v[1][col] / (mv[0] * mv[1]).sqrt() >= 0.0 {
+                    1
+                } else {
+                    2
+                };
+                found[len] = (lam.sqrt() / (2.0 * PI), family, share);
+                len += 1;
+            }
+        }
+        let found = &mut found[..len];
+        found.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for &(freq_hz, family, share) in found.iter() {
+            push(
+                ModeKey {
+                    n,
+                    family,
+                    direction: 0,
+                    freq_hz,
+                },
+                share,
+            );
+        }
+        true
+    }
+
+    /// Cyclic Jacobi on the leading d×d of the symmetric `a`: on return the diagonal holds the
+    /// eigenvalues and the columns of `v` the orthonormal eigenvectors. `false` on non-finite
+    /// input or no convergence in 60 sweeps.
+    fn jacobi<const N: usize>(a: &mut [[f64; N]; N], v: &mut [[f64; N]; N], d: usize) -> bool {
+        for i in 0..d {
+            for j in 0..d {
+                v[i][j] = if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        for _ in 0..60 {
+            let mut off = 0.0;
+            let mut diag = 0.0;
+            for i in 0..d {
+                diag += a[i][i] * a[i][i];
+                for j in i + 1..d {
+                    off += a[i][j] * a[i][j];
+                }
+            }
+            if !(off.is_finite() && diag.is_finite()) {
+                return false;
+            }
+            if off <= 1e-32 * diag || off == 0.0 {
+                return true;
+            }
+            for p in 0..d {
+                for q in p + 1..d {
+                    let apq = a[p][q];
+                    if apq == 0.0 {
+                        continue;
+                    }
+                    let theta = (a[q][q] - a[p][p]) / (2.0 * apq);
+                    let t = if theta.is_finite() {
+                        theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
+                    } else {
+                        0.0
+                    };
+                    if t == 0.0 {
+                        a[p][q] = 0.0;
+                        a[q][p] = 0.0;
+                        continue;
+                    }
+                    let c = 1.0 / (t * t + 1.0).sqrt();
+                    let s = t * c;
+                    for k in 0..d {
+                        let (akp, akq) = (a[k][p], a[k][q]);
+                        a[k][p] = c * akp - s * akq;
+                        a[k][q] = s * akp + c * akq;
+                    }
+                    for k in 0..d {
+                        let (apk, aqk) = (a[p][k], a[q][k]);
+                        a[p][k] = c * apk - s * aqk;
+                        a[q][k] = s * apk + c * aqk;
+                    }
+                    a[p][q] = 0.0;
+                    a[q][p] = 0.0;
+                    for row in v.iter_mut().take(d) {
+                        let (vkp, vkq) = (row[p], row[q]);
+                        row[p] = c * vkp - s * vkq;
+                        row[q] = s * vkp + c * vkq;
+                    }
+                }
+            }
+        }
+        false
+    }
+
     /// Push the modes of harmonic n; false if this harmonic needs the general path.
     pub(super) fn harmonic(
         params: &TireParams,
@@ -884,6 +1198,118 @@ mod fast {
 mod tests {
     use super::fast::sym_eigenvalues;
     use nalgebra::SMatrix;
+
+    /// The in-extensible Ω = 0 fast path with extensions (cavity, hub compliance, free wheel,
+    /// nonuniformity, their combinations and their neutral "enabled but off" points) gives the
+    /// labels of `modes`, frequencies within 1e-9 of `modes` and of an independent real symmetric
+    /// solve of the assembled block, and a structural share that is 1 without extra DOFs and
+    /// < 0.5 exactly for the modes `modes` labels wheel or cavity. (Extensible blocks with
+    /// extensions go through `block_modes` itself.)
+    #[test]
+    fn inextensible_static_fast_path_equals_modes_for_extensions() {
+        use super::{ModeKey, StructuralMode, modes, structural_frequencies, structural_modes};
+        use crate::harmonic::{ModelOptions, WheelBc};
+        use crate::params::{DampingModel, OperatingPoint, TireParams};
+        let sets: [&[(&str, f64)]; 9] = [
+            &[("cav_k", 3e5), ("cav_R", 0.45), ("cav_m", 0.5)],
+            &[("k_hub", 5e7), ("k_hub_rot", 2e6)],
+            &[("nu_m", 2.0), ("nu_k", 4e5), ("nu_angle", 0.7)],
+            &[("cav_k", 2e5), ("k_hub", 1e8), ("eta_s", 0.2)],
+            &[("cav_k", 1e5), ("nu_m", 1.5), ("k_hub", 3e7)],
+            &[("k_hub", 0.0), ("k_hub_rot", 0.0)],
+            &[("AA2", 2e-6), ("cav_c", 300.0)],
+            &[("nu_k", 3e5)],
+            &[("nu_m", 0.0), ("cav_k", 0.0), ("k_hub", 1e11)],
+        ];
+        let mut checked = 0;
+        for (case, set) in sets.iter().enumerate() {
+            let mut p = TireParams::gl073a();
+            for (s, v) in set.iter() {
+                p.set_symbol(s, *v).unwrap();
+            }
+            {
+                for wheel in [WheelBc::Fixed, WheelBc::Free] {
+                    let opts = ModelOptions {
+                        inextensible: true,
+                        wheel,
+                        ..ModelOptions::default()
+                    };
+                    for pressure in [0.3e6, 0.8e6] {
+                        let op = OperatingPoint {
+                            pressure_pa: pressure,
+                            speed_mps: 0.0,
+                        };
+                        let mut q = p.clone();
+                        q.damping.model = DampingModel::None;
+                        let full = modes(&q, &op, &opts);
+                        let mut fast: Vec<ModeKey> = Vec::new();
+                        structural_frequencies(&p, &op, &opts, &mut fast);
+                        let mut with_share: Vec<StructuralMode> = Vec::new();
+                        structural_modes(&p, &op, &opts, &mut with_share);
+                        let ctx = format!("case {case} {opts:?} p={pressure}");
+                        assert_eq!(full.len(), fast.len(), "{ctx}\n{full:?}\n{fast:?}");
+                        assert_eq!(fast.len(), with_share.len(), "{ctx}");
+                        // Independent reference: nalgebra's real symmetric solver on L⁻¹KL⁻ᵀ of
+                        // the assembled block. Both are backward stable, so they agree to
+                        // ~ε·(f_max/f)² (a stiff hub or cavity mode sets f_max).
+                        let mut reference = Vec::new();
+                        for n in 0..=opts.harmonics {
+                            let b = crate::harmonic::assemble(&q, &op, &opts, n);
+                            let li = b.m.clone().cholesky().unwrap().l().try_inverse().unwrap();
+                            let a = &li * &b.k * li.transpose();
+                            let a = (&a + a.transpose()) * 0.5;
+                            let ev = a.symmetric_eigen().eigenvalues;
+                            reference.push(
+                                ev.iter()
+                                    .map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+                                    .collect::<Vec<f64>>(),
+                            );
+                        }
+                        let fmax = reference.iter().flatten().fold(0.0f64, |s, v| s.max(*v));
+                        for ((a, b), c) in full.iter().zip(&fast).zip(&with_share) {
+                            assert_eq!(
+                                (a.n, a.family, a.direction),
+                                (b.n, b.family, b.direction),
+                                "{ctx}: {} vs {b:?}",
+                                a.label
+                            );
+                            let near = reference[b.n]
+                                .iter()
+                                .fold(f64::INFINITY, |s, r| s.min((r - b.freq_hz).abs()));
+                            let tol =
+                                1e-12_f64.max(4.0 * f64::EPSILON * (fmax / b.freq_hz).powi(2));
+                            assert!(
+                                near / b.freq_hz < tol,
+                                "{ctx}: {b:?} vs reference {:?}",
+                                reference[b.n]
+                            );
+                            assert!(
+                                ((a.freq_hz - b.freq_hz) / a.freq_hz).abs() < 1e-9,
+                                "{ctx}: {} {} vs {b:?}",
+                                a.label,
+                                a.freq_hz
+                            );
+                            assert_eq!(c.key, *b, "{ctx}");
+                            let extra = a.label.contains("cavity") || a.label.contains("wheel");
+                            assert_eq!(
+                                c.structural_fraction < 0.5,
+                                extra,
+                                "{ctx}: {} share {}",
+                                a.label,
+                                c.structural_fraction
+                            );
+                            assert!(
+                                (0.0..=1.0 + 1e-12).contains(&c.structural_fraction),
+                                "{ctx}"
+                            );
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(checked > 500, "{checked}");
+    }
 
     #[test]
     fn tridiagonal_ql_matches_nalgebra_on_random_and_degenerate_matrices() {

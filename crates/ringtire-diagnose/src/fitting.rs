@@ -343,7 +343,7 @@ fn fit_pass(
             prob.residuals(&model, &mut r);
             r.iter().map(|v| v * v).sum::<f64>()
         };
-        let (best, _) = optim::differential_evolution(
+        let (best, _, de_evals) = optim::differential_evolution(
             cost,
             de_count,
             &[fixed[off..].to_vec()],
@@ -351,7 +351,7 @@ fn fit_pass(
             budget.de_generations,
             seed,
         );
-        evals += budget.de_population * (budget.de_generations + 1);
+        evals += de_evals;
         z0[off..].copy_from_slice(&best);
     }
     let f = |z: &[f64], out: &mut [f64]| {
@@ -361,7 +361,9 @@ fn fit_pass(
         prob.residuals(&model, &mut r);
         out.copy_from_slice(&r);
     };
-    let res = optim::levenberg_marquardt(f, m, &z0, budget.lm_iter);
+    // The ident LM counts rejected steps as iterations (the old private one retried up to 12
+    // damping values within one): twice the budget keeps the accepted-step count comparable.
+    let res = optim::levenberg_marquardt(f, m, &z0, 2 * budget.lm_iter);
     let mut model = start.clone();
     apply(&mut model, free, &res.x);
     FitOut {

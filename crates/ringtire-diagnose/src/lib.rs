@@ -10,8 +10,10 @@
 //!    modes) and a χ² / F test against the noise; greedy forward selection names one or more causes;
 //! 4. the gain 1 − after/before with a seeded bootstrap uncertainty, and the extended parameter file.
 //!
-//! The modal model is evaluated by [`model`], a private adapter of the core's physics (see its
-//! docs); the optimisers in `optim` stand in for `ringtire-ident::optim`.
+//! One physics implementation: [`model::TireModel`] is a parameter adapter (the paper's symbols,
+//! `to_params`/`from_params`) whose modes are the core's (`ringtire::modal::structural_modes`,
+//! `ringtire::beam`); the optimisers are `ringtire_ident::optim` (unit-box adapter in `optim`);
+//! the modal table is the core's `ringtire::modal_table` format.
 
 #![deny(unsafe_code)]
 

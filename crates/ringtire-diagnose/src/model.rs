@@ -1,21 +1,25 @@
-//! The modal model the diagnosis fits: the in-extensible ring model (Eqs. 37-39, corrected per
-//! DERIVATION.md D§4-D§5.4), the Eq. 47 pressure law, the beam baseline (Eq. 1, corrected per E21),
-//! and the five physical extensions of the cause catalogue.
+//! The modal model the diagnosis fits, by the paper's symbols: a thin adapter onto the core.
 //!
-//! This is a private adapter: the core crate `ringtire` (with `TireParams::set_symbol/get_symbol`
-//! and `modal::modes`) was not available when this crate was written, so the same physics is
-//! evaluated here in its reduced per-harmonic form (fast enough for thousands of fits).
-//! `tests/core_agreement.rs` checks it against `ringtire::modal::modes` (in-extensible, wheel
-//! fixed) to 1e-6 for the baseline and every extension. Parameters are addressed by the same symbols
-//! as `TireParams` (ARCHITECTURE.md), so a fitted [`TireModel`] maps 1:1 onto the core's
-//! parameter file.
+//! [`TireModel`] holds the parameters the diagnosis fits (the same symbols as
+//! `ringtire::TireParams::set_symbol`, ARCHITECTURE.md) and evaluates them with the core's
+//! physics, so the fitted model is the model the FMU runs:
+//! * `Ring`: [`TireModel::to_params`] → `ringtire::modal::structural_modes` with the exact
+//!   in-extensible reduction (Eqs. 37-39, D§5.4), wheel fixed (Eq. 34) unless the hub-compliance
+//!   extension adds the wheel DOFs, the Eq. 47 pressure law, and every extension of
+//!   `ringtire::extensions` (cavity, quadratic pressure law, sidewall pre-tension, nonuniformity,
+//!   hub compliance) as assembled by `ringtire::harmonic::assemble`. Speed > 0: fixed (Eulerian)
+//!   frame, i.e. the frequencies a stationary sensor sees (D§6).
+//! * `Beam`: `ringtire::beam::BeamParams` (Eq. 1, corrected per E21) with the Eq. 47 springs;
+//!   radial only, no rotation, no extension terms (Eq. 1 has none).
 //!
-//! Units: SI. Per-length normalisation of D§5.4 divided by πR (n ≥ 1) or 2πR (n = 0) with
-//! R_s = R = L1 = L2 = r_w (D§8 default): stiffness entries in N/m², masses in kg/m.
-//! Frequencies in Hz. Speed 0 gives standing modes (direction 0); speed > 0 applies the exact
-//! fixed-frame split of the reduced model (D§4, "the same model with rotation").
-
-use nalgebra::{DMatrix, SymmetricEigen};
+//! Geometry convention of this crate: R_s = L1 = L2 = r_w = R (D§8 default). Units: SI;
+//! frequencies in Hz.
+use nalgebra::{DMatrix, DVector};
+use ringtire::beam::BeamParams;
+use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
+use ringtire::modal::structural_modes;
+use ringtire::params::DampingModel;
+use ringtire::{OperatingPoint, TireParams};
 use serde::{Deserialize, Serialize};
 
 use crate::error::DiagnoseError;
@@ -365,225 +369,225 @@ impl TireModel {
         ]
     }
 
-    /// All modes n = 0..=harmonics at pressure `p_pa` (Pa) and speed `speed_mps` (m/s).
-    /// Non-physical parameter sets (a non-positive-definite stiffness) yield NaN frequencies,
-    /// which the fitter treats as a penalty; they never panic.
-    pub fn modes(&self, p_pa: f64, speed_mps: f64) -> Vec<PredMode> {
-        let mut out = Vec::with_capacity(4 * (self.harmonics + 1));
-        for n in 0..=self.harmonics {
-            self.modes_n(n, p_pa, speed_mps, &mut out);
-        }
-        out
-    }
-
-    fn modes_n(&self, n: usize, p: f64, speed: f64, out: &mut Vec<PredMode>) {
-        for sys in self.systems(n, p) {
-            solve_and_label(n, &sys.k, &sys.m, out);
-        }
-        if speed != 0.0 {
-            apply_rotation(n, speed / self.r, out);
-        }
-    }
-
-    /// The per-harmonic systems (stiffness, diagonal mass) of harmonic n at pressure p: one for an
-    /// axisymmetric tyre (its cos/sin pair is degenerate), two with a nonuniformity (shapes A, B).
-    /// DOF order: belt, sidewall, then wheel (n = 0, 1 with a compliant hub), then cavity.
-    pub(crate) fn systems(&self, n: usize, p: f64) -> Vec<System> {
-        let nf = n as f64;
-        let n2 = nf * nf;
-        let [ksr1, ksr2, kst1, kst2] = self.springs(p);
-        let r = self.r;
-        let r4 = r.powi(4);
-        let pi = std::f64::consts::PI;
-        // Point irregularity variants of the degenerate pair (n >= 1): shape A has its tangential
-        // antinode at the irregularity (u_θ = V, u_r = 0 there), shape B its radial one (u_r = nV).
-        // The third entry is the weight of the variant in a radial point FRF taken at the irregularity.
-        let variants: Vec<(f64, f64, f64)> = match (self.ext.nonuniformity, n) {
-            (Some(nu), k) if k >= 1 => {
-                let s = 1.0 / (pi * r);
-                vec![(nu.m * s, 0.0, 0.0), (nu.m * n2 * s, nu.k * n2 * s, 1.0)]
-            }
-            (Some(nu), _) => vec![(nu.m / (2.0 * pi * r), 0.0, 1.0)],
-            _ => vec![(0.0, 0.0, 1.0)],
+    /// The core parameter set of this model (Ring kind only): every symbol of [`SYMBOLS`] in use
+    /// set through `TireParams::set_symbol` on top of the GL073A defaults, with R_s = L1 = L2 =
+    /// r_w = R and no damping (the diagnosis fits frequencies). Errors name the symbol.
+    pub fn to_params(&self) -> Result<TireParams, DiagnoseError> {
+        let mut p = TireParams::gl073a();
+        p.damping.model = DampingModel::None;
+        let set = |p: &mut TireParams, s: &str, v: f64| {
+            p.set_symbol(s, v).map_err(|e| DiagnoseError::Param {
+                symbol: s.into(),
+                reason: e.to_string(),
+            })
         };
-        let mut out = Vec::with_capacity(variants.len());
-        for (dm, dk, weight) in variants {
-            let (mut kmat, mut mdiag, gain) = match self.kind {
-                ModelKind::Ring => {
-                    let bend = nf.powi(6) - 2.0 * nf.powi(4) + n2;
-                    let k11 = self.ei / r4 * bend
-                        + p * self.b / r * (n2 * n2 - n2)
-                        + ksr1 * n2
-                        + kst1
-                        + dk;
-                    let k12 = -(ksr1 * n2 + kst1);
-                    let mut k22 = self.es_is / r4 * bend + (ksr1 + ksr2) * n2 + kst1 + kst2;
-                    if let Some(eta) = self.ext.sidewall_pretension {
-                        // Pre-tension alone gives (T/R²)(n²−1)² (A4); T_s = η_s·p·b·R.
-                        k22 += eta * p * self.b / r * (n2 - 1.0).powi(2);
-                    }
-                    let mass = 1.0 + n2;
-                    (
-                        vec![vec![k11, k12], vec![k12, k22]],
-                        vec![self.rho_a * mass + dm, self.m_s * mass],
-                        n2,
-                    )
-                }
-                ModelKind::Beam => {
-                    // Eq. 1 (E21: u_sr, ∂⁴/∂θ⁴), wheel fixed, radial DOFs only.
-                    let k11 = self.ei / r4 * n2 * n2 + p * self.b / r * n2 + ksr1 + dk;
-                    let k22 = self.es_is / r4 * n2 * n2 + ksr1 + ksr2;
-                    (
-                        vec![vec![k11, -ksr1], vec![-ksr1, k22]],
-                        vec![self.rho_a + dm, self.m_s],
-                        1.0,
-                    )
-                }
-            };
-            // Compliant hub: wheel DOF on n = 1 (translation) and n = 0 (rotation), D§5.3 + T map.
-            if let (Some(hub), ModelKind::Ring) = (self.ext.hub_compliance, self.kind) {
-                if n == 1 {
-                    let kap = ksr2 + kst2;
-                    kmat[0].push(0.0);
-                    kmat[1].push(kap);
-                    kmat.push(vec![0.0, kap, kap + hub.k / (pi * r)]);
-                    mdiag.push(self.m_w / (pi * r));
-                } else if n == 0 {
-                    kmat[0].push(0.0);
-                    kmat[1].push(-kst2);
-                    kmat.push(vec![0.0, -kst2, kst2 + hub.k_rot / (2.0 * pi * r * r * r)]);
-                    mdiag.push(self.i_w / (2.0 * pi * r * r * r));
-                }
-            }
-            // Cavity: one acoustic DOF per n ≥ 1, coupled to the belt radial amplitude nV.
-            if let (Some(cav), true) = (self.ext.cavity, n >= 1) {
-                let d = kmat.len();
-                for row in kmat.iter_mut() {
-                    row.push(0.0);
-                }
-                // ½k(a − u_r)² with u_r = nV (core `extensions::Cavity`): k·n² on the belt,
-                // k on the cavity, −k·n between them.
-                let mut last = vec![0.0; d + 1];
-                last[0] = -nf * cav.k;
-                kmat[0][d] = -nf * cav.k;
-                kmat[0][0] += n2 * cav.k;
-                let w = nf * cav.c / cav.r;
-                last[d] = cav.m * w * w + cav.k;
-                kmat.push(last);
-                mdiag.push(cav.m);
-            }
-            let norm = if n == 0 { 2.0 * pi * r } else { pi * r };
-            out.push(System {
-                k: kmat,
-                m: mdiag,
-                radial_gain: weight * gain / norm,
-            });
+        for s in ["R", "R_s", "L1", "L2", "r_w"] {
+            set(&mut p, s, self.r)?;
         }
-        out
+        // SYMBOLS in use (what `symbol_map` lists), without allocating names.
+        for (s, _) in SYMBOLS.iter().filter(|(s, _)| *s != "R") {
+            if let Ok(v) = self.get_symbol(s) {
+                set(&mut p, s, v)?;
+            }
+        }
+        Ok(p)
+    }
+
+    /// The model of a core parameter set (kind Ring, `harmonics` = 8): every symbol of [`SYMBOLS`]
+    /// read through `TireParams::get_symbol`; extension symbols only when the extension is enabled
+    /// in `params`. Rejects a set this crate cannot represent (R_s, L1, L2 or r_w ≠ R).
+    pub fn from_params(params: &TireParams, name: &str) -> Result<TireModel, DiagnoseError> {
+        let r = params.geometry.belt_radius_m;
+        for s in ["R_s", "L1", "L2", "r_w"] {
+            let v = params.get_symbol(s).map_err(|e| DiagnoseError::Param {
+                symbol: s.into(),
+                reason: e.to_string(),
+            })?;
+            if !crate::table::same(v, r) {
+                return Err(DiagnoseError::Param {
+                    symbol: s.into(),
+                    reason: format!(
+                        "{v} m differs from R = {r} m (this crate assumes R_s = L1 = L2 = r_w = R)"
+                    ),
+                });
+            }
+        }
+        let e = &params.extensions;
+        let enabled = |s: &str| match s {
+            "cav_c" | "cav_R" | "cav_m" | "cav_k" => e.cavity.is_some(),
+            "AA2" | "BB2" | "CC2" | "DD2" => e.pressure_nonlinearity.is_some(),
+            "eta_s" => e.sidewall_pretension.is_some(),
+            "nu_m" | "nu_angle" | "nu_k" => e.nonuniformity.is_some(),
+            "k_hub" | "k_hub_rot" => e.hub_compliance.is_some(),
+            _ => true,
+        };
+        let mut m = TireModel::gl073a();
+        m.name = name.into();
+        for (s, _) in SYMBOLS.iter().filter(|(s, _)| enabled(s)) {
+            let v = params.get_symbol(s).map_err(|e| DiagnoseError::Param {
+                symbol: (*s).into(),
+                reason: e.to_string(),
+            })?;
+            m.set_symbol(s, v)?;
+        }
+        Ok(m)
+    }
+
+    /// Core model options of this crate at rolling speed `speed_mps`: in-extensible, wheel
+    /// fixed (the hub-compliance extension adds the wheel on its own), fixed frame when rolling.
+    pub fn model_options(&self, speed_mps: f64) -> ModelOptions {
+        ModelOptions {
+            harmonics: self.harmonics,
+            frame: if speed_mps != 0.0 {
+                Frame::Fixed
+            } else {
+                Frame::Rotating
+            },
+            wheel: WheelBc::Fixed,
+            inextensible: true,
+        }
+    }
+
+    /// The beam of Eq. 1 at pressure `p_pa` with the Eq. 47 (+ quadratic) springs k_sr1, k_sr2.
+    pub fn beam_params(&self, p_pa: f64) -> BeamParams {
+        let k = self.springs(p_pa);
+        BeamParams {
+            radius_m: self.r,
+            sidewall_radius_m: self.r,
+            belt_width_m: self.b,
+            belt_mass_kg_per_m: self.rho_a,
+            sidewall_mass_kg_per_m: self.m_s,
+            ei_n_m2: self.ei,
+            es_is_n_m2: self.es_is,
+            k_r1_n_per_m2: k[0],
+            k_r2_n_per_m2: k[1],
+            pressure_pa: p_pa,
+        }
+    }
+
+    /// All modes n = 0..=harmonics at pressure `p_pa` (Pa) and speed `speed_mps` (m/s), sorted
+    /// by (n, frequency). A parameter set the core rejects (e.g. a negative stiffness) gives no
+    /// modes, and a harmonic whose stiffness is not positive definite loses its soft modes; the
+    /// fitter penalises the rows left without a partner. Never panics.
+    pub fn modes(&self, p_pa: f64, speed_mps: f64) -> Vec<PredMode> {
+        match self.kind {
+            ModelKind::Ring => {
+                let Ok(params) = self.to_params() else {
+                    return Vec::new();
+                };
+                let op = OperatingPoint {
+                    pressure_pa: p_pa,
+                    speed_mps,
+                };
+                let mut out = Vec::with_capacity(4 * (self.harmonics + 1));
+                structural_modes(&params, &op, &self.model_options(speed_mps), &mut out);
+                out.iter()
+                    .map(|m| PredMode {
+                        n: m.key.n,
+                        family: m.key.family,
+                        direction: m.key.direction,
+                        freq_hz: m.key.freq_hz,
+                        structural_fraction: m.structural_fraction,
+                    })
+                    .collect()
+            }
+            ModelKind::Beam => {
+                let beam = self.beam_params(p_pa);
+                let mut out = Vec::with_capacity(2 * (self.harmonics + 1));
+                for n in 0..=self.harmonics {
+                    let (f1, f2) = beam.frequencies(n);
+                    for (family, f) in [(1u8, f1), (2, f2)] {
+                        if f.is_finite() && f > 0.0 {
+                            out.push(PredMode {
+                                n,
+                                family,
+                                direction: 0,
+                                freq_hz: f,
+                                structural_fraction: 1.0,
+                            });
+                        }
+                    }
+                }
+                out
+            }
+        }
+    }
+
+    /// Radial point receptance systems of harmonic n at pressure p and rest, for the FRF
+    /// ([`crate::frf`]): the core block (Ring: `assemble`, in-extensible, undamped; Beam: Eq. 1
+    /// per unit length) in a basis where M = I and the radial load/response vector r (belt
+    /// radial at θ = 0, at the irregularity's angle when there is one) is |r|·e₀, so
+    /// H = radial_gain·[(K − ω²M)⁻¹]₀₀ = rᵀ(K − ω²M)⁻¹r exactly (m/N). Empty when the core
+    /// rejects the parameters.
+    pub(crate) fn systems(&self, n: usize, p: f64) -> Vec<System> {
+        match self.kind {
+            ModelKind::Beam => {
+                let (k11, k12, k22) = self.beam_params(p).stiffness(n);
+                let len = if n == 0 { 2.0 } else { 1.0 } * std::f64::consts::PI * self.r;
+                vec![System {
+                    k: vec![vec![k11, k12], vec![k12, k22]],
+                    m: vec![self.rho_a, self.m_s],
+                    radial_gain: 1.0 / len,
+                }]
+            }
+            ModelKind::Ring => {
+                let Ok(params) = self.to_params() else {
+                    return Vec::new();
+                };
+                let op = OperatingPoint {
+                    pressure_pa: p,
+                    speed_mps: 0.0,
+                };
+                let block = ringtire::assemble(&params, &op, &self.model_options(0.0), n);
+                let angle = params
+                    .extensions
+                    .nonuniformity
+                    .as_ref()
+                    .map_or(0.0, |u| u.angle_rad);
+                let r = ringtire::output_row(&block, ringtire::DofKind::BeltR, angle);
+                unit_mass_system(&block.m, &block.k, &r)
+                    .into_iter()
+                    .collect()
+            }
+        }
     }
 }
 
-/// One per-harmonic system in the per-length normalisation; `radial_gain` converts the belt
-/// DOF's dynamic compliance into the radial point receptance at θ = 0 (n²/(πR) for the ring,
-/// 1/(πR) for the beam; 0 for a shape with a radial node there).
+/// (K, M, r) → (QL⁻¹KL⁻ᵀQᵀ, I, |L⁻¹r|²) with M = LLᵀ and Q the Householder reflection taking
+/// L⁻¹r to |L⁻¹r|·e₀. `None` if M is not positive definite or r has no component.
+fn unit_mass_system(m: &DMatrix<f64>, k: &DMatrix<f64>, r: &DVector<f64>) -> Option<System> {
+    let d = m.nrows();
+    let l = m.clone().cholesky()?.unpack();
+    let linv = l.solve_lower_triangular(&DMatrix::identity(d, d))?;
+    let kh = &linv * k * linv.transpose();
+    let rh = &linv * r;
+    let norm = rh.norm();
+    if !(norm > 0.0 && norm.is_finite()) {
+        return None;
+    }
+    // Householder: v = r̂ − |r̂|e₀ (or r̂ + |r̂|e₀ for stability), Q = I − 2vvᵀ/vᵀv maps r̂ to ∓|r̂|e₀;
+    // the sign of e₀ does not matter for [·]₀₀.
+    let mut v = rh.clone();
+    v[0] += norm.copysign(rh[0]);
+    let vv = v.norm_squared();
+    let q = DMatrix::identity(d, d) - (&v * v.transpose()) * (2.0 / vv);
+    let kt = &q * kh * &q;
+    Some(System {
+        k: (0..d)
+            .map(|i| (0..d).map(|j| 0.5 * (kt[(i, j)] + kt[(j, i)])).collect())
+            .collect(),
+        m: vec![1.0; d],
+        radial_gain: norm * norm,
+    })
+}
+
+/// One per-harmonic radial receptance system (see [`TireModel::systems`]): stiffness `k` and
+/// diagonal mass `m` in a basis where the radial point load acts on coordinate 0 alone, and
+/// `radial_gain` that turns coordinate 0's dynamic compliance into the receptance (m/N).
 pub(crate) struct System {
     pub k: Vec<Vec<f64>>,
     pub m: Vec<f64>,
     pub radial_gain: f64,
-}
-
-/// Generalised symmetric eigenproblem K φ = ω² M φ with diagonal M; labels the modes.
-fn solve_and_label(n: usize, k: &[Vec<f64>], m: &[f64], out: &mut Vec<PredMode>) {
-    let d = m.len();
-    let mut freqs: Vec<(f64, f64)> = Vec::with_capacity(d); // (freq, structural fraction)
-    let bad = m.iter().any(|&x| !(x > 0.0 && x.is_finite()))
-        || k.iter().flatten().any(|x| !x.is_finite());
-    if bad {
-        freqs.extend((0..d).map(|i| (f64::NAN, if i < 2 { 1.0 } else { 0.0 })));
-    } else if d == 2 {
-        // Closed form for the common 2×2 case.
-        let a = k[0][0] / m[0];
-        let c = k[1][1] / m[1];
-        let b = k[0][1] / (m[0] * m[1]).sqrt();
-        let mean = 0.5 * (a + c);
-        let disc = (0.25 * (a - c) * (a - c) + b * b).sqrt();
-        for lam in [mean - disc, mean + disc] {
-            freqs.push((lam_to_hz(lam), 1.0));
-        }
-    } else {
-        let a = DMatrix::from_fn(d, d, |i, j| k[i][j] / (m[i] * m[j]).sqrt());
-        let eig = SymmetricEigen::new(a);
-        // Round-off can push a rigid-body eigenvalue (free hub) slightly below zero.
-        let scale = eig.eigenvalues.iter().fold(0.0f64, |s, l| s.max(l.abs()));
-        for (i, &lam0) in eig.eigenvalues.iter().enumerate() {
-            let lam = if lam0 < 0.0 && lam0 > -1e-10 * scale {
-                0.0
-            } else {
-                lam0
-            };
-            let v = eig.eigenvectors.column(i);
-            let s = v[0] * v[0] + v[1] * v[1];
-            freqs.push((lam_to_hz(lam), s / v.norm_squared()));
-        }
-    }
-    freqs.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
-    let mut next_family = 1u8;
-    for (f, s) in freqs {
-        let family = if s >= 0.5 && next_family <= 2 {
-            next_family += 1;
-            next_family - 1
-        } else {
-            0
-        };
-        out.push(PredMode {
-            n,
-            family,
-            direction: 0,
-            freq_hz: f,
-            structural_fraction: s,
-        });
-    }
-}
-
-fn lam_to_hz(lam: f64) -> f64 {
-    if lam >= 0.0 {
-        lam.sqrt() / (2.0 * std::f64::consts::PI)
-    } else {
-        f64::NAN
-    }
-}
-
-/// Replaces the standing structural modes of harmonic n ≥ 2 by their fixed-frame backward and
-/// forward waves (D§4): ω_b,f = [±2nΩ + √((1+n²)²ω0² + n²(n²−1)²Ω²)]/(1+n²), then ω_b − nΩ, ω_f + nΩ.
-fn apply_rotation(n: usize, omega: f64, out: &mut Vec<PredMode>) {
-    if n == 0 {
-        return;
-    }
-    let nf = n as f64;
-    let start = out.iter().rposition(|m| m.n != n).map_or(0, |i| i + 1);
-    let standing: Vec<PredMode> = out.drain(start..).collect();
-    for m in standing {
-        if m.family == 0 {
-            out.push(m);
-            continue;
-        }
-        let w0 = 2.0 * std::f64::consts::PI * m.freq_hz;
-        let root =
-            ((1.0 + nf * nf).powi(2) * w0 * w0 + (nf * (nf * nf - 1.0) * omega).powi(2)).sqrt();
-        let wb = (2.0 * nf * omega + root) / (1.0 + nf * nf) - nf * omega;
-        let wf = (-2.0 * nf * omega + root) / (1.0 + nf * nf) + nf * omega;
-        let to_hz = 1.0 / (2.0 * std::f64::consts::PI);
-        out.push(PredMode {
-            direction: -1,
-            freq_hz: wb * to_hz,
-            ..m
-        });
-        out.push(PredMode {
-            direction: 1,
-            freq_hz: wf * to_hz,
-            ..m
-        });
-    }
 }
 
 #[cfg(test)]
@@ -656,30 +660,23 @@ mod tests {
     }
 
     /// D§7.5: free wheel (k_hub = 0) with m_w = 100 kg, I_w = 10 kg m² gives 76.28/181.57 Hz at
-    /// n = 1 and 55.61/251.43 Hz at n = 0, plus a rigid-body mode at 0 Hz.
+    /// n = 1 and 55.61/251.43 Hz at n = 0; the rigid-body mode (0 Hz) is not reported (core rule).
     #[test]
     fn free_hub_matches_table_7_5() {
         let mut t = TireModel::gl073a();
         t.set_symbol("k_hub", 0.0).unwrap();
         t.set_symbol("k_hub_rot", 0.0).unwrap();
         let ms = t.modes(8e5, 0.0);
-        let mut n1: Vec<f64> = ms.iter().filter(|m| m.n == 1).map(|m| m.freq_hz).collect();
-        let mut n0: Vec<f64> = ms.iter().filter(|m| m.n == 0).map(|m| m.freq_hz).collect();
-        n1.sort_by(f64::total_cmp);
-        n0.sort_by(f64::total_cmp);
-        assert!(
-            n1[0].is_nan() || n1[0].abs() < 0.5,
-            "rigid translation {}",
-            n1[0]
-        );
-        assert!(
-            (n1[1] - 76.28).abs() < 0.006 && (n1[2] - 181.57).abs() < 0.006,
-            "{n1:?}"
-        );
-        assert!(
-            (n0[1] - 55.61).abs() < 0.006 && (n0[2] - 251.43).abs() < 0.006,
-            "{n0:?}"
-        );
+        let near = |n: usize, f: f64| {
+            ms.iter()
+                .filter(|m| m.n == n)
+                .map(|m| (m.freq_hz - f).abs())
+                .fold(f64::INFINITY, f64::min)
+        };
+        for (n, f) in [(1, 76.28), (1, 181.57), (0, 55.61), (0, 251.43)] {
+            assert!(near(n, f) < 0.006, "n={n} {f}: {ms:?}");
+        }
+        assert!(ms.iter().all(|m| m.freq_hz > 0.5), "no rigid-body mode");
     }
 
     /// A rigid hub (default when enabled) leaves the structural modes unchanged to 1e-4 relative.
@@ -724,5 +721,103 @@ mod tests {
         assert!(t.set_symbol("k_sr9", 1.0).is_err());
         assert!(t.set_symbol("EI", f64::NAN).is_err());
         assert!(t.get_symbol("cav_k").is_err());
+    }
+
+    /// `to_params` and `from_params` are inverse on every symbol (extensions enabled), and
+    /// the small truck keeps R_s = L1 = L2 = r_w = R in the core set.
+    #[test]
+    fn params_round_trip_every_symbol() {
+        let mut t = TireModel::small_truck();
+        for (s, v) in [
+            ("cav_c", 330.0),
+            ("cav_R", 0.3),
+            ("cav_m", 0.4),
+            ("cav_k", 1e5),
+            ("AA2", 1e-6),
+            ("BB2", -2e-7),
+            ("CC2", 3e-7),
+            ("DD2", 4e-7),
+            ("eta_s", 0.2),
+            ("nu_m", 1.0),
+            ("nu_angle", 0.3),
+            ("nu_k", 2e5),
+            ("k_hub", 4e7),
+            ("k_hub_rot", 3e6),
+        ] {
+            t.set_symbol(s, v).unwrap();
+        }
+        let p = t.to_params().unwrap();
+        for s in ["R_s", "L1", "L2", "r_w"] {
+            assert_eq!(p.get_symbol(s).unwrap(), t.r, "{s}");
+        }
+        for (s, _) in SYMBOLS {
+            assert_eq!(p.get_symbol(s).unwrap(), t.get_symbol(s).unwrap(), "{s}");
+        }
+        let back = TireModel::from_params(&p, &t.name).unwrap();
+        assert_eq!(back, t);
+        let mut bad = p.clone();
+        bad.set_symbol("L1", 0.5).unwrap();
+        assert!(TireModel::from_params(&bad, "x").is_err());
+    }
+
+    /// The beam kind evaluates the core's Eq. 1 (`ringtire::beam`) with the Eq. 47 springs.
+    #[test]
+    fn beam_is_the_core_eq1() {
+        let mut t = TireModel::gl073a();
+        t.kind = ModelKind::Beam;
+        let ms = t.modes(5e5, 0.0);
+        let b = t.beam_params(5e5);
+        for n in 0..=8 {
+            let (f1, f2) = b.frequencies(n);
+            assert_eq!(find(&ms, n, 1), f1);
+            assert_eq!(find(&ms, n, 2), f2);
+        }
+        assert_eq!(b.k_r1_n_per_m2, t.springs(5e5)[0]);
+    }
+
+    /// The FRF systems reproduce the receptance of the core's own FRF module (`ringtire::frf`,
+    /// state-space residues) on an undamped-in-the-limit comparison: at frequencies between
+    /// resonances, with ζ → 0, both are rᵀ(K − ω²M)⁻¹r.
+    #[test]
+    fn frf_systems_equal_direct_solution() {
+        let mut t = TireModel::gl073a();
+        t.set_symbol("cav_k", 2e5).unwrap();
+        t.set_symbol("nu_m", 1.0).unwrap();
+        let p = t.to_params().unwrap();
+        let op = OperatingPoint {
+            pressure_pa: 6e5,
+            speed_mps: 0.0,
+        };
+        for n in 0..=4 {
+            let block = ringtire::assemble(&p, &op, &t.model_options(0.0), n);
+            let r = ringtire::output_row(&block, ringtire::DofKind::BeltR, 0.0);
+            let sys = t.systems(n, 6e5);
+            if n == 0 {
+                // In-extensible: u_r = 0 at n = 0, no radial receptance.
+                assert!(r.iter().all(|v| *v == 0.0) && sys.is_empty());
+                continue;
+            }
+            for f in [20.0, 97.3, 143.0] {
+                let w2 = (2.0 * std::f64::consts::PI * f).powi(2);
+                let a = &block.k - &block.m * w2;
+                let direct = r.dot(&a.lu().solve(&r).unwrap());
+                let via: f64 = sys
+                    .iter()
+                    .map(|s| {
+                        let d = s.m.len();
+                        let a = DMatrix::from_fn(d, d, |i, j| {
+                            s.k[i][j] - if i == j { w2 * s.m[i] } else { 0.0 }
+                        });
+                        let mut e0 = DVector::zeros(d);
+                        e0[0] = 1.0;
+                        s.radial_gain * a.lu().solve(&e0).unwrap()[0]
+                    })
+                    .sum();
+                assert!(
+                    ((via - direct) / direct).abs() < 1e-8,
+                    "n={n} f={f}: {via} vs {direct}"
+                );
+            }
+        }
     }
 }

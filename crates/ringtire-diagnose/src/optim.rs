@@ -1,12 +1,10 @@
-//! Private adapter for `ringtire-ident::optim` (not available when this crate was written):
-//! a bounded Levenberg-Marquardt and a seeded differential evolution (DE/rand/1/bin), both on
-//! the unit box [0, 1]^d (the caller maps to physical values).
+//! Thin adapter onto `ringtire_ident::optim` for the unit-box parametrisation of
+//! [`crate::fitting`]: every free parameter is a coordinate z ∈ [0, 1] (the caller maps it to its
+//! physical value, linearly or logarithmically).
 
-use nalgebra::{DMatrix, DVector};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use ringtire_ident::optim::{Bounds, DeOptions, LmOptions};
 
-/// LM result: the point, its residuals and 0.5·|r|².
+/// LM result on the unit box: the point, its residuals and 0.5·|r|².
 pub struct LmResult {
     pub x: Vec<f64>,
     pub residuals: Vec<f64>,
@@ -14,192 +12,131 @@ pub struct LmResult {
     pub evaluations: usize,
 }
 
-/// Minimises 0.5·|r(x)|² over x ∈ [0, 1]^d (projected LM, forward-difference Jacobian).
-pub fn levenberg_marquardt<F: Fn(&[f64], &mut [f64])>(
+/// The unit box is handed to the ident LM as [1, 2]^d: its forward-difference step is relative
+/// to |x| (1.49e-8·max(|x|, 1e-6·range)), which at the nested "effect off" point z = 0 would be
+/// 1.5e-14 and drown the Jacobian in eigen-solver round-off; at x = 1 + z it is ≈ 1.5e-8.
+const LM_OFFSET: f64 = 1.0;
+
+/// Minimises 0.5·|r(z)|² over z ∈ [0, 1]^d with `ringtire_ident::optim::levenberg_marquardt`.
+/// `max_iter` counts accepted and rejected steps.
+pub fn levenberg_marquardt<F: Fn(&[f64], &mut [f64]) + Sync>(
     f: F,
     m: usize,
-    x0: &[f64],
+    z0: &[f64],
     max_iter: usize,
 ) -> LmResult {
-    let d = x0.len();
-    let clamp = |v: f64| v.clamp(0.0, 1.0);
-    let mut x: Vec<f64> = x0.iter().map(|&v| clamp(v)).collect();
-    let mut r = vec![0.0; m];
-    f(&x, &mut r);
-    let mut evals = 1;
-    let mut cost = half_norm2(&r);
-    if d == 0 {
-        return LmResult {
-            x,
-            residuals: r,
-            cost,
-            evaluations: evals,
-        };
-    }
-    let mut lambda = 1e-3;
-    let mut jac = DMatrix::<f64>::zeros(m, d);
-    let mut rt = vec![0.0; m];
-    let h = 1e-7;
-    for _ in 0..max_iter {
-        for j in 0..d {
-            let mut xp = x.clone();
-            // Step inward at the upper bound so the difference stays inside the box.
-            let step = if x[j] + h > 1.0 { -h } else { h };
-            xp[j] += step;
-            f(&xp, &mut rt);
-            evals += 1;
-            for i in 0..m {
-                jac[(i, j)] = (rt[i] - r[i]) / step;
-            }
-        }
-        let jt = jac.transpose();
-        let jtj = &jt * &jac;
-        let g = &jt * DVector::from_column_slice(&r);
-        let mut improved = false;
-        for _ in 0..12 {
-            let mut a = jtj.clone();
-            for k in 0..d {
-                a[(k, k)] += lambda * (jtj[(k, k)].max(1e-12));
-            }
-            let Some(delta) = a.cholesky().map(|c| c.solve(&(-&g))) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let xn: Vec<f64> = (0..d).map(|k| clamp(x[k] + delta[k])).collect();
-            f(&xn, &mut rt);
-            evals += 1;
-            let cn = half_norm2(&rt);
-            if cn.is_finite() && cn < cost {
-                let rel = (cost - cn) / cost.max(1e-300);
-                let dx = (0..d).map(|k| (xn[k] - x[k]).abs()).fold(0.0, f64::max);
-                x = xn;
-                std::mem::swap(&mut r, &mut rt);
-                cost = cn;
-                lambda = (lambda * 0.3).max(1e-12);
-                improved = true;
-                if rel < 1e-10 || dx < 1e-10 {
-                    return LmResult {
-                        x,
-                        residuals: r,
-                        cost,
-                        evaluations: evals,
-                    };
-                }
-                break;
-            }
-            lambda *= 8.0;
-        }
-        if !improved {
-            break;
-        }
-    }
+    let d = z0.len();
+    let bounds = Bounds {
+        lower: vec![LM_OFFSET; d],
+        upper: vec![LM_OFFSET + 1.0; d],
+    };
+    let shifted = |x: &[f64], r: &mut [f64]| {
+        let z: Vec<f64> = x.iter().map(|v| v - LM_OFFSET).collect();
+        f(&z, r)
+    };
+    let x0: Vec<f64> = z0.iter().map(|v| v.clamp(0.0, 1.0) + LM_OFFSET).collect();
+    let opts = LmOptions {
+        max_iter,
+        ftol: 1e-10,
+        xtol: 1e-10,
+    };
+    let res = ringtire_ident::optim::levenberg_marquardt(shifted, m, &x0, &bounds, &opts);
     LmResult {
-        x,
-        residuals: r,
-        cost,
-        evaluations: evals,
+        x: res
+            .x
+            .iter()
+            .map(|v| (v - LM_OFFSET).clamp(0.0, 1.0))
+            .collect(),
+        residuals: res.residuals,
+        cost: res.cost,
+        evaluations: res.evaluations,
     }
 }
 
-fn half_norm2(r: &[f64]) -> f64 {
-    0.5 * r.iter().map(|v| v * v).sum::<f64>()
-}
-
-/// DE/rand/1/bin on [0, 1]^d. `seeds` are inserted into the initial population (e.g. the
-/// nested "effect off" point), so the result is never worse than the best seed.
-pub fn differential_evolution<F: Fn(&[f64]) -> f64>(
+/// DE/rand/1/bin (F = 0.7, CR = 0.9) on [0, 1]^d with `ringtire_ident::optim::differential_evolution`.
+/// The ident DE draws its whole initial population; `seeds` (e.g. the nested "effect off"
+/// point) are evaluated as well and win if DE found nothing better, so the result is never
+/// worse than a seed. Returns (point, cost, evaluations).
+pub fn differential_evolution<F: Fn(&[f64]) -> f64 + Sync>(
     f: F,
     d: usize,
     seeds: &[Vec<f64>],
     population: usize,
     generations: usize,
     seed: u64,
-) -> (Vec<f64>, f64) {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let np = population.max(4);
-    let mut pop: Vec<Vec<f64>> = (0..np)
-        .map(|_| (0..d).map(|_| rng.r#gen::<f64>()).collect())
-        .collect();
-    for (i, s) in seeds.iter().enumerate().take(np) {
-        pop[i] = s.iter().map(|v| v.clamp(0.0, 1.0)).collect();
-    }
-    let mut cost: Vec<f64> = pop.iter().map(|x| nan_inf(f(x))).collect();
-    for _ in 0..generations {
-        for i in 0..np {
-            let (mut a, mut b, mut c) = (i, i, i);
-            while a == i {
-                a = rng.gen_range(0..np);
-            }
-            while b == i || b == a {
-                b = rng.gen_range(0..np);
-            }
-            while c == i || c == a || c == b {
-                c = rng.gen_range(0..np);
-            }
-            let jr = rng.gen_range(0..d.max(1));
-            let trial: Vec<f64> = (0..d)
-                .map(|j| {
-                    if j == jr || rng.r#gen::<f64>() < 0.9 {
-                        let v = pop[a][j] + 0.7 * (pop[b][j] - pop[c][j]);
-                        // Reflect into the box.
-                        if v < 0.0 {
-                            rng.r#gen::<f64>() * pop[a][j]
-                        } else if v > 1.0 {
-                            pop[a][j] + rng.r#gen::<f64>() * (1.0 - pop[a][j])
-                        } else {
-                            v
-                        }
-                    } else {
-                        pop[i][j]
-                    }
-                })
-                .collect();
-            let ct = nan_inf(f(&trial));
-            if ct <= cost[i] {
-                pop[i] = trial;
-                cost[i] = ct;
-            }
+) -> (Vec<f64>, f64, usize) {
+    let bounds = Bounds {
+        lower: vec![0.0; d],
+        upper: vec![1.0; d],
+    };
+    let opts = DeOptions {
+        population,
+        generations,
+        f: 0.7,
+        cr: 0.9,
+        seed,
+        tol: 1e-10,
+    };
+    let r = ringtire_ident::optim::differential_evolution(&f, &bounds, &opts, None);
+    let (mut x, mut c, mut evals) = (r.x, r.f, r.evaluations);
+    for s in seeds {
+        let z: Vec<f64> = s.iter().map(|v| v.clamp(0.0, 1.0)).collect();
+        let v = f(&z);
+        evals += 1;
+        // c may be +inf (DE saw only failed evaluations)
+        if v.is_finite() && (c.is_nan() || v < c) {
+            x = z;
+            c = v;
         }
     }
-    let best = (0..np)
-        .min_by(|&a, &b| cost[a].total_cmp(&cost[b]))
-        .unwrap_or(0);
-    (pop[best].clone(), cost[best])
-}
-
-fn nan_inf(v: f64) -> f64 {
-    if v.is_finite() { v } else { f64::INFINITY }
+    (x, c, evals)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// LM recovers the minimum of a bounded Rosenbrock-like least-squares problem.
+    /// LM recovers the minimum of a bounded Rosenbrock-like problem, also from the z = 0 face.
     #[test]
-    fn lm_solves_rosenbrock() {
+    fn lm_solves_rosenbrock_on_the_unit_box() {
         let f = |x: &[f64], r: &mut [f64]| {
             let (a, b) = (4.0 * x[0] - 1.0, 4.0 * x[1] - 1.0); // optimum at x = (0.5, 0.5)
             r[0] = 1.0 - a;
             r[1] = 10.0 * (b - a * a);
         };
-        let res = levenberg_marquardt(f, 2, &[0.1, 0.9], 200);
-        assert!(
-            (res.x[0] - 0.5).abs() < 1e-5 && (res.x[1] - 0.5).abs() < 1e-5,
-            "{:?}",
-            res.x
-        );
+        for z0 in [[0.1, 0.9], [0.0, 0.0]] {
+            let res = levenberg_marquardt(f, 2, &z0, 200);
+            assert!(
+                (res.x[0] - 0.5).abs() < 1e-5 && (res.x[1] - 0.5).abs() < 1e-5,
+                "{z0:?}: {:?}",
+                res.x
+            );
+        }
+    }
+
+    /// A quadratic effect with its optimum on the z = 0 face (the nested "off" point) and a
+    /// gradient there: LM must not move off it.
+    #[test]
+    fn lm_keeps_an_active_lower_bound() {
+        let f = |x: &[f64], r: &mut [f64]| r[0] = x[0] + 0.1;
+        let res = levenberg_marquardt(f, 1, &[0.3], 50);
+        assert_eq!(res.x[0], 0.0);
+        assert!((res.cost - 0.005).abs() < 1e-12);
     }
 
     /// DE finds the global minimum of a 1-D double well and never returns worse than a seed.
     #[test]
-    fn de_global_minimum() {
+    fn de_global_minimum_and_seed_guarantee() {
         let f = |x: &[f64]| {
             let t = 4.0 * x[0] - 2.0;
             (t * t - 1.0).powi(2) + 0.3 * t
         };
-        let (x, c) = differential_evolution(f, 1, &[vec![0.75]], 12, 40, 7);
+        let (x, c, _) = differential_evolution(f, 1, &[vec![0.75]], 12, 40, 7);
         assert!(((4.0 * x[0] - 2.0) + 1.04).abs() < 0.05, "{x:?}");
         assert!(c <= f(&[0.75]));
+        // A seed at the optimum of a needle the population cannot find is returned.
+        let needle = |x: &[f64]| if x[0] == 0.0 { -1.0 } else { x[0] };
+        let (x, c, _) = differential_evolution(needle, 1, &[vec![0.0]], 8, 3, 1);
+        assert_eq!((x[0], c), (0.0, -1.0));
     }
 }

@@ -1,7 +1,10 @@
 //! Measured data: the modal-table exchange format of ARCHITECTURE.md
-//! (`pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio`) and optional FRFs.
+//! (`pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio`), read and written by the
+//! core's `ringtire::modal_table`, and optional FRFs.
 
 use serde::{Deserialize, Serialize};
+
+use ringtire::modal_table::{ModalRow as CoreRow, ModalTable};
 
 use crate::error::DiagnoseError;
 
@@ -47,98 +50,74 @@ impl Measured {
         }
     }
 
-    /// Parses the exchange CSV. `file` is used in error messages only.
+    /// Parses the exchange CSV with the core's reader (`ringtire::modal_table`, the
+    /// identification module's output format). `file` is used in error messages only. The
+    /// diagnosis needs labelled modes: an empty `n` or `family` is an error naming the line.
     pub fn from_csv_str(text: &str, file: &str) -> Result<Self, DiagnoseError> {
-        let mut rows = Vec::new();
-        let mut header_seen = false;
-        for (i, raw) in text.lines().enumerate() {
-            let line = raw.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let err = |reason: String| DiagnoseError::Parse {
-                file: file.into(),
-                line: i + 1,
-                reason,
+        let table = ModalTable::from_csv_str(text, file).map_err(|e| table_error(e, file))?;
+        Self::from_table(&table, file, text)
+    }
+
+    /// Converts a core modal table (unknown damping ↦ NaN). `file` and `text` only locate an
+    /// unlabelled row in the error message (pass "" when there is no text).
+    pub fn from_table(table: &ModalTable, file: &str, text: &str) -> Result<Self, DiagnoseError> {
+        // Line numbers of the data rows (the core skips blank, comment and header lines).
+        let data_lines: Vec<usize> = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| {
+                let l = l.trim();
+                !l.is_empty() && !l.starts_with('#')
+            })
+            .skip(1)
+            .map(|(i, _)| i + 1)
+            .collect();
+        let mut rows = Vec::with_capacity(table.rows.len());
+        for (k, r) in table.rows.iter().enumerate() {
+            let (Some(n), Some(family)) = (r.n, r.family) else {
+                return Err(DiagnoseError::Parse {
+                    file: file.into(),
+                    line: data_lines.get(k).copied().unwrap_or(0),
+                    reason: format!(
+                        "row {k}: 'n' and 'family' must be given (the diagnosis compares labelled modes)"
+                    ),
+                });
             };
-            if !header_seen {
-                let h: Vec<&str> = line.split(',').map(str::trim).collect();
-                let want = [
-                    "pressure_Pa",
-                    "speed_mps",
-                    "n",
-                    "family",
-                    "direction",
-                    "freq_Hz",
-                    "damping_ratio",
-                ];
-                if h != want {
-                    return Err(err(format!(
-                        "header must be '{}', found '{line}'",
-                        want.join(",")
-                    )));
-                }
-                header_seen = true;
-                continue;
-            }
-            let f: Vec<&str> = line.split(',').map(str::trim).collect();
-            if f.len() != 7 {
-                return Err(err(format!(
-                    "expected 7 comma-separated fields, found {}",
-                    f.len()
-                )));
-            }
-            let num = |k: usize, name: &str| -> Result<f64, DiagnoseError> {
-                f[k].parse::<f64>()
-                    .map_err(|_| err(format!("field '{name}' = '{}' is not a number", f[k])))
-            };
-            let int = |k: usize, name: &str| -> Result<i64, DiagnoseError> {
-                f[k].parse::<i64>()
-                    .map_err(|_| err(format!("field '{name}' = '{}' is not an integer", f[k])))
-            };
-            let n = int(2, "n")?;
-            let family = int(3, "family")?;
-            let direction = int(4, "direction")?;
-            if n < 0 || !(0..=2).contains(&family) || !(-1..=1).contains(&direction) {
-                return Err(err(
-                    "n must be >= 0, family in 0..=2, direction in -1..=1".into()
-                ));
-            }
             rows.push(ModalRow {
-                pressure_pa: num(0, "pressure_Pa")?,
-                speed_mps: num(1, "speed_mps")?,
+                pressure_pa: r.pressure_pa,
+                speed_mps: r.speed_mps,
                 n: n as usize,
-                family: family as u8,
-                direction: direction as i8,
-                freq_hz: num(5, "freq_Hz")?,
-                damping_ratio: if f[6].is_empty() {
-                    f64::NAN
-                } else {
-                    num(6, "damping_ratio")?
-                },
-            });
-        }
-        if !header_seen {
-            return Err(DiagnoseError::Parse {
-                file: file.into(),
-                line: 0,
-                reason: "empty file (no header)".into(),
+                family,
+                direction: r.direction,
+                freq_hz: r.freq_hz,
+                damping_ratio: r.damping_ratio.unwrap_or(f64::NAN),
             });
         }
         Ok(Self::from_rows(rows))
     }
 
-    /// Writes the exchange CSV.
-    pub fn to_csv_string(&self) -> String {
-        let mut s =
-            String::from("pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio\n");
-        for r in &self.rows {
-            s.push_str(&format!(
-                "{},{},{},{},{},{:.6},{:.6}\n",
-                r.pressure_pa, r.speed_mps, r.n, r.family, r.direction, r.freq_hz, r.damping_ratio
-            ));
+    /// The rows as a core modal table (NaN damping ↦ unknown).
+    pub fn to_table(&self) -> ModalTable {
+        ModalTable {
+            rows: self
+                .rows
+                .iter()
+                .map(|r| CoreRow {
+                    pressure_pa: r.pressure_pa,
+                    speed_mps: r.speed_mps,
+                    n: Some(r.n as u32),
+                    family: Some(r.family),
+                    direction: r.direction,
+                    freq_hz: r.freq_hz,
+                    damping_ratio: r.damping_ratio.is_finite().then_some(r.damping_ratio),
+                })
+                .collect(),
         }
-        s
+    }
+
+    /// Writes the exchange CSV (the core's writer: shortest round-trip numbers).
+    pub fn to_csv_string(&self) -> String {
+        self.to_table().to_csv_string()
     }
 
     /// Checks every row (finite, positive frequency and pressure; damping NaN or in [0, 1)).
@@ -214,4 +193,31 @@ impl Measured {
 /// Two pressures/speeds are the same operating point within 1e-9 relative (CSV round-off).
 pub(crate) fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// A core table error as this crate's error, keeping file and line.
+fn table_error(e: ringtire::TableError, file: &str) -> DiagnoseError {
+    use ringtire::TableError as T;
+    let text = e.to_string();
+    match e {
+        T::Header { line, .. } | T::Columns { line, .. } | T::Field { line, .. } => {
+            // The core's message starts with "file:line: "; keep the rest.
+            let prefix = format!("{file}:{line}: ");
+            DiagnoseError::Parse {
+                file: file.into(),
+                line,
+                reason: text.strip_prefix(&prefix).unwrap_or(&text).to_string(),
+            }
+        }
+        T::Empty { .. } => DiagnoseError::Parse {
+            file: file.into(),
+            line: 0,
+            reason: "empty file (no header)".into(),
+        },
+        _ => DiagnoseError::Parse {
+            file: file.into(),
+            line: 0,
+            reason: text,
+        },
+    }
 }
