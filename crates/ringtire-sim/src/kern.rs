@@ -22,41 +22,7 @@ pub fn mla<const F: bool>(a: f64, b: f64, c: f64) -> f64 {
     if F { a.mul_add(b, c) } else { a * b + c }
 }
 
-#[inline(always)]
-fn hsum(a: [f64; LANES]) -> f64 {
-    ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]))
-}
-
-/// `t·a` over the common length, which must be a multiple of [`LANES`] (padded tables).
-#[inline(always)]
-pub fn dot<const F: bool>(t: &[f64], a: &[f64]) -> f64 {
-    let mut s = [0.0; LANES];
-    for (x, y) in t.chunks_exact(LANES).zip(a.chunks_exact(LANES)) {
-        for i in 0..LANES {
-            s[i] = mla::<F>(x[i], y[i], s[i]);
-        }
-    }
-    hsum(s)
-}
-
-/// `(t·a, t·b)` in one pass over `t` (lengths as in [`dot`]).
-#[inline(always)]
-pub fn dot2<const F: bool>(t: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
-    let (mut sa, mut sb) = ([0.0; LANES], [0.0; LANES]);
-    for ((x, y), w) in t
-        .chunks_exact(LANES)
-        .zip(a.chunks_exact(LANES))
-        .zip(b.chunks_exact(LANES))
-    {
-        for i in 0..LANES {
-            sa[i] = mla::<F>(x[i], y[i], sa[i]);
-            sb[i] = mla::<F>(x[i], w[i], sb[i]);
-        }
-    }
-    (hsum(sa), hsum(sb))
-}
-
-/// `qa += ca·t`, `qb += cb·t` (lengths as in [`dot`]).
+/// `qa += ca·t`, `qb += cb·t` over whole chunks of [`LANES`] (padded vectors).
 #[inline(always)]
 pub fn axpy2<const F: bool>(t: &[f64], ca: f64, cb: f64, qa: &mut [f64], qb: &mut [f64]) {
     for ((x, a), b) in t
@@ -64,10 +30,16 @@ pub fn axpy2<const F: bool>(t: &[f64], ca: f64, cb: f64, qa: &mut [f64], qb: &mu
         .zip(qa.chunks_exact_mut(LANES))
         .zip(qb.chunks_exact_mut(LANES))
     {
+        // through local arrays: LLVM then vectorises at full register width
+        let (mut av, mut bv) = ([0.0; LANES], [0.0; LANES]);
+        av.copy_from_slice(a);
+        bv.copy_from_slice(b);
         for i in 0..LANES {
-            a[i] = mla::<F>(ca, x[i], a[i]);
-            b[i] = mla::<F>(cb, x[i], b[i]);
+            av[i] = mla::<F>(ca, x[i], av[i]);
+            bv[i] = mla::<F>(cb, x[i], bv[i]);
         }
+        a.copy_from_slice(&av);
+        b.copy_from_slice(&bv);
     }
 }
 
@@ -96,6 +68,58 @@ pub fn gather8<const F: bool>(cols: &[f64], z: &[f64]) -> [f64; LANES] {
         out[i] = a[i] + b[i];
     }
     out
+}
+
+/// `out[i] = Σ_k tt[k·ld + j0 + i] a[k]`, i < 8: eight dot products at once on a table stored
+/// by rows of `ld` (lanes = stations or sensors), no horizontal reduction. Two partial sums
+/// (even/odd k) halve the latency chain. Needs `tt.len() ≥ (a.len() − 1)·ld + j0 + 8`.
+#[inline(always)]
+pub fn col8<const F: bool>(tt: &[f64], ld: usize, j0: usize, a: &[f64]) -> [f64; LANES] {
+    let (mut s0, mut s1) = ([0.0; LANES], [0.0; LANES]);
+    let mut pairs = a.chunks_exact(2);
+    let mut o = j0;
+    for ak in &mut pairs {
+        let r0 = &tt[o..o + LANES];
+        let r1 = &tt[o + ld..o + ld + LANES];
+        for i in 0..LANES {
+            s0[i] = mla::<F>(r0[i], ak[0], s0[i]);
+            s1[i] = mla::<F>(r1[i], ak[1], s1[i]);
+        }
+        o += 2 * ld;
+    }
+    if let [al] = pairs.remainder() {
+        let r0 = &tt[o..o + LANES];
+        for i in 0..LANES {
+            s0[i] = mla::<F>(r0[i], *al, s0[i]);
+        }
+    }
+    let mut out = [0.0; LANES];
+    for i in 0..LANES {
+        out[i] = s0[i] + s1[i];
+    }
+    out
+}
+
+/// [`col8`] for two coefficient vectors sharing the table loads.
+#[inline(always)]
+pub fn col8x2<const F: bool>(
+    tt: &[f64],
+    ld: usize,
+    j0: usize,
+    a: &[f64],
+    b: &[f64],
+) -> ([f64; LANES], [f64; LANES]) {
+    let (mut sa, mut sb) = ([0.0; LANES], [0.0; LANES]);
+    let mut o = j0;
+    for (ak, bk) in a.iter().zip(b) {
+        let r = &tt[o..o + LANES];
+        for i in 0..LANES {
+            sa[i] = mla::<F>(r[i], *ak, sa[i]);
+            sb[i] = mla::<F>(r[i], *bk, sb[i]);
+        }
+        o += ld;
+    }
+    (sa, sb)
 }
 
 /// tanh(x), branch-free (vectorisable in a loop): `tanh|x| = (1 − e)/(1 + e)`, `e = e^{−2|x|}`,
@@ -178,15 +202,24 @@ mod tests {
         let t: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
         let a: Vec<f64> = (0..n).map(|i| (i as f64 * 0.11).cos()).collect();
         let b: Vec<f64> = (0..n).map(|i| 1.0 / (1.0 + i as f64)).collect();
-        let plain = |u: &[f64]| t.iter().zip(u).map(|(x, y)| x * y).sum::<f64>();
-        assert!((dot::<false>(&t, &a) - plain(&a)).abs() < 1e-13);
-        let (da, db) = dot2::<true>(&t, &a, &b);
-        assert!((da - plain(&a)).abs() < 1e-13 && (db - plain(&b)).abs() < 1e-13);
         let (mut qa, mut qb) = (b.clone(), a.clone());
         axpy2::<false>(&t, 2.0, -3.0, &mut qa, &mut qb);
         for i in 0..n {
             assert!((qa[i] - (b[i] + 2.0 * t[i])).abs() < 1e-15);
             assert!((qb[i] - (a[i] - 3.0 * t[i])).abs() < 1e-15);
+        }
+        let ld = 12;
+        let tt: Vec<f64> = (0..ld * 9).map(|i| (i as f64 * 0.21).cos()).collect();
+        for na in [8usize, 9] {
+            let j0 = 3;
+            let g = col8::<true>(&tt, ld, j0, &a[..na]);
+            let (ga, gb) = col8x2::<false>(&tt, ld, j0, &a[..na], &b[..na]);
+            for i in 0..8 {
+                let e: f64 = (0..na).map(|k| tt[k * ld + j0 + i] * a[k]).sum();
+                let eb: f64 = (0..na).map(|k| tt[k * ld + j0 + i] * b[k]).sum();
+                assert!((g[i] - e).abs() < 1e-13 && (ga[i] - e).abs() < 1e-13);
+                assert!((gb[i] - eb).abs() < 1e-13);
+            }
         }
         for s in [7usize, 8, 16] {
             let cols: Vec<f64> = (0..8 * s).map(|i| (i as f64 * 0.3).sin()).collect();

@@ -56,6 +56,13 @@ impl ContinuousBlock {
         }
     }
 
+    /// Row i ≥ d of ẋ = A x + B f (an acceleration).
+    #[inline(always)]
+    pub fn rhs_row(&self, i: usize, x: &[f64], f: &[f64]) -> f64 {
+        let (d, s) = (self.d, 2 * self.d);
+        dot4(&self.a[i * s..(i + 1) * s], &x[..s]) + dot4(&self.b[i * d..(i + 1) * d], &f[..d])
+    }
+
     /// Largest |eigenvalue| bound of A (its ∞-norm), used to size explicit reference steps.
     pub fn norm_inf(&self) -> f64 {
         let s = 2 * self.d;
@@ -315,10 +322,15 @@ pub struct ModalBlock {
     pub ncol: usize,
     /// V (s × s, row-major): x = V z.
     pub v: Vec<f64>,
+    /// V by columns (`vc[k·s + i] = V[i][k]`), for the vector form of x = V z.
+    vc: Vec<f64>,
     /// V⁻¹ (s × s, row-major).
     pub vinv: Vec<f64>,
     /// Per 2×2 pair p: E entries [e00, e01, e10, e11].
     e: Vec<[f64; 4]>,
+    /// E as two diagonals for the vector step: `(E z)_i = ea_i z_i + eb_i z_{i xor 1}`.
+    ea: Vec<f64>,
+    eb: Vec<f64>,
     /// V⁻¹ Γ0 stored by columns (ncol columns of length s).
     g0t: Vec<f64>,
 }
@@ -490,7 +502,10 @@ impl ModalBlock {
             s,
             ncol,
             v: v.transpose().as_slice().to_vec(),
+            vc: v.as_slice().to_vec(),
             vinv: vinv.transpose().as_slice().to_vec(),
+            ea: e.iter().flat_map(|e| [e[0], e[3]]).collect(),
+            eb: e.iter().flat_map(|e| [e[1], e[2]]).collect(),
             e,
             g0t,
         })
@@ -502,9 +517,35 @@ impl ModalBlock {
         self.step_k::<false>(z, f, out);
     }
 
-    /// [`ModalBlock::step`], fused multiply-add when `F` (see [`crate::kern`]).
+    /// [`ModalBlock::step`], fused multiply-add when `F` (see [`crate::kern`]). The common
+    /// sizes (s = 8, 16) run with the state in registers.
     #[inline(always)]
     pub(crate) fn step_k<const F: bool>(&self, z: &[f64], f: &[f64], out: &mut [f64]) {
+        match self.s {
+            16 => self.step_n::<F, 16>(z, f, out),
+            8 => self.step_n::<F, 8>(z, f, out),
+            _ => self.step_any::<F>(z, f, out),
+        }
+    }
+
+    #[inline(always)]
+    fn step_n<const F: bool, const S: usize>(&self, z: &[f64], f: &[f64], out: &mut [f64]) {
+        use crate::kern::mla;
+        let (ea, eb, z) = (&self.ea[..S], &self.eb[..S], &z[..S]);
+        let mut o = [0.0; S];
+        for i in 0..S {
+            o[i] = mla::<F>(ea[i], z[i], eb[i] * z[i ^ 1]);
+        }
+        for (col, &fj) in self.g0t.chunks_exact(S).zip(&f[..self.ncol]) {
+            for i in 0..S {
+                o[i] = mla::<F>(col[i], fj, o[i]);
+            }
+        }
+        out[..S].copy_from_slice(&o);
+    }
+
+    #[inline(always)]
+    fn step_any<const F: bool>(&self, z: &[f64], f: &[f64], out: &mut [f64]) {
         use crate::kern::mla;
         let s = self.s;
         let (out, z) = (&mut out[..s], &z[..s]);
@@ -512,8 +553,7 @@ impl ModalBlock {
             o[0] = mla::<F>(e[0], zz[0], e[1] * zz[1]);
             o[1] = mla::<F>(e[2], zz[0], e[3] * zz[1]);
         }
-        for (j, col) in self.g0t.chunks_exact(s).enumerate().take(self.ncol) {
-            let fj = f[j];
+        for (col, &fj) in self.g0t.chunks_exact(s).zip(&f[..self.ncol]) {
             if fj == 0.0 {
                 continue;
             }
@@ -529,6 +569,28 @@ impl ModalBlock {
         for i in 0..s {
             x[i] = dot4(&self.v[i * s..(i + 1) * s], &z[..s]);
         }
+    }
+
+    /// [`ModalBlock::to_physical`] as column sums (vectorises), fused when `F`.
+    #[inline(always)]
+    pub(crate) fn to_physical_k<const F: bool>(&self, z: &[f64], x: &mut [f64]) {
+        match self.s {
+            16 => self.to_physical_n::<F, 16>(z, x),
+            8 => self.to_physical_n::<F, 8>(z, x),
+            _ => self.to_physical(z, x),
+        }
+    }
+
+    #[inline(always)]
+    fn to_physical_n<const F: bool, const S: usize>(&self, z: &[f64], x: &mut [f64]) {
+        use crate::kern::mla;
+        let mut o = [0.0; S];
+        for (col, &zk) in self.vc.chunks_exact(S).zip(&z[..S]) {
+            for i in 0..S {
+                o[i] = mla::<F>(col[i], zk, o[i]);
+            }
+        }
+        x[..S].copy_from_slice(&o);
     }
 
     /// z = V⁻¹ x.

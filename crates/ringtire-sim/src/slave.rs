@@ -266,7 +266,12 @@ pub struct TireSlave {
     cosp: Vec<f64>,
     w: Vec<f64>,
     trig: Vec<f64>,
-    sens_trig: Vec<f64>,
+    /// the same table by harmonic rows (`tt[k·pp + j]`, row length pp = P + 8, zero padded):
+    /// u_r, u̇_r, w at 8 stations per pass
+    tt: Vec<f64>,
+    pp: usize,
+    /// sensor trig rows by harmonic: `sens_tt[k·16 + i]` (16 sensors = two 8-lane passes)
+    sens_tt: Vec<f64>,
     /// [1, cos φ_L, sin φ_L, cos 2φ_L, …] at the belt-load angle
     load_trig: Vec<f64>,
     // gathered coefficients (length kc): belt ur, vr, ut, vt, side ur, ut, belt ar
@@ -293,8 +298,12 @@ pub struct TireSlave {
     gap: Vec<f64>,
     dhs: Vec<f64>,
     /// contact stations of this evaluation (first `nc` entries) and their slip arguments
-    cl: Vec<usize>,
+    /// station takes part in this evaluation (not skipped by the bound)
+    cand: Vec<bool>,
+    /// u_r, u̇_r, w, then the slip argument / tanh, per station (pp long)
     c_ur: Vec<f64>,
+    c_vr: Vec<f64>,
+    c_vw: Vec<f64>,
     c_arg: Vec<f64>,
     /// road-profile segment cursor (a search hint only; results do not depend on it)
     road_hint: usize,
@@ -515,9 +524,22 @@ impl TireSlave {
         for j in 0..p {
             trig_row(phi[j], &mut trig[j * kp..j * kp + kc], None);
         }
+        let pp = p + kern::LANES;
+        let mut tt = vec![0.0; kc * pp];
+        for j in 0..p {
+            for k in 0..kc {
+                tt[k * pp + j] = trig[j * kp + k];
+            }
+        }
         let mut sens_trig = vec![0.0; 16 * kc];
         for (i, &a) in cfg.sensor_angles_rad.iter().enumerate() {
             trig_row(a, &mut sens_trig[i * kc..(i + 1) * kc], None);
+        }
+        let mut sens_tt = vec![0.0; kc * 16];
+        for i in 0..16 {
+            for k in 0..kc {
+                sens_tt[k * 16 + i] = sens_trig[i * kc + k];
+            }
         }
         let mut load_trig = vec![0.0; kc];
         trig_row(cfg.belt_load_angle_rad, &mut load_trig, None);
@@ -557,7 +579,9 @@ impl TireSlave {
             cosp,
             w,
             trig,
-            sens_trig,
+            tt,
+            pp,
+            sens_tt,
             load_trig,
             a_ur: vec![0.0; kp],
             a_vr: vec![0.0; kp],
@@ -577,9 +601,11 @@ impl TireSlave {
             press: vec![0.0; p],
             gap: vec![0.0; p],
             dhs: vec![0.0; p],
-            cl: vec![0; p],
-            c_ur: vec![0.0; p],
-            c_arg: vec![0.0; p],
+            cand: vec![false; p],
+            c_ur: vec![0.0; pp],
+            c_vr: vec![0.0; pp],
+            c_vw: vec![0.0; pp],
+            c_arg: vec![0.0; pp],
             road_hint: 0,
             simd: simd_available(),
             acc: vec![0.0; xo],
@@ -879,7 +905,21 @@ impl TireSlave {
             self.rebuild(p, om)?;
         }
         self.const_forces();
+        if matches!(self.cfg.road, Road::Flat) {
+            self.flat_gaps();
+        }
         Ok(())
+    }
+
+    /// Station gaps R + (R − h_j)/sin φ_j of the flat road, h_j = road_height + tan(slope)·x_j.
+    fn flat_gaps(&mut self) {
+        let r = self.cfg.params.geometry.belt_radius_m;
+        let slope = self.inputs.road_slope_rad.tan();
+        for j in 0..self.phi.len() {
+            let h = self.inputs.road_height_m + slope * (r * self.cosp[j]);
+            self.gap[j] = r + (r - h) * self.inv_sinp[j];
+            self.dhs[j] = 0.0;
+        }
     }
 
     /// Advance from `t_s` (must equal [`TireSlave::time`] within 1e-9 relative) by `h_s` > 0.
@@ -957,12 +997,12 @@ impl TireSlave {
                 }
                 self.odd_h = rem;
             }
-            self.sync_physical();
+            self.sync_physical::<F>();
             self.substep::<F>(true, rem);
             self.z_valid = false;
             self.ensure_modal();
         }
-        self.sync_physical();
+        self.sync_physical::<F>();
         self.time = t_s + h_s;
         self.update_outputs::<F>();
         Ok(())
@@ -1128,13 +1168,13 @@ impl TireSlave {
             self.drift += dd + 1e-9;
         }
         let np = self.phi.len();
-        // road height h_j = road_height + tan(slope)·x_j (+ profile cell mean) and the gap
+        // road height h_j = road_height + tan(slope)·x_j (+ profile cell mean) and the gap; a
+        // flat road's gaps are constant over a communication step: on the hot path they were
+        // computed by `begin_step`
         match &self.cfg.road {
             Road::Flat => {
-                for j in 0..np {
-                    let h = inp.road_height_m + slope * (r * self.cosp[j]);
-                    self.gap[j] = r + (r - h) * self.inv_sinp[j];
-                    self.dhs[j] = 0.0;
+                if !modal {
+                    self.flat_gaps();
                 }
             }
             Road::Profile(prof) => {
@@ -1151,54 +1191,80 @@ impl TireSlave {
             }
         }
         let skip = modal && self.skip_enabled;
-        let mut nc = 0;
+        // stations the bound cannot exclude: their range [lo, hi)
+        let (mut lo, mut hi) = (np, 0);
         for j in 0..np {
-            let gap = self.gap[j];
+            self.cand[j] = true;
             if skip {
-                let bound = gap + self.ur_last[j] + (self.drift - self.drift_at[j]);
+                let bound = self.gap[j] + self.ur_last[j] + (self.drift - self.drift_at[j]);
                 if bound <= 0.0 {
                     self.delta[j] = bound;
                     self.press[j] = 0.0;
+                    self.cand[j] = false;
                     continue;
                 }
             }
-            let ur = kern::dot::<F>(&self.trig[j * kp..(j + 1) * kp], &self.a_ur);
+            lo = lo.min(j);
+            hi = j + 1;
+        }
+        // u_r over the range, 8 stations per pass (results of excluded stations are unused)
+        let (pp, kl) = (self.pp, kern::LANES);
+        for j0 in (lo..hi).step_by(kl) {
+            let u = kern::col8::<F>(&self.tt, pp, j0, &self.a_ur[..kc]);
+            self.c_ur[j0..j0 + kl].copy_from_slice(&u);
+        }
+        let (mut clo, mut chi) = (np, 0);
+        for j in lo..hi {
+            if !self.cand[j] {
+                continue;
+            }
+            let ur = self.c_ur[j];
             self.station_eval_count += 1;
             if modal {
                 // the bound chains along hot-path states only (a_ur_prev is one of them)
                 self.ur_last[j] = ur;
                 self.drift_at[j] = self.drift;
             }
-            let delta = ur + gap;
+            let delta = ur + self.gap[j];
             self.delta[j] = delta;
             self.press[j] = 0.0;
             if delta > 0.0 {
-                self.cl[nc] = j;
-                self.c_ur[nc] = ur;
-                nc += 1;
+                clo = clo.min(j);
+                chi = j + 1;
             }
         }
-        for i in 0..nc {
-            let j = self.cl[i];
-            let t = &self.trig[j * kp..(j + 1) * kp];
-            let (vr, vw) = kern::dot2::<F>(t, &self.a_vr, &self.a_w);
+        // rates over the contact range; pressure and slip at the contact stations
+        for j0 in (clo..chi).step_by(kl) {
+            let (v, w) = kern::col8x2::<F>(&self.tt, pp, j0, &self.a_vr[..kc], &self.a_w[..kc]);
+            self.c_vr[j0..j0 + kl].copy_from_slice(&v);
+            self.c_vw[j0..j0 + kl].copy_from_slice(&w);
+        }
+        for j in clo..chi {
             let delta = self.delta[j];
+            if delta <= 0.0 {
+                self.c_arg[j] = 0.0;
+                continue;
+            }
+            let vr = self.c_vr[j];
             // δ̇ at the fixed station: u̇_r − ḣ/sinφ, ḣ = h'(X)·v (road moving under the tyre).
             let ddelta = vr - self.dhs[j] * vframe * self.inv_sinp[j];
             let p = (kt * delta + ct * ddelta).max(0.0);
             self.press[j] = p;
             self.contact_energy += 0.5 * kt * delta * delta * self.w[j];
-            let vslip = vframe - self.sinp[j] * (om * (r + self.c_ur[i]) + vw) + self.cosp[j] * vr;
-            self.c_arg[i] = vslip * ireg;
+            let vslip = vframe - self.sinp[j] * (om * (r + self.c_ur[j]) + self.c_vw[j])
+                + self.cosp[j] * vr;
+            self.c_arg[j] = vslip * ireg;
         }
-        // friction saturation tanh(v_slip/v_reg), all contact stations at once
-        for a in self.c_arg[..nc].iter_mut() {
+        // friction saturation tanh(v_slip/v_reg), the whole contact range at once
+        for a in self.c_arg[clo..chi.max(clo)].iter_mut() {
             *a = kern::tanh::<F>(*a);
         }
-        for i in 0..nc {
-            let j = self.cl[i];
+        for j in clo..chi {
+            if self.delta[j] <= 0.0 {
+                continue;
+            }
             let p = self.press[j];
-            let fr = -mu * p * self.c_arg[i];
+            let fr = -mu * p * self.c_arg[j];
             let qr = (-p + fr * self.cosp[j]) * self.w[j];
             let qt = (-fr * self.sinp[j]) * self.w[j];
             kern::axpy2::<F>(
@@ -1324,11 +1390,12 @@ impl TireSlave {
     }
 
     /// x = V z for every block.
-    fn sync_physical(&mut self) {
+    #[inline(always)]
+    fn sync_physical<const F: bool>(&mut self) {
         for b in &self.blocks {
             let r = b.xo..b.xo + 2 * b.d;
             match &b.modal {
-                Some(m) => m.to_physical(&self.z[r.clone()], &mut self.x[r]),
+                Some(m) => m.to_physical_k::<F>(&self.z[r.clone()], &mut self.x[r]),
                 None => self.x[r.clone()].copy_from_slice(&self.z[r]),
             }
         }
@@ -1376,13 +1443,15 @@ impl TireSlave {
     fn update_outputs<const F: bool>(&mut self) {
         // Contact at the current state (consistent with the state at t + h).
         self.total_forces_from::<F>(false);
+        // accelerations: only the belt radial rows (cos, sin) feed an output (sensor a_r)
         for b in &self.blocks {
             let s = 2 * b.d;
-            b.cont.rhs(
-                &self.x[b.xo..b.xo + s],
-                &self.f[b.fo..b.fo + b.d],
-                &mut self.acc[b.xo..b.xo + s],
-            );
+            let rows = if b.n == 0 { 1 } else { 2 };
+            for &i in &b.ix[..rows] {
+                self.acc[b.xo + b.d + i] =
+                    b.cont
+                        .rhs_row(b.d + i, &self.x[b.xo..b.xo + s], &self.f[b.fo..b.fo + b.d]);
+            }
         }
         let inp = self.inputs;
         let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
@@ -1467,17 +1536,26 @@ impl TireSlave {
             }
         }
         let kc = self.kc;
-        for (i, s) in out.sensors.iter_mut().enumerate() {
-            let t = &self.sens_trig[i * kc..(i + 1) * kc];
-            let dot = |a: &[f64]| dot4(t, a);
-            *s = SensorOutputs {
-                belt_ur_m: dot(&self.a_ur),
-                belt_ut_m: dot(&self.a_ut),
-                belt_vr_mps: dot(&self.a_vr),
-                belt_ar_mps2: dot(&self.a_ar),
-                side_ur_m: dot(&self.a_sr),
-                side_ut_m: dot(&self.a_st),
-            };
+        // 8 sensors per pass: Σ_k trig_k(φ_i) a_k for the six coefficient vectors
+        for h in 0..2 {
+            // (no closure here: it would not be inlined into the target-feature caller)
+            let (st, j0) = (&self.sens_tt, 8 * h);
+            let ur = kern::col8::<F>(st, 16, j0, &self.a_ur[..kc]);
+            let ut = kern::col8::<F>(st, 16, j0, &self.a_ut[..kc]);
+            let vr = kern::col8::<F>(st, 16, j0, &self.a_vr[..kc]);
+            let ar = kern::col8::<F>(st, 16, j0, &self.a_ar[..kc]);
+            let sr = kern::col8::<F>(st, 16, j0, &self.a_sr[..kc]);
+            let sst = kern::col8::<F>(st, 16, j0, &self.a_st[..kc]);
+            for (l, s) in out.sensors[8 * h..8 * h + 8].iter_mut().enumerate() {
+                *s = SensorOutputs {
+                    belt_ur_m: ur[l],
+                    belt_ut_m: ut[l],
+                    belt_vr_mps: vr[l],
+                    belt_ar_mps2: ar[l],
+                    side_ur_m: sr[l],
+                    side_ut_m: sst[l],
+                };
+            }
         }
         // contact patch
         let r = self.cfg.params.geometry.belt_radius_m;

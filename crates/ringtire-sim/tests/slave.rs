@@ -615,3 +615,48 @@ fn free_rolling_is_nearly_force_free() {
     );
     assert!(ctr.abs() < 5e-3, "patch centre {ctr}");
 }
+
+/// The AVX2+FMA instantiation of the step and the baseline x86-64 one are the same arithmetic
+/// up to round-off (fused vs separate multiply-add): rolling over a 10 × 20 mm cleat at 30 km/h
+/// (road profile, contact stations switching, the skip bound, tanh friction), every output of
+/// both stays within 1e-6 of that output's range over the run — the size of differences that
+/// FP reassociation produces once stations switch, far below any modelling change. On a CPU
+/// without AVX2/FMA both runs take the baseline and agree exactly.
+#[test]
+fn simd_and_baseline_steps_agree() {
+    let mut c = cfg(16);
+    c.road = Road::Profile(RoadProfile::cleat(0.6, 0.02, 0.01).unwrap());
+    let mut runs = Vec::new();
+    for simd in [true, false] {
+        let mut s = TireSlave::new(c.clone()).unwrap();
+        s.set_simd(simd);
+        let mut t = 0.0;
+        let mut rows = Vec::new();
+        for k in 0..160 {
+            set_roll(&mut s, t, V30, -0.015 * ((k + 1) as f64 / 40.0).min(1.0));
+            s.do_step(t, 1e-3).unwrap();
+            t = s.time();
+            rows.push(out_vec(s.outputs()));
+        }
+        runs.push(rows);
+    }
+    let (a, b) = (&runs[0], &runs[1]);
+    for j in 0..a[0].len() {
+        let range = a.iter().map(|r| r[j].abs()).fold(1e-30, f64::max);
+        for (ra, rb) in a.iter().zip(b) {
+            assert!(
+                (ra[j] - rb[j]).abs() <= 1e-6 * range,
+                "output {j}: simd {} vs baseline {} (range {range:e})",
+                ra[j],
+                rb[j]
+            );
+        }
+    }
+    // the cleat was actually run over: Fz left its static value by > 5 %
+    let fz: Vec<f64> = a.iter().map(|r| r[1]).collect();
+    let fz0 = fz[50];
+    assert!(
+        fz.iter().any(|f| (f - fz0).abs() > 0.05 * fz0.abs()),
+        "no cleat response"
+    );
+}

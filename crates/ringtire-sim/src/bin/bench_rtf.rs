@@ -109,6 +109,26 @@ fn main() {
             n + 1,
             median / (1000.0 * steps_per) * 1e6
         );
+        // split: marginal cost of one internal sub-step (communication step 10 ms) and the
+        // fixed cost of one communication step (outputs at all stations, x = V z, inputs)
+        let mut long = Vec::with_capacity(reps);
+        let mut c = s.clone();
+        let mut tc = c.time();
+        for _ in 0..reps {
+            let t0 = Instant::now();
+            for _ in 0..win / 10 {
+                roll(&mut c, tc, v, -0.015);
+                c.do_step(tc, 1e-2).expect("step");
+                tc = c.time();
+            }
+            long.push(t0.elapsed().as_secs_f64() * 1000.0 / win as f64);
+        }
+        long.sort_by(f64::total_cmp);
+        let sub_us = long[0] / (1000.0 * steps_per) * 1e6;
+        let comm_us = (best - long[0]) / 0.9 * 1e3;
+        println!(
+            "    split: {sub_us:.3} us per sub-step (10 ms communication steps) + {comm_us:.2} us per 1 ms communication step"
+        );
         if n == 16 && rk4 {
             base16 = Some((best, s.clone()));
         }
