@@ -1227,83 +1227,80 @@ mod tests {
             for (s, v) in set.iter() {
                 p.set_symbol(s, *v).unwrap();
             }
-            {
-                for wheel in [WheelBc::Fixed, WheelBc::Free] {
-                    let opts = ModelOptions {
-                        inextensible: true,
-                        wheel,
-                        ..ModelOptions::default()
+            for wheel in [WheelBc::Fixed, WheelBc::Free] {
+                let opts = ModelOptions {
+                    inextensible: true,
+                    wheel,
+                    ..ModelOptions::default()
+                };
+                for pressure in [0.3e6, 0.8e6] {
+                    let op = OperatingPoint {
+                        pressure_pa: pressure,
+                        speed_mps: 0.0,
                     };
-                    for pressure in [0.3e6, 0.8e6] {
-                        let op = OperatingPoint {
-                            pressure_pa: pressure,
-                            speed_mps: 0.0,
-                        };
-                        let mut q = p.clone();
-                        q.damping.model = DampingModel::None;
-                        let full = modes(&q, &op, &opts);
-                        let mut fast: Vec<ModeKey> = Vec::new();
-                        structural_frequencies(&p, &op, &opts, &mut fast);
-                        let mut with_share: Vec<StructuralMode> = Vec::new();
-                        structural_modes(&p, &op, &opts, &mut with_share);
-                        let ctx = format!("case {case} {opts:?} p={pressure}");
-                        assert_eq!(full.len(), fast.len(), "{ctx}\n{full:?}\n{fast:?}");
-                        assert_eq!(fast.len(), with_share.len(), "{ctx}");
-                        // Independent reference: nalgebra's real symmetric solver on L⁻¹KL⁻ᵀ of
-                        // the assembled block. Both are backward stable, so they agree to
-                        // ~ε·(f_max/f)² (a stiff hub or cavity mode sets f_max).
-                        let mut reference = Vec::new();
-                        for n in 0..=opts.harmonics {
-                            let b = crate::harmonic::assemble(&q, &op, &opts, n);
-                            let li = b.m.clone().cholesky().unwrap().l().try_inverse().unwrap();
-                            let a = &li * &b.k * li.transpose();
-                            let a = (&a + a.transpose()) * 0.5;
-                            let ev = a.symmetric_eigen().eigenvalues;
-                            reference.push(
-                                ev.iter()
-                                    .map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
-                                    .collect::<Vec<f64>>(),
-                            );
-                        }
-                        let fmax = reference.iter().flatten().fold(0.0f64, |s, v| s.max(*v));
-                        for ((a, b), c) in full.iter().zip(&fast).zip(&with_share) {
-                            assert_eq!(
-                                (a.n, a.family, a.direction),
-                                (b.n, b.family, b.direction),
-                                "{ctx}: {} vs {b:?}",
-                                a.label
-                            );
-                            let near = reference[b.n]
-                                .iter()
-                                .fold(f64::INFINITY, |s, r| s.min((r - b.freq_hz).abs()));
-                            let tol =
-                                1e-12_f64.max(4.0 * f64::EPSILON * (fmax / b.freq_hz).powi(2));
-                            assert!(
-                                near / b.freq_hz < tol,
-                                "{ctx}: {b:?} vs reference {:?}",
-                                reference[b.n]
-                            );
-                            assert!(
-                                ((a.freq_hz - b.freq_hz) / a.freq_hz).abs() < 1e-9,
-                                "{ctx}: {} {} vs {b:?}",
-                                a.label,
-                                a.freq_hz
-                            );
-                            assert_eq!(c.key, *b, "{ctx}");
-                            let extra = a.label.contains("cavity") || a.label.contains("wheel");
-                            assert_eq!(
-                                c.structural_fraction < 0.5,
-                                extra,
-                                "{ctx}: {} share {}",
-                                a.label,
-                                c.structural_fraction
-                            );
-                            assert!(
-                                (0.0..=1.0 + 1e-12).contains(&c.structural_fraction),
-                                "{ctx}"
-                            );
-                            checked += 1;
-                        }
+                    let mut q = p.clone();
+                    q.damping.model = DampingModel::None;
+                    let full = modes(&q, &op, &opts);
+                    let mut fast: Vec<ModeKey> = Vec::new();
+                    structural_frequencies(&p, &op, &opts, &mut fast);
+                    let mut with_share: Vec<StructuralMode> = Vec::new();
+                    structural_modes(&p, &op, &opts, &mut with_share);
+                    let ctx = format!("case {case} {opts:?} p={pressure}");
+                    assert_eq!(full.len(), fast.len(), "{ctx}\n{full:?}\n{fast:?}");
+                    assert_eq!(fast.len(), with_share.len(), "{ctx}");
+                    // Independent reference: nalgebra's real symmetric solver on L⁻¹KL⁻ᵀ of
+                    // the assembled block. Both are backward stable, so they agree to
+                    // ~ε·(f_max/f)² (a stiff hub or cavity mode sets f_max).
+                    let mut reference = Vec::new();
+                    for n in 0..=opts.harmonics {
+                        let b = crate::harmonic::assemble(&q, &op, &opts, n);
+                        let li = b.m.clone().cholesky().unwrap().l().try_inverse().unwrap();
+                        let a = &li * &b.k * li.transpose();
+                        let a = (&a + a.transpose()) * 0.5;
+                        let ev = a.symmetric_eigen().eigenvalues;
+                        reference.push(
+                            ev.iter()
+                                .map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+                                .collect::<Vec<f64>>(),
+                        );
+                    }
+                    let fmax = reference.iter().flatten().fold(0.0f64, |s, v| s.max(*v));
+                    for ((a, b), c) in full.iter().zip(&fast).zip(&with_share) {
+                        assert_eq!(
+                            (a.n, a.family, a.direction),
+                            (b.n, b.family, b.direction),
+                            "{ctx}: {} vs {b:?}",
+                            a.label
+                        );
+                        let near = reference[b.n]
+                            .iter()
+                            .fold(f64::INFINITY, |s, r| s.min((r - b.freq_hz).abs()));
+                        let tol = 1e-12_f64.max(4.0 * f64::EPSILON * (fmax / b.freq_hz).powi(2));
+                        assert!(
+                            near / b.freq_hz < tol,
+                            "{ctx}: {b:?} vs reference {:?}",
+                            reference[b.n]
+                        );
+                        assert!(
+                            ((a.freq_hz - b.freq_hz) / a.freq_hz).abs() < 1e-9,
+                            "{ctx}: {} {} vs {b:?}",
+                            a.label,
+                            a.freq_hz
+                        );
+                        assert_eq!(c.key, *b, "{ctx}");
+                        let extra = a.label.contains("cavity") || a.label.contains("wheel");
+                        assert_eq!(
+                            c.structural_fraction < 0.5,
+                            extra,
+                            "{ctx}: {} share {}",
+                            a.label,
+                            c.structural_fraction
+                        );
+                        assert!(
+                            (0.0..=1.0 + 1e-12).contains(&c.structural_fraction),
+                            "{ctx}"
+                        );
+                        checked += 1;
                     }
                 }
             }

@@ -113,7 +113,7 @@ impl Problem {
 
     /// Predicted modes at every operating point.
     pub fn predict(&self, model: &TireModel) -> Vec<Vec<PredMode>> {
-        self.ops.iter().map(|&(p, s)| model.modes(p, s)).collect()
+        model.modes_at(&self.ops)
     }
 
     /// Predicted partner frequency of every row (None: no partner).

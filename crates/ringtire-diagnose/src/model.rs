@@ -470,47 +470,77 @@ impl TireModel {
     /// modes, and a harmonic whose stiffness is not positive definite loses its soft modes; the
     /// fitter penalises the rows left without a partner. Never panics.
     pub fn modes(&self, p_pa: f64, speed_mps: f64) -> Vec<PredMode> {
+        self.modes_at(&[(p_pa, speed_mps)])
+            .pop()
+            .unwrap_or_default()
+    }
+
+    /// [`TireModel::modes`] at several operating points (pressure Pa, speed m/s), converting the
+    /// parameters to the core set once.
+    pub fn modes_at(&self, ops: &[(f64, f64)]) -> Vec<Vec<PredMode>> {
         match self.kind {
             ModelKind::Ring => {
                 let Ok(params) = self.to_params() else {
-                    return Vec::new();
+                    return vec![Vec::new(); ops.len()];
                 };
-                let op = OperatingPoint {
-                    pressure_pa: p_pa,
-                    speed_mps,
-                };
-                let mut out = Vec::with_capacity(4 * (self.harmonics + 1));
-                structural_modes(&params, &op, &self.model_options(speed_mps), &mut out);
-                out.iter()
-                    .map(|m| PredMode {
-                        n: m.key.n,
-                        family: m.key.family,
-                        direction: m.key.direction,
-                        freq_hz: m.key.freq_hz,
-                        structural_fraction: m.structural_fraction,
+                let mut keys = Vec::with_capacity(4 * (self.harmonics + 1));
+                ops.iter()
+                    .map(|&(pressure_pa, speed_mps)| {
+                        let op = OperatingPoint {
+                            pressure_pa,
+                            speed_mps,
+                        };
+                        structural_modes(&params, &op, &self.model_options(speed_mps), &mut keys);
+                        keys.iter()
+                            .map(|m| PredMode {
+                                n: m.key.n,
+                                family: m.key.family,
+                                direction: m.key.direction,
+                                freq_hz: m.key.freq_hz,
+                                structural_fraction: m.structural_fraction,
+                            })
+                            .collect()
                     })
                     .collect()
             }
-            ModelKind::Beam => {
-                let beam = self.beam_params(p_pa);
-                let mut out = Vec::with_capacity(2 * (self.harmonics + 1));
-                for n in 0..=self.harmonics {
-                    let (f1, f2) = beam.frequencies(n);
-                    for (family, f) in [(1u8, f1), (2, f2)] {
-                        if f.is_finite() && f > 0.0 {
-                            out.push(PredMode {
-                                n,
-                                family,
-                                direction: 0,
-                                freq_hz: f,
-                                structural_fraction: 1.0,
-                            });
-                        }
-                    }
+            ModelKind::Beam => ops.iter().map(|&(p, _)| self.beam_modes(p)).collect(),
+        }
+    }
+
+    /// Eq. 1 modes at pressure `p_pa` (standing: Eq. 1 has no rotation terms).
+    fn beam_modes(&self, p_pa: f64) -> Vec<PredMode> {
+        let beam = self.beam_params(p_pa);
+        let mut out = Vec::with_capacity(2 * (self.harmonics + 1));
+        for n in 0..=self.harmonics {
+            let (f1, f2) = beam.frequencies(n);
+            for (family, f) in [(1u8, f1), (2, f2)] {
+                if f.is_finite() && f > 0.0 {
+                    out.push(PredMode {
+                        n,
+                        family,
+                        direction: 0,
+                        freq_hz: f,
+                        structural_fraction: 1.0,
+                    });
                 }
-                out
             }
         }
+        out
+    }
+
+    /// The core parameter file of this model (`extended_params.toml`, loadable by the FMU and
+    /// the CLI): [`TireModel::to_params`] with the core's default damping (modal, ζ = 2 %)
+    /// instead of none. The beam of Eq. 1 has no core parameter file.
+    pub fn to_core_toml(&self) -> Result<String, DiagnoseError> {
+        if self.kind != ModelKind::Ring {
+            return Err(DiagnoseError::Param {
+                symbol: "model".into(),
+                reason: "the beam of Eq. 1 is not a TireParams model".into(),
+            });
+        }
+        let mut p = self.to_params()?;
+        p.damping = TireParams::gl073a().damping;
+        Ok(p.to_toml_string())
     }
 
     /// Radial point receptance systems of harmonic n at pressure p and rest, for the FRF

@@ -4,8 +4,8 @@
 //! 2. `TireModel::modes` (the core's fast path) equals `ringtire::modal::modes` (the full
 //!    complex eigen-analysis) in labels and frequencies, for the baseline and every extension,
 //!    standing and rolling;
-//! 3. the extended model written as TOML (`to_params().to_toml_string()`, and the report's
-//!    `extended_params.toml` for GL073A) loads in the core and gives the same frequencies;
+//! 3. the extended model written as TOML (`to_params().to_toml_string()`, `to_core_toml()` and
+//!    the report's `core_params_toml` for GL073A) loads in the core with the same frequencies;
 //! 4. the second tyre is the core parameter file `data/tires/st_9_5r17_5.toml`.
 
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
@@ -208,6 +208,18 @@ fn extended_model_as_toml_loads_in_the_core_with_the_same_frequencies() {
                     1e-9,
                 );
             }
+            // The parameter file for the FMU: same model, with the core's default damping.
+            let file = TireParams::from_toml_str(&m.to_core_toml().unwrap()).unwrap();
+            assert_eq!(file.damping, TireParams::gl073a().damping);
+            let core = core_modes(&file, &m, 5e5, 0.0);
+            assert_same(
+                &format!("{} {name} core toml", base.name),
+                &m,
+                &core,
+                5e5,
+                0.0,
+                1e-9,
+            );
             if base.name == "GL073A" {
                 // The report's writer (GL073A: its defaults already have L1 = L2 = r_w = R).
                 let rep = TireParams::from_toml_str(&core_params_toml(&m).unwrap()).unwrap();
@@ -224,6 +236,7 @@ fn beam_has_no_core_parameter_file() {
     let mut m = TireModel::gl073a();
     m.kind = ModelKind::Beam;
     assert!(core_params_toml(&m).is_err());
+    assert!(m.to_core_toml().is_err());
 }
 
 /// The second tyre of the hidden-effect suite is the core parameter file in data/tires.
