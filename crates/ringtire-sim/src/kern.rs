@@ -22,45 +22,23 @@ pub fn mla<const F: bool>(a: f64, b: f64, c: f64) -> f64 {
     if F { a.mul_add(b, c) } else { a * b + c }
 }
 
-/// `qa += ca·t`, `qb += cb·t` over whole chunks of [`LANES`] (padded vectors).
-#[inline(always)]
-pub fn axpy2<const F: bool>(t: &[f64], ca: f64, cb: f64, qa: &mut [f64], qb: &mut [f64]) {
-    for ((x, a), b) in t
-        .chunks_exact(LANES)
-        .zip(qa.chunks_exact_mut(LANES))
-        .zip(qb.chunks_exact_mut(LANES))
-    {
-        // through local arrays: LLVM then vectorises at full register width
-        let (mut av, mut bv) = ([0.0; LANES], [0.0; LANES]);
-        av.copy_from_slice(a);
-        bv.copy_from_slice(b);
-        for i in 0..LANES {
-            av[i] = mla::<F>(ca, x[i], av[i]);
-            bv[i] = mla::<F>(cb, x[i], bv[i]);
-        }
-        a.copy_from_slice(&av);
-        b.copy_from_slice(&bv);
-    }
-}
-
 /// `M z` for an 8-row matrix stored by columns (`cols[k·8 + i] = M[i][k]`, `z.len()` columns):
-/// the 8 belt rows of one block's V in one pass. Two partial sums (even/odd k) halve the FMA
-/// latency chain.
+/// the 8 belt rows of one block's V in one pass. Partial sums are separate named arrays (LLVM
+/// keeps those in vector registers; indexed nested arrays end up scalar on the stack).
 #[inline(always)]
 pub fn gather8<const F: bool>(cols: &[f64], z: &[f64]) -> [f64; LANES] {
     let (mut a, mut b) = ([0.0; LANES], [0.0; LANES]);
-    let mut it = cols.chunks_exact(2 * LANES).zip(z.chunks_exact(2));
-    for (c, zz) in &mut it {
+    let (mut c2, mut z2) = (cols.chunks_exact(2 * LANES), z.chunks_exact(2));
+    for (c, zz) in (&mut c2).zip(&mut z2) {
         for i in 0..LANES {
             a[i] = mla::<F>(c[i], zz[0], a[i]);
             b[i] = mla::<F>(c[LANES + i], zz[1], b[i]);
         }
     }
-    let n2 = z.len() / 2 * 2;
-    if n2 < z.len() {
-        let c = &cols[n2 * LANES..(n2 + 1) * LANES];
+    if let [zl] = z2.remainder() {
+        let c = c2.remainder();
         for i in 0..LANES {
-            a[i] = mla::<F>(c[i], z[n2], a[i]);
+            a[i] = mla::<F>(c[i], *zl, a[i]);
         }
     }
     let mut out = [0.0; LANES];
@@ -71,36 +49,43 @@ pub fn gather8<const F: bool>(cols: &[f64], z: &[f64]) -> [f64; LANES] {
 }
 
 /// `out[i] = Σ_k tt[k·ld + j0 + i] a[k]`, i < 8: eight dot products at once on a table stored
-/// by rows of `ld` (lanes = stations or sensors), no horizontal reduction. Two partial sums
-/// (even/odd k) halve the latency chain. Needs `tt.len() ≥ (a.len() − 1)·ld + j0 + 8`.
+/// by rows of `ld` (lanes = stations or sensors), no horizontal reduction. Four partial sums
+/// (k mod 4) cut the FMA latency chain, which bounds these short kernels. Needs
+/// `tt.len() ≥ (a.len() − 1)·ld + j0 + 8`.
 #[inline(always)]
 pub fn col8<const F: bool>(tt: &[f64], ld: usize, j0: usize, a: &[f64]) -> [f64; LANES] {
-    let (mut s0, mut s1) = ([0.0; LANES], [0.0; LANES]);
-    let mut pairs = a.chunks_exact(2);
+    let (mut s0, mut s1, mut s2, mut s3) = ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+    let mut quads = a.chunks_exact(4);
     let mut o = j0;
-    for ak in &mut pairs {
-        let r0 = &tt[o..o + LANES];
-        let r1 = &tt[o + ld..o + ld + LANES];
+    for ak in &mut quads {
+        let (r0, r1) = (&tt[o..o + LANES], &tt[o + ld..o + ld + LANES]);
+        let (r2, r3) = (
+            &tt[o + 2 * ld..o + 2 * ld + LANES],
+            &tt[o + 3 * ld..o + 3 * ld + LANES],
+        );
         for i in 0..LANES {
             s0[i] = mla::<F>(r0[i], ak[0], s0[i]);
             s1[i] = mla::<F>(r1[i], ak[1], s1[i]);
+            s2[i] = mla::<F>(r2[i], ak[2], s2[i]);
+            s3[i] = mla::<F>(r3[i], ak[3], s3[i]);
         }
-        o += 2 * ld;
+        o += 4 * ld;
     }
-    if let [al] = pairs.remainder() {
+    for al in quads.remainder() {
         let r0 = &tt[o..o + LANES];
         for i in 0..LANES {
             s0[i] = mla::<F>(r0[i], *al, s0[i]);
         }
+        o += ld;
     }
     let mut out = [0.0; LANES];
     for i in 0..LANES {
-        out[i] = s0[i] + s1[i];
+        out[i] = (s0[i] + s1[i]) + (s2[i] + s3[i]);
     }
     out
 }
 
-/// [`col8`] for two coefficient vectors sharing the table loads.
+/// [`col8`] for two coefficient vectors sharing the table loads (two partial sums each).
 #[inline(always)]
 pub fn col8x2<const F: bool>(
     tt: &[f64],
@@ -109,17 +94,69 @@ pub fn col8x2<const F: bool>(
     a: &[f64],
     b: &[f64],
 ) -> ([f64; LANES], [f64; LANES]) {
-    let (mut sa, mut sb) = ([0.0; LANES], [0.0; LANES]);
+    let (mut a0, mut a1, mut b0, mut b1) = ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
     let mut o = j0;
-    for (ak, bk) in a.iter().zip(b) {
+    let (mut a2, mut b2) = (a.chunks_exact(2), b.chunks_exact(2));
+    for (ak, bk) in (&mut a2).zip(&mut b2) {
+        let (r0, r1) = (&tt[o..o + LANES], &tt[o + ld..o + ld + LANES]);
+        for i in 0..LANES {
+            a0[i] = mla::<F>(r0[i], ak[0], a0[i]);
+            b0[i] = mla::<F>(r0[i], bk[0], b0[i]);
+            a1[i] = mla::<F>(r1[i], ak[1], a1[i]);
+            b1[i] = mla::<F>(r1[i], bk[1], b1[i]);
+        }
+        o += 2 * ld;
+    }
+    if let ([ak], [bk]) = (a2.remainder(), b2.remainder()) {
         let r = &tt[o..o + LANES];
         for i in 0..LANES {
-            sa[i] = mla::<F>(r[i], *ak, sa[i]);
-            sb[i] = mla::<F>(r[i], *bk, sb[i]);
+            a0[i] = mla::<F>(r[i], *ak, a0[i]);
+            b0[i] = mla::<F>(r[i], *bk, b0[i]);
         }
-        o += ld;
     }
-    (sa, sb)
+    let (mut oa, mut ob) = ([0.0; LANES], [0.0; LANES]);
+    for i in 0..LANES {
+        oa[i] = a0[i] + a1[i];
+        ob[i] = b0[i] + b1[i];
+    }
+    (oa, ob)
+}
+
+/// Projection of station loads on the harmonics: `q_r = Σ_j qr_j t_j`, `q_t = Σ_j qt_j t_j`
+/// for the stations j in `js` (rows `t_j = trig[j·kp..]`, kp a multiple of [`LANES`]),
+/// harmonics in lanes. Overwrites `q_r`, `q_t` (length kp).
+#[inline(always)]
+pub fn project<const F: bool>(
+    trig: &[f64],
+    kp: usize,
+    js: std::ops::Range<usize>,
+    qr: &[f64],
+    qt: &[f64],
+    q_r: &mut [f64],
+    q_t: &mut [f64],
+) {
+    q_r.fill(0.0);
+    q_t.fill(0.0);
+    for j in js {
+        let t = &trig[j * kp..(j + 1) * kp];
+        let (ca, cb) = (qr[j], qt[j]);
+        for ((x, a), b) in t
+            .chunks_exact(LANES)
+            .zip(q_r.chunks_exact_mut(LANES))
+            .zip(q_t.chunks_exact_mut(LANES))
+        {
+            // through local arrays: LLVM then vectorises at full register width
+            let (mut av, mut bv) = ([0.0; LANES], [0.0; LANES]);
+            av.copy_from_slice(a);
+            bv.copy_from_slice(b);
+            for i in 0..LANES {
+                av[i] = mla::<F>(ca, x[i], av[i]);
+                bv[i] = mla::<F>(cb, x[i], bv[i]);
+            }
+            a.copy_from_slice(&av);
+            b.copy_from_slice(&bv);
+        }
+    }
 }
 
 /// tanh(x), branch-free (vectorisable in a loop): `tanh|x| = (1 − e)/(1 + e)`, `e = e^{−2|x|}`,
@@ -199,15 +236,8 @@ mod tests {
     #[test]
     fn kernels_match_plain_loops() {
         let n = 40;
-        let t: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
         let a: Vec<f64> = (0..n).map(|i| (i as f64 * 0.11).cos()).collect();
         let b: Vec<f64> = (0..n).map(|i| 1.0 / (1.0 + i as f64)).collect();
-        let (mut qa, mut qb) = (b.clone(), a.clone());
-        axpy2::<false>(&t, 2.0, -3.0, &mut qa, &mut qb);
-        for i in 0..n {
-            assert!((qa[i] - (b[i] + 2.0 * t[i])).abs() < 1e-15);
-            assert!((qb[i] - (a[i] - 3.0 * t[i])).abs() < 1e-15);
-        }
         let ld = 12;
         let tt: Vec<f64> = (0..ld * 9).map(|i| (i as f64 * 0.21).cos()).collect();
         for na in [8usize, 9] {
@@ -220,6 +250,17 @@ mod tests {
                 assert!((g[i] - e).abs() < 1e-13 && (ga[i] - e).abs() < 1e-13);
                 assert!((gb[i] - eb).abs() < 1e-13);
             }
+        }
+        let kp = 16;
+        let trig: Vec<f64> = (0..kp * 6).map(|i| (i as f64 * 0.17).sin()).collect();
+        let (qr, qt): (Vec<f64>, Vec<f64>) =
+            (0..6).map(|j| (j as f64 - 2.5, 0.3 * j as f64)).unzip();
+        let (mut pr, mut pt) = (vec![9.0; kp], vec![9.0; kp]);
+        project::<true>(&trig, kp, 1..5, &qr, &qt, &mut pr, &mut pt);
+        for k in 0..kp {
+            let er: f64 = (1..5).map(|j| qr[j] * trig[j * kp + k]).sum();
+            let et: f64 = (1..5).map(|j| qt[j] * trig[j * kp + k]).sum();
+            assert!((pr[k] - er).abs() < 1e-13 && (pt[k] - et).abs() < 1e-13);
         }
         for s in [7usize, 8, 16] {
             let cols: Vec<f64> = (0..8 * s).map(|i| (i as f64 * 0.3).sin()).collect();

@@ -27,5 +27,6 @@ pub mod slave;
 pub use contact::{ContactParams, Road, RoadProfile};
 pub use error::SimError;
 pub use slave::{
-    BlockMatrices, HubCoupling, SensorOutputs, SlaveConfig, SlaveInputs, SlaveOutputs, TireSlave,
+    BlockMatrices, HubCoupling, Kernels, SensorOutputs, SlaveConfig, SlaveInputs, SlaveOutputs,
+    TireSlave,
 };

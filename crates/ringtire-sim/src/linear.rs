@@ -536,10 +536,23 @@ impl ModalBlock {
         for i in 0..S {
             o[i] = mla::<F>(ea[i], z[i], eb[i] * z[i ^ 1]);
         }
-        for (col, &fj) in self.g0t.chunks_exact(S).zip(&f[..self.ncol]) {
+        // odd input columns into a second sum: halves the FMA latency chain
+        let mut o2 = [0.0; S];
+        let (mut g2, mut f2) = (self.g0t.chunks_exact(2 * S), f[..self.ncol].chunks_exact(2));
+        for (col, ff) in (&mut g2).zip(&mut f2) {
             for i in 0..S {
-                o[i] = mla::<F>(col[i], fj, o[i]);
+                o[i] = mla::<F>(col[i], ff[0], o[i]);
+                o2[i] = mla::<F>(col[S + i], ff[1], o2[i]);
             }
+        }
+        if let [fl] = f2.remainder() {
+            let col = g2.remainder();
+            for i in 0..S {
+                o[i] = mla::<F>(col[i], *fl, o[i]);
+            }
+        }
+        for i in 0..S {
+            o[i] += o2[i];
         }
         out[..S].copy_from_slice(&o);
     }

@@ -305,12 +305,15 @@ pub struct TireSlave {
     c_vr: Vec<f64>,
     c_vw: Vec<f64>,
     c_arg: Vec<f64>,
+    /// station loads per unit length along e_r, e_θ times the weight (N)
+    c_qr: Vec<f64>,
+    c_qt: Vec<f64>,
     /// road-profile segment cursor (a search hint only; results do not depend on it)
     road_hint: usize,
-    /// run the steps in the AVX2+FMA instantiation; true only if the CPU reported both
-    /// features (checked in `new` and `set_simd`), which is what makes the `unsafe` calls of
-    /// the `#[target_feature]` functions sound
-    simd: bool,
+    /// instantiation the steps run in; never above [`Kernels::available`] (checked in `new`
+    /// and `set_kernels`), which is what makes the `unsafe` calls of the `#[target_feature]`
+    /// functions sound
+    kernels: Kernels,
     acc: Vec<f64>,
     /// RK4 reference scratch: x0, k1..k4
     rk: Vec<f64>,
@@ -328,15 +331,33 @@ const MAX_DIM: usize = 16;
 /// 2: the modal coordinates z follow x (bit-identical continuation after a restore).
 const VERSION: u32 = 2;
 
-/// AVX2 and FMA present (runtime check; the result is cached by std).
-fn simd_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
+/// Which compilation of the step kernels runs (see [`crate::kern`]). All give the same
+/// arithmetic up to round-off (fused vs separate multiply-add, different vector widths).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Kernels {
+    /// Baseline x86-64 (SSE2) or the target's default; separate multiply and add.
+    Baseline,
+    /// AVX2 + FMA (4 f64 lanes, fused multiply-add).
+    Avx2Fma,
+    /// AVX-512F + AVX2 + FMA (8 f64 lanes).
+    Avx512,
+}
+
+impl Kernels {
+    /// The best compilation this CPU supports (runtime detection, cached by std).
+    pub fn available() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::is_x86_feature_detected as has;
+            if has!("avx2") && has!("fma") {
+                return if has!("avx512f") {
+                    Kernels::Avx512
+                } else {
+                    Kernels::Avx2Fma
+                };
+            }
+        }
+        Kernels::Baseline
     }
 }
 
@@ -606,8 +627,10 @@ impl TireSlave {
             c_vr: vec![0.0; pp],
             c_vw: vec![0.0; pp],
             c_arg: vec![0.0; pp],
+            c_qr: vec![0.0; pp],
+            c_qt: vec![0.0; pp],
             road_hint: 0,
-            simd: simd_available(),
+            kernels: Kernels::available(),
             acc: vec![0.0; xo],
             rk: vec![0.0; 5 * xo],
             aug: vec![0.0; maxaug * maxaug],
@@ -925,12 +948,22 @@ impl TireSlave {
     /// Advance from `t_s` (must equal [`TireSlave::time`] within 1e-9 relative) by `h_s` > 0.
     /// No allocation unless the pressure or spin input moved beyond its tolerance.
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<(), SimError> {
+        // SAFETY (all three `unsafe` dispatches of this type): `kernels` never exceeds
+        // `Kernels::available()`, so the CPU has the features the called function enables.
         #[cfg(target_arch = "x86_64")]
-        if self.simd {
-            // SAFETY: `simd` is true only when the CPU reported AVX2 and FMA (see the field).
-            return unsafe { self.do_step_avx2(t_s, h_s) };
+        match self.kernels {
+            Kernels::Avx512 => return unsafe { self.do_step_avx512(t_s, h_s) },
+            Kernels::Avx2Fma => return unsafe { self.do_step_avx2(t_s, h_s) },
+            Kernels::Baseline => {}
         }
         self.do_step_impl::<false>(t_s, h_s)
+    }
+
+    /// [`TireSlave::do_step`] compiled for AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn do_step_avx512(&mut self, t_s: f64, h_s: f64) -> Result<(), SimError> {
+        self.do_step_impl::<true>(t_s, h_s)
     }
 
     /// [`TireSlave::do_step`] compiled for AVX2 + FMA.
@@ -943,13 +976,20 @@ impl TireSlave {
     /// Outputs at the current state, in the same instantiation as the steps (so that a
     /// restored or refreshed slave reports bit-identical outputs).
     fn refresh(&mut self) {
+        // SAFETY: as in `do_step`.
         #[cfg(target_arch = "x86_64")]
-        if self.simd {
-            // SAFETY: as in `do_step`.
-            unsafe { self.update_outputs_avx2() };
-            return;
+        match self.kernels {
+            Kernels::Avx512 => return unsafe { self.update_outputs_avx512() },
+            Kernels::Avx2Fma => return unsafe { self.update_outputs_avx2() },
+            Kernels::Baseline => {}
         }
         self.update_outputs::<false>();
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn update_outputs_avx512(&mut self) {
+        self.update_outputs::<true>();
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -958,12 +998,16 @@ impl TireSlave {
         self.update_outputs::<true>();
     }
 
-    /// Use the AVX2+FMA instantiation of the steps if the CPU has it (`on`), or the baseline
-    /// x86-64 one; returns what is used now. Both are the same arithmetic up to round-off
-    /// (fused vs separate multiply-add); for tests and benchmarks.
-    pub fn set_simd(&mut self, on: bool) -> bool {
-        self.simd = on && simd_available();
-        self.simd
+    /// Run the steps in compilation `k`, or the best one below it that this CPU supports;
+    /// returns the one used. Default: [`Kernels::available`]. For tests and benchmarks.
+    pub fn set_kernels(&mut self, k: Kernels) -> Kernels {
+        self.kernels = k.min(Kernels::available());
+        self.kernels
+    }
+
+    /// The compilation of the step kernels in use.
+    pub fn kernels(&self) -> Kernels {
+        self.kernels
     }
 
     #[inline(always)]
@@ -1260,17 +1304,23 @@ impl TireSlave {
             *a = kern::tanh::<F>(*a);
         }
         for j in clo..chi {
-            if self.delta[j] <= 0.0 {
-                continue;
+            let (mut qr, mut qt) = (0.0, 0.0);
+            if self.delta[j] > 0.0 {
+                let p = self.press[j];
+                let fr = -mu * p * self.c_arg[j];
+                qr = (-p + fr * self.cosp[j]) * self.w[j];
+                qt = (-fr * self.sinp[j]) * self.w[j];
             }
-            let p = self.press[j];
-            let fr = -mu * p * self.c_arg[j];
-            let qr = (-p + fr * self.cosp[j]) * self.w[j];
-            let qt = (-fr * self.sinp[j]) * self.w[j];
-            kern::axpy2::<F>(
-                &self.trig[j * kp..(j + 1) * kp],
-                qr,
-                qt,
+            self.c_qr[j] = qr;
+            self.c_qt[j] = qt;
+        }
+        if clo < chi {
+            kern::project::<F>(
+                &self.trig,
+                kp,
+                clo..chi,
+                &self.c_qr,
+                &self.c_qt,
                 &mut self.q_r,
                 &mut self.q_t,
             );
@@ -1304,12 +1354,25 @@ impl TireSlave {
     /// equal sub-steps over `[t, t + h]`. Explicit, so it needs `ω_max·h/n_sub < 2.8` for
     /// stability; used for cross-checks and as the dense-step baseline in the benchmarks.
     pub fn do_step_reference(&mut self, t_s: f64, h_s: f64, n_sub: usize) -> Result<(), SimError> {
+        // SAFETY: as in `do_step`.
         #[cfg(target_arch = "x86_64")]
-        if self.simd {
-            // SAFETY: as in `do_step`.
-            return unsafe { self.do_step_reference_avx2(t_s, h_s, n_sub) };
+        match self.kernels {
+            Kernels::Avx512 => return unsafe { self.do_step_reference_avx512(t_s, h_s, n_sub) },
+            Kernels::Avx2Fma => return unsafe { self.do_step_reference_avx2(t_s, h_s, n_sub) },
+            Kernels::Baseline => {}
         }
         self.do_step_reference_impl::<false>(t_s, h_s, n_sub)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn do_step_reference_avx512(
+        &mut self,
+        t_s: f64,
+        h_s: f64,
+        n_sub: usize,
+    ) -> Result<(), SimError> {
+        self.do_step_reference_impl::<true>(t_s, h_s, n_sub)
     }
 
     #[cfg(target_arch = "x86_64")]

@@ -5,7 +5,7 @@
 
 use ringtire::params::TireParams;
 use ringtire_sim::{
-    HubCoupling, Road, RoadProfile, SlaveConfig, SlaveOutputs, TireSlave, scenarios,
+    HubCoupling, Kernels, Road, RoadProfile, SlaveConfig, SlaveOutputs, TireSlave, scenarios,
 };
 
 const V30: f64 = 30.0 / 3.6;
@@ -616,20 +616,21 @@ fn free_rolling_is_nearly_force_free() {
     assert!(ctr.abs() < 5e-3, "patch centre {ctr}");
 }
 
-/// The AVX2+FMA instantiation of the step and the baseline x86-64 one are the same arithmetic
-/// up to round-off (fused vs separate multiply-add): rolling over a 10 × 20 mm cleat at 30 km/h
-/// (road profile, contact stations switching, the skip bound, tanh friction), every output of
-/// both stays within 1e-6 of that output's range over the run — the size of differences that
-/// FP reassociation produces once stations switch, far below any modelling change. On a CPU
-/// without AVX2/FMA both runs take the baseline and agree exactly.
+/// The vector compilations of the step (AVX2+FMA, AVX-512) and the baseline x86-64 one are
+/// the same arithmetic up to round-off (fused vs separate multiply-add): rolling over a
+/// 10 × 20 mm cleat at 30 km/h (road profile, contact stations switching, the skip bound, tanh
+/// friction), every output of each stays within 1e-6 of that output's range over the run of
+/// the baseline — the size of differences FP reassociation produces once stations switch, far
+/// below any modelling change. Levels this CPU lacks fall back (and then agree exactly).
 #[test]
-fn simd_and_baseline_steps_agree() {
+fn vector_and_baseline_steps_agree() {
     let mut c = cfg(16);
     c.road = Road::Profile(RoadProfile::cleat(0.6, 0.02, 0.01).unwrap());
     let mut runs = Vec::new();
-    for simd in [true, false] {
+    for k in [Kernels::Baseline, Kernels::Avx2Fma, Kernels::Avx512] {
         let mut s = TireSlave::new(c.clone()).unwrap();
-        s.set_simd(simd);
+        let used = s.set_kernels(k);
+        assert!(used <= k && used <= Kernels::available());
         let mut t = 0.0;
         let mut rows = Vec::new();
         for k in 0..160 {
@@ -640,18 +641,10 @@ fn simd_and_baseline_steps_agree() {
         }
         runs.push(rows);
     }
-    let (a, b) = (&runs[0], &runs[1]);
-    for j in 0..a[0].len() {
-        let range = a.iter().map(|r| r[j].abs()).fold(1e-30, f64::max);
-        for (ra, rb) in a.iter().zip(b) {
-            assert!(
-                (ra[j] - rb[j]).abs() <= 1e-6 * range,
-                "output {j}: simd {} vs baseline {} (range {range:e})",
-                ra[j],
-                rb[j]
-            );
-        }
+    for b in &runs[1..] {
+        check_close(&runs[0], b);
     }
+    let a = &runs[0];
     // the cleat was actually run over: Fz left its static value by > 5 %
     let fz: Vec<f64> = a.iter().map(|r| r[1]).collect();
     let fz0 = fz[50];
@@ -659,4 +652,18 @@ fn simd_and_baseline_steps_agree() {
         fz.iter().any(|f| (f - fz0).abs() > 0.05 * fz0.abs()),
         "no cleat response"
     );
+}
+
+fn check_close(a: &[Vec<f64>], b: &[Vec<f64>]) {
+    for j in 0..a[0].len() {
+        let range = a.iter().map(|r| r[j].abs()).fold(1e-30, f64::max);
+        for (ra, rb) in a.iter().zip(b) {
+            assert!(
+                (ra[j] - rb[j]).abs() <= 1e-6 * range,
+                "output {j}: vector {} vs baseline {} (range {range:e})",
+                rb[j],
+                ra[j]
+            );
+        }
+    }
 }

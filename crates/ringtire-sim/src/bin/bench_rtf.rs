@@ -9,13 +9,14 @@
 //! ω_max·h ≤ 2.5) on the same model. Run it pinned: `taskset -c 1 target/release/bench_rtf`.
 
 use ringtire::params::TireParams;
-use ringtire_sim::{SlaveConfig, TireSlave};
+use ringtire_sim::{Kernels, SlaveConfig, TireSlave};
 use std::time::Instant;
 
-fn setup(n: usize) -> TireSlave {
+fn setup(n: usize, k: Kernels) -> TireSlave {
     let mut cfg = SlaveConfig::default_for(TireParams::gl073a());
     cfg.harmonics = n;
     let mut s = TireSlave::new(cfg).expect("config");
+    s.set_kernels(k);
     let v = 30.0 / 3.6;
     let mut t = 0.0;
     for k in 0..300 {
@@ -61,17 +62,28 @@ fn main() {
     // baseline (for profiling one configuration)
     let args: Vec<String> = std::env::args().skip(1).collect();
     let rk4 = !args.iter().any(|a| a == "--no-rk4");
+    // `--kernels=baseline|avx2|avx512` caps the compilation used (default: the best available)
+    let kernels = match args.iter().find_map(|a| a.strip_prefix("--kernels=")) {
+        Some("baseline") => Kernels::Baseline,
+        Some("avx2") => Kernels::Avx2Fma,
+        _ => Kernels::Avx512,
+    };
     let mut ns: Vec<usize> = args.iter().filter_map(|a| a.parse().ok()).collect();
     if ns.is_empty() {
         ns = vec![8, 16, 32, 64];
     }
     let v = 30.0 / 3.6;
     println!(
+        "kernels: {:?} (CPU supports up to {:?})",
+        setup(8, kernels).kernels(),
+        Kernels::available()
+    );
+    println!(
         "N   states  wall_per_sim_s[ms]  RTF     us/step  est_flop/step  GFLOP/s  contact_stations evaluated/substep"
     );
     let mut base16 = None;
     for &n in &ns {
-        let mut s = setup(n);
+        let mut s = setup(n, kernels);
         let mut t = s.time();
         let steps_per = (1e-3 / s.internal_step()).round();
         let e0 = s.station_evaluations();
