@@ -18,7 +18,7 @@ pub mod blocks;
 pub mod contact;
 pub mod error;
 pub mod expm;
-mod kern;
+pub mod kern;
 pub mod linear;
 pub mod model;
 pub mod scenarios;

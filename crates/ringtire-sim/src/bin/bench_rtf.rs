@@ -35,25 +35,25 @@ fn roll(s: &mut TireSlave, t: f64, v: f64, z: f64) {
     i.wheel_omega_radps = v / 0.65;
 }
 
+/// Useful flops of one hot-path sub-step (padding lanes not counted): per block the one-pass
+/// gather of the 8 belt rows of V (n = 0: 4), the 2×2 rotations (3 per state) and V⁻¹Γ0 f;
+/// the contact: a_w and the skip drift (6 K), the bound (3 per station), u_r at the evaluated
+/// stations, u̇_r and w at the contact stations, ~60 for pressure, slip and tanh there, and the
+/// projection of q_r, q_t.
 fn flops(s: &TireSlave, n: usize, evaluated: f64) -> (f64, usize) {
     let mut f = 0.0;
     for b in 0..=n {
         let (_, d) = s.block_layout(b).unwrap_or((0, 0));
         let st = 2 * d;
         let ncol = if b <= 1 { d } else { 4 };
-        // modal step: 2×2 rotations (3 flops per state), V⁻¹Γ0 f, and the 8 (n = 0: 4) rows
-        // of V that give the belt coefficients for the contact
         let rows = if b == 0 { 4 } else { 8 };
         f += (3 * st + 2 * st * ncol + 2 * rows * st) as f64;
     }
-    let kc = 2 * n + 1;
+    let kc = (2 * n + 1) as f64;
+    let p = s.station_angles().len() as f64;
     let pc = s.station_pressures().iter().filter(|&&x| x > 0.0).count();
-    // skip bound and a_w (6 kc); u_r at the evaluated stations; v_r and the slip rate at the
-    // contact stations; projection of q_r, q_t
-    f += 6.0 * kc as f64
-        + 2.0 * evaluated * kc as f64
-        + 2.0 * (2 * pc * kc) as f64
-        + 2.0 * (2 * pc * kc) as f64;
+    let c = pc as f64;
+    f += 6.0 * kc + 3.0 * p + 2.0 * evaluated * kc + 4.0 * c * kc + 60.0 * c + 4.0 * c * kc;
     (f, pc)
 }
 
@@ -73,9 +73,12 @@ fn main() {
         ns = vec![8, 16, 32, 64];
     }
     let v = 30.0 / 3.6;
+    let used = setup(8, kernels).kernels();
+    let peak = (0..20)
+        .map(|_| ringtire_sim::kern::fma_peak_gflops(used, 200_000))
+        .fold(0.0, f64::max);
     println!(
-        "kernels: {:?} (CPU supports up to {:?})",
-        setup(8, kernels).kernels(),
+        "kernels: {used:?} (CPU supports up to {:?}); FMA throughput of this core in that compilation: {peak:.1} GFLOP/s",
         Kernels::available()
     );
     println!(
