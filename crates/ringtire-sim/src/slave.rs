@@ -1537,14 +1537,21 @@ impl TireSlave {
                 vf[b.nr + 1] = inp.hub_vz_mps;
             }
             // energy ½vᵀMv + ½qᵀK̃q over the wheel-including block (wheel KE only when free)
+            // as row sums y = Σ_i q_i K̃[i,:] (vectorises, no per-row reduction), then q·y
+            let (mut yk, mut ym) = ([0.0f64; MAX_DIM], [0.0f64; MAX_DIM]);
             for i in 0..nf {
-                let kq = dot4(&b.kf[i * nf..(i + 1) * nf], &qf[..nf]);
-                energy += 0.5 * qf[i] * kq;
-                if i < d {
-                    let mv = dot4(&b.mf[i * nf..(i + 1) * nf], &vf[..nf]);
-                    energy += 0.5 * vf[i] * mv;
+                let (qi, row) = (qf[i], &b.kf[i * nf..(i + 1) * nf]);
+                for (y, kij) in yk[..nf].iter_mut().zip(row) {
+                    *y += qi * kij;
                 }
             }
+            for i in 0..d {
+                let (vi, row) = (vf[i], &b.mf[i * nf..(i + 1) * nf]);
+                for (y, mij) in ym[..nf].iter_mut().zip(row) {
+                    *y += vi * mij;
+                }
+            }
+            energy += 0.5 * (dot4(&qf[..nf], &yk[..nf]) + dot4(&vf[..nf], &ym[..nf]));
             let wrow = |row: usize| -> f64 {
                 let mut v = 0.0;
                 for j in 0..nf {
