@@ -9,6 +9,16 @@
 //!
 //! A cause is significant when p < α/(number of candidates) (Bonferroni) AND the held-out gain
 //! 1 − rms_after/rms_before exceeds `min_gain` with its bootstrap 5 % quantile above 0.
+//!
+//! Held-out data: with ≥ 3 pressures, leave-one-interior-pressure-out and an interleaved split of
+//! modes, pooled (every row held out once per scheme; the bootstrap resamples rows); otherwise the
+//! split of modes alone.
+//!
+//! Selection: greedy forward rounds, every remaining cause refitted on top of the accepted ones.
+//! When no single cause passes, the pairs of causes whose in-sample test alone passes are fitted
+//! jointly (both orders of the DE search) and tested as one nested model, each member also on top
+//! of the other. A two-cause model is re-tested backwards: the first cause must still pass the
+//! in-sample test on top of the second, else it is dropped.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -135,67 +145,101 @@ struct State {
     heldout: Vec<Option<f64>>,
 }
 
+/// Held-out folds. With ≥ 3 pressures two schemes are pooled: leave-one-pressure-out over the
+/// interior pressures (judges prediction at an unmeasured pressure) and the interleaved split of modes (judges interpolation over n
+/// with every pressure in training, which a pressure-curvature term needs when only 3-4 pressures
+/// exist). Every row is then held out once per scheme; its held-out errors sit at `scheme·N + row`.
 struct Folds {
     scheme: String,
+    /// Number of pooled schemes (1 or 2).
+    schemes: usize,
     /// Row indices of each fold's held-out set.
     test: Vec<Vec<usize>>,
+    /// Scheme of each fold.
+    fold_scheme: Vec<usize>,
     train: Vec<Problem>,
     test_prob: Vec<Problem>,
 }
 
+fn pressure_folds(rows: &[ModalRow]) -> Vec<Vec<usize>> {
+    let mut ps: Vec<f64> = Vec::new();
+    for r in rows {
+        if !ps.iter().any(|&p| same(p, r.pressure_pa)) {
+            ps.push(r.pressure_pa);
+        }
+    }
+    ps.sort_by(f64::total_cmp);
+    // Interior pressures only: the extended model claims to interpolate within the measured
+    // range, not to extrapolate beyond it (a quadratic pressure law fitted to 3 of 4 pressures
+    // and evaluated outside them judges the extrapolation, not the physics). The end pressures
+    // are held out by the mode split.
+    ps[1..ps.len() - 1]
+        .iter()
+        .map(|p| {
+            (0..rows.len())
+                .filter(|&i| same(rows[i].pressure_pa, *p))
+                .collect()
+        })
+        .collect()
+}
+
+fn mode_folds(rows: &[ModalRow], k_modes: usize) -> Vec<Vec<usize>> {
+    // Interleaved (Latin-square) split: fold = (rank of the mode key (family, n, direction) +
+    // rank of the operating point) mod k. Every fold then holds every family, the whole n range
+    // and every operating point, and no mode key or pressure is held out entirely; rows of one
+    // doublet stay together.
+    let k = k_modes.max(2);
+    let mut keys: Vec<(u8, usize, i8)> =
+        rows.iter().map(|r| (r.family, r.n, r.direction)).collect();
+    keys.sort();
+    keys.dedup();
+    let mut ops: Vec<(f64, f64)> = Vec::new();
+    for r in rows {
+        if !ops
+            .iter()
+            .any(|&(p, v)| same(p, r.pressure_pa) && same(v, r.speed_mps))
+        {
+            ops.push((r.pressure_pa, r.speed_mps));
+        }
+    }
+    ops.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut test = vec![Vec::new(); k];
+    for (i, r) in rows.iter().enumerate() {
+        let kr = keys
+            .binary_search(&(r.family, r.n, r.direction))
+            .unwrap_or(0);
+        let or = ops
+            .iter()
+            .position(|&(p, v)| same(p, r.pressure_pa) && same(v, r.speed_mps))
+            .unwrap_or(0);
+        test[(kr + or) % k].push(i);
+    }
+    test.retain(|t| !t.is_empty());
+    test
+}
+
 fn make_folds(rows: &[ModalRow], data: &DataSummary, k_modes: usize) -> Folds {
-    let mut test: Vec<Vec<usize>> = Vec::new();
-    let scheme;
+    let mut sets: Vec<Vec<Vec<usize>>> = Vec::new();
+    let mut names = Vec::new();
     if data.pressures >= 3 {
-        let mut ps: Vec<f64> = Vec::new();
-        for r in rows {
-            if !ps.iter().any(|&p| same(p, r.pressure_pa)) {
-                ps.push(r.pressure_pa);
-            }
+        let t = pressure_folds(rows);
+        names.push(format!(
+            "leave-one-pressure-out over the {} interior pressures",
+            t.len()
+        ));
+        sets.push(t);
+    }
+    let t = mode_folds(rows, k_modes);
+    names.push(format!("split of modes ({} interleaved folds)", t.len()));
+    sets.push(t);
+    let schemes = sets.len();
+    let mut test = Vec::new();
+    let mut fold_scheme = Vec::new();
+    for (s, set) in sets.into_iter().enumerate() {
+        for t in set {
+            test.push(t);
+            fold_scheme.push(s);
         }
-        ps.sort_by(f64::total_cmp);
-        for p in &ps {
-            test.push(
-                (0..rows.len())
-                    .filter(|&i| same(rows[i].pressure_pa, *p))
-                    .collect(),
-            );
-        }
-        scheme = format!("leave-one-pressure-out ({} folds)", ps.len());
-    } else {
-        // Interleaved split of the modes sorted by (family, n): every fold keeps both families
-        // and the whole n range; rows of one doublet stay together.
-        let mut order: Vec<usize> = (0..rows.len()).collect();
-        order.sort_by(|&a, &b| {
-            let (ra, rb) = (&rows[a], &rows[b]);
-            (
-                ra.family,
-                ra.n,
-                ra.pressure_pa.to_bits(),
-                ra.freq_hz.to_bits(),
-            )
-                .cmp(&(
-                    rb.family,
-                    rb.n,
-                    rb.pressure_pa.to_bits(),
-                    rb.freq_hz.to_bits(),
-                ))
-        });
-        let k = k_modes.max(2);
-        test = vec![Vec::new(); k];
-        let mut slot = 0;
-        let mut last_key = None;
-        for &i in &order {
-            let r = &rows[i];
-            let key = (r.family, r.n, r.pressure_pa.to_bits(), r.direction);
-            if last_key.is_some() && last_key != Some(key) {
-                slot = (slot + 1) % k;
-            }
-            last_key = Some(key);
-            test[slot].push(i);
-        }
-        test.retain(|t| !t.is_empty());
-        scheme = format!("split of modes ({} interleaved folds)", test.len());
     }
     let train = test
         .iter()
@@ -213,8 +257,10 @@ fn make_folds(rows: &[ModalRow], data: &DataSummary, k_modes: usize) -> Folds {
         .map(|t| Problem::new(t.iter().map(|&i| rows[i]).collect()))
         .collect();
     Folds {
-        scheme,
+        scheme: names.join(" + "),
+        schemes,
         test,
+        fold_scheme,
         train,
         test_prob,
     }
@@ -229,11 +275,12 @@ fn rms(v: &[f64]) -> f64 {
 }
 
 fn heldout_errors(folds: &Folds, fits: &[FitOut], n_rows: usize) -> Vec<Option<f64>> {
-    let mut out = vec![None; n_rows];
+    let mut out = vec![None; folds.schemes * n_rows];
     for (k, t) in folds.test.iter().enumerate() {
         let e = folds.test_prob[k].rel_errors(&fits[k].model);
+        let off = folds.fold_scheme[k] * n_rows;
         for (j, &i) in t.iter().enumerate() {
-            out[i] = e[j];
+            out[off + i] = e[j];
         }
     }
     out
@@ -290,10 +337,29 @@ fn paired(before: &[Option<f64>], after: &[Option<f64>]) -> (Vec<f64>, Vec<f64>)
         .unzip()
 }
 
-fn bootstrap_gain(b: &[f64], a: &[f64], n: usize, seed: u64) -> (f64, f64, f64) {
+/// Bootstrap of the held-out gain, resampling measured rows (a row's errors under both pooled
+/// schemes stay together, as they are correlated). `before`/`after`: scheme-major, `rows` per scheme.
+fn bootstrap_gain(
+    before: &[Option<f64>],
+    after: &[Option<f64>],
+    rows: usize,
+    n: usize,
+    seed: u64,
+) -> (f64, f64, f64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let m = b.len();
-    if m == 0 {
+    // Per row: summed squared errors over the entries both models predict.
+    let mut b = vec![0.0; rows];
+    let mut a = vec![0.0; rows];
+    let mut any = false;
+    for (k, (x, y)) in before.iter().zip(after).enumerate() {
+        if let (Some(x), Some(y)) = (x, y) {
+            b[k % rows.max(1)] += x * x;
+            a[k % rows.max(1)] += y * y;
+            any = true;
+        }
+    }
+    let m = rows;
+    if m == 0 || !any {
         return (f64::NAN, f64::NAN, f64::NAN);
     }
     let mut g: Vec<f64> = (0..n.max(20))
@@ -301,8 +367,8 @@ fn bootstrap_gain(b: &[f64], a: &[f64], n: usize, seed: u64) -> (f64, f64, f64) 
             let (mut sb, mut sa) = (0.0, 0.0);
             for _ in 0..m {
                 let i = rng.gen_range(0..m);
-                sb += b[i] * b[i];
-                sa += a[i] * a[i];
+                sb += b[i];
+                sa += a[i];
             }
             1.0 - (sa / sb.max(1e-300)).sqrt()
         })
@@ -312,6 +378,136 @@ fn bootstrap_gain(b: &[f64], a: &[f64], n: usize, seed: u64) -> (f64, f64, f64) 
     let sd = (g.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (g.len() - 1) as f64).sqrt();
     let q = |p: f64| g[((p * (g.len() - 1) as f64).round() as usize).min(g.len() - 1)];
     (sd, q(0.05), q(0.95))
+}
+
+/// The significance test of one nested extension `st` against `cur`, and its held-out gain.
+struct Judge<'a> {
+    noise: f64,
+    known_noise: bool,
+    /// Structural rows.
+    n: usize,
+    opts: &'a DiagnoseOptions,
+}
+
+impl Judge<'_> {
+    /// χ² (known noise) or F (estimated noise) test of `st` against `cur`, paired held-out gain
+    /// with bootstrap interval; significant when p < `alpha` AND gain ≥ min_gain AND the gain's
+    /// bootstrap 5 % quantile is above 0.
+    fn judge(
+        &self,
+        name: &str,
+        cur: &State,
+        st: &State,
+        alpha: f64,
+        round: usize,
+        boot_seed: u64,
+    ) -> Candidate {
+        let opts = self.opts;
+        let q = st.free.len().saturating_sub(cur.free.len()).max(1);
+        let p_now = cur.free.len();
+        let drss = (cur.full.rss - st.full.rss).max(0.0);
+        let (test, statistic, d1, d2, pval) = if self.known_noise {
+            let lr = drss / (self.noise * self.noise);
+            (
+                "likelihood ratio (chi2, known noise)",
+                lr,
+                q as f64,
+                f64::NAN,
+                stats::chi2_sf(lr, q as f64),
+            )
+        } else {
+            let d2 = self.n.saturating_sub(p_now + q).max(1) as f64;
+            let fstat = (drss / q as f64) / (st.full.rss / d2).max(1e-300);
+            (
+                "F test (noise estimated)",
+                fstat,
+                q as f64,
+                d2,
+                stats::f_sf(fstat, q as f64, d2),
+            )
+        };
+        let (b, a) = paired(&cur.heldout, &st.heldout);
+        let (before, after) = (rms(&b), rms(&a));
+        let gain = 1.0 - after / before;
+        let (gain_sd, g05, g95) =
+            bootstrap_gain(&cur.heldout, &st.heldout, self.n, opts.bootstrap, boot_seed);
+        let significant = pval < alpha && gain >= opts.min_gain && g05 > 0.0;
+        let own: Vec<(String, f64)> = st
+            .free
+            .iter()
+            .filter(|fp| !cur.free.iter().any(|c| c.symbol == fp.symbol))
+            .map(|fp| {
+                (
+                    fp.symbol.clone(),
+                    st.full.model.get_symbol(&fp.symbol).unwrap_or(f64::NAN),
+                )
+            })
+            .collect();
+        let text = format!(
+            "{name}: in-sample RSS {:.4e} -> {:.4e} with {q} added parameter(s); {test} statistic {statistic:.2}, p = {pval:.2e} (threshold {alpha:.1e}); held-out rms {:.3}% -> {:.3}% (gain {:.2}, bootstrap 90% [{:.2}, {:.2}]; threshold {:.2})",
+            cur.full.rss,
+            st.full.rss,
+            before * 100.0,
+            after * 100.0,
+            gain,
+            g05,
+            g95,
+            opts.min_gain
+        );
+        Candidate {
+            round,
+            effect: name.into(),
+            parameters: own,
+            heldout_rms_rel_error_before: before,
+            heldout_rms_rel_error_after: after,
+            gain,
+            gain_std: gain_sd,
+            significant,
+            evidence: Evidence {
+                test: test.into(),
+                statistic,
+                dof1: d1,
+                dof2: d2,
+                p_value: pval,
+                alpha,
+                gain_threshold: opts.min_gain,
+                gain_ci90: [g05, g95],
+                rss_before: cur.full.rss,
+                rss_after: st.full.rss,
+                text,
+            },
+        }
+    }
+}
+
+/// A finding from an accepted candidate; its parameters are the cause's own symbols.
+fn finding(cause: &dyn Cause, c: &Candidate) -> Finding {
+    Finding {
+        effect: cause.name().into(),
+        description: cause.description().into(),
+        parameters: c.parameters.iter().cloned().collect(),
+        heldout_rms_rel_error_before: c.heldout_rms_rel_error_before,
+        heldout_rms_rel_error_after: c.heldout_rms_rel_error_after,
+        gain: c.gain,
+        gain_std: c.gain_std,
+        evidence: c.evidence.clone(),
+    }
+}
+
+/// Reorders the free parameters of a joint fit built as (base, b, a) into (base, a, b), where
+/// `with_a` is the free list of "base + a" and `base` that of the base state.
+fn reorder(mut st: State, with_a: &[FreeParam], base: &[FreeParam]) -> State {
+    let a_syms: Vec<FreeParam> = with_a[base.len()..].to_vec();
+    let mut free: Vec<FreeParam> = base.to_vec();
+    free.extend(a_syms.iter().cloned());
+    free.extend(
+        st.free[base.len()..]
+            .iter()
+            .filter(|p| !a_syms.contains(p))
+            .cloned(),
+    );
+    st.free = free;
+    st
 }
 
 /// Runs the whole diagnosis. `base` supplies the fixed parameters and the start of the fit; its
@@ -402,12 +598,22 @@ pub fn diagnose(
         .filter(|&i| causes[i].applies(&base, &data))
         .collect();
     let alpha_each = opts.alpha / applicable.len().max(1) as f64;
+    let ctx = Judge {
+        noise,
+        known_noise: opts.noise.is_some(),
+        n,
+        opts,
+    };
 
     let mut cur = baseline_state.clone();
     let mut accepted: Vec<usize> = Vec::new();
     let mut findings: Vec<Finding> = Vec::new();
     let mut candidates: Vec<Candidate> = Vec::new();
-    for round in 0..opts.max_findings.max(1) {
+    // Round-0 fits (each cause alone on the baseline): reused by the joint-pair search and the
+    // backward re-test of a two-cause model.
+    let mut alone: Vec<(usize, State)> = Vec::new();
+    let mut round = 0;
+    while round < opts.max_findings.max(1) {
         let todo: Vec<usize> = applicable
             .iter()
             .copied()
@@ -434,107 +640,183 @@ pub fn diagnose(
         let mut best: Option<(usize, f64)> = None;
         let mut round_cands = Vec::new();
         for (k, &ci) in todo.iter().enumerate() {
-            let st = &states[k];
-            let cause = causes[ci].as_ref();
-            let q = st.free.len() - cur.free.len();
-            let p_now = cur.free.len();
-            let drss = (cur.full.rss - st.full.rss).max(0.0);
-            let (test, statistic, d1, d2, pval) = if opts.noise.is_some() {
-                let lr = drss / (noise * noise);
-                (
-                    "likelihood ratio (chi2, known noise)",
-                    lr,
-                    q as f64,
-                    f64::NAN,
-                    stats::chi2_sf(lr, q as f64),
-                )
-            } else {
-                let d2 = n.saturating_sub(p_now + q).max(1) as f64;
-                let fstat = (drss / q as f64) / (st.full.rss / d2).max(1e-300);
-                (
-                    "F test (noise estimated)",
-                    fstat,
-                    q as f64,
-                    d2,
-                    stats::f_sf(fstat, q as f64, d2),
-                )
-            };
-            let (b, a) = paired(&cur.heldout, &st.heldout);
-            let (before, after) = (rms(&b), rms(&a));
-            let gain = 1.0 - after / before;
-            let (gain_sd, g05, g95) =
-                bootstrap_gain(&b, &a, opts.bootstrap, opts.seed.wrapping_add(ci as u64));
-            let significant = pval < alpha_each && gain >= opts.min_gain && g05 > 0.0;
-            let own: Vec<(String, f64)> = st.free[cur.free.len()..]
-                .iter()
-                .map(|fp| {
-                    (
-                        fp.symbol.clone(),
-                        st.full.model.get_symbol(&fp.symbol).unwrap_or(f64::NAN),
-                    )
-                })
-                .collect();
-            let text = format!(
-                "{}: in-sample RSS {:.4e} -> {:.4e} with {q} added parameter(s); {test} statistic {statistic:.2}, p = {pval:.2e} (threshold {alpha_each:.1e}); held-out rms {:.3}% -> {:.3}% (gain {:.2}, bootstrap 90% [{:.2}, {:.2}]; threshold {:.2})",
-                cause.name(),
-                cur.full.rss,
-                st.full.rss,
-                before * 100.0,
-                after * 100.0,
-                gain,
-                g05,
-                g95,
-                opts.min_gain
-            );
-            let ev = Evidence {
-                test: test.into(),
-                statistic,
-                dof1: d1,
-                dof2: d2,
-                p_value: pval,
-                alpha: alpha_each,
-                gain_threshold: opts.min_gain,
-                gain_ci90: [g05, g95],
-                rss_before: cur.full.rss,
-                rss_after: st.full.rss,
-                text,
-            };
-            round_cands.push(Candidate {
+            let c = ctx.judge(
+                causes[ci].name(),
+                &cur,
+                &states[k],
+                alpha_each,
                 round,
-                effect: cause.name().into(),
-                parameters: own.clone(),
-                heldout_rms_rel_error_before: before,
-                heldout_rms_rel_error_after: after,
-                gain,
-                gain_std: gain_sd,
-                significant,
-                evidence: ev,
-            });
-            if significant && best.is_none_or(|(_, g)| gain > g) {
-                best = Some((k, gain));
+                opts.seed.wrapping_add(ci as u64),
+            );
+            if c.significant && best.is_none_or(|(_, g)| c.gain > g) {
+                best = Some((k, c.gain));
             }
+            round_cands.push(c);
         }
-        let chosen = best.map(|(k, _)| k);
-        if let Some(k) = chosen {
-            let c = &round_cands[k];
-            findings.push(Finding {
-                effect: c.effect.clone(),
-                description: causes[todo[k]].description().into(),
-                parameters: c.parameters.iter().cloned().collect(),
-                heldout_rms_rel_error_before: c.heldout_rms_rel_error_before,
-                heldout_rms_rel_error_after: c.heldout_rms_rel_error_after,
-                gain: c.gain,
-                gain_std: c.gain_std,
-                evidence: c.evidence.clone(),
-            });
+        if round == 0 {
+            alone = todo.iter().copied().zip(states.iter().cloned()).collect();
         }
+        if let Some((k, _)) = best {
+            findings.push(finding(causes[todo[k]].as_ref(), &round_cands[k]));
+            candidates.extend(round_cands);
+            accepted.push(todo[k]);
+            cur = states.into_iter().nth(k).expect("chosen state");
+            round += 1;
+            continue;
+        }
+        // No single cause passes both tests, but two may do so together: two effects that each
+        // look like a baseline change (e.g. a pressure curvature and a pre-tension) can only be
+        // told apart when both are fitted. Tried among the causes whose in-sample test alone is
+        // significant, as a joint nested model (q = q_a + q_b) that must pass the same tests at a
+        // Bonferroni level split over the pairs too, and in which each member must be significant
+        // on top of the other (so no passenger joins a real effect).
+        let promising: Vec<usize> = (0..todo.len())
+            .filter(|&k| round_cands[k].evidence.p_value < alpha_each)
+            .collect();
         candidates.extend(round_cands);
-        match chosen {
-            Some(k) => {
-                accepted.push(todo[k]);
-                cur = states.into_iter().nth(k).expect("chosen state");
+        if promising.len() < 2 || round + 2 > opts.max_findings.max(2) {
+            break;
+        }
+        let pairs: Vec<(usize, usize)> = promising
+            .iter()
+            .enumerate()
+            .flat_map(|(i, &a)| promising[i + 1..].iter().map(move |&b| (a, b)))
+            .collect();
+        let alpha_pair = opts.alpha / (applicable.len() + pairs.len()).max(1) as f64;
+        let joint: Vec<State> = pairs
+            .par_iter()
+            .map(|&(a, b)| {
+                // Both orders (each member's DE on top of the other's fit); the better joint fit.
+                let fwd = extend(
+                    causes[todo[b]].as_ref(),
+                    &states[a],
+                    &base,
+                    &data,
+                    &full,
+                    &folds,
+                    opts,
+                    (round * 97 + 50 + todo[b]) as u64,
+                );
+                let rev = extend(
+                    causes[todo[a]].as_ref(),
+                    &states[b],
+                    &base,
+                    &data,
+                    &full,
+                    &folds,
+                    opts,
+                    (round * 97 + 50 + todo[a]) as u64,
+                );
+                if rev.full.rss < fwd.full.rss {
+                    // Keep the parameter order of `fwd` (a's, then b's) for reporting.
+                    reorder(rev, &states[a].free, &cur.free)
+                } else {
+                    fwd
+                }
+            })
+            .collect();
+        let mut best_pair: Option<(usize, f64, [Candidate; 2])> = None;
+        for (j, &(a, b)) in pairs.iter().enumerate() {
+            let (na, nb) = (causes[todo[a]].name(), causes[todo[b]].name());
+            let pair_name = format!("{na} + {nb} (joint)");
+            let both = ctx.judge(
+                &pair_name,
+                &cur,
+                &joint[j],
+                alpha_pair,
+                round,
+                opts.seed ^ 0x5a5a,
+            );
+            // Marginal of a: the pair against b alone; of b: against a alone.
+            let ma = ctx.judge(
+                na,
+                &states[b],
+                &joint[j],
+                alpha_each,
+                round,
+                opts.seed ^ 0xa1,
+            );
+            let mb = ctx.judge(
+                nb,
+                &states[a],
+                &joint[j],
+                alpha_each,
+                round,
+                opts.seed ^ 0xb2,
+            );
+            let marg_ok = |m: &Candidate| m.evidence.p_value < alpha_each && m.gain > 0.0;
+            let ok = both.significant && marg_ok(&ma) && marg_ok(&mb);
+            let gain = both.gain;
+            candidates.push(Candidate {
+                significant: ok,
+                ..both
+            });
+            if ok && best_pair.as_ref().is_none_or(|(_, g, _)| gain > *g) {
+                best_pair = Some((j, gain, [ma, mb]));
             }
-            None => break,
+        }
+        let Some((j, _, mut margs)) = best_pair else {
+            break;
+        };
+        let (a, b) = pairs[j];
+        // Ranked by each member's own (marginal) held-out gain.
+        let mut members = [(todo[a], 0usize), (todo[b], 1usize)];
+        if margs[1].gain > margs[0].gain {
+            members.swap(0, 1);
+        }
+        for &(ci, m) in &members {
+            margs[m].evidence.text = format!(
+                "{} (fitted jointly with the other cause of this round; on top of it)",
+                margs[m].evidence.text
+            );
+            findings.push(finding(causes[ci].as_ref(), &margs[m]));
+            accepted.push(ci);
+        }
+        cur = joint.into_iter().nth(j).expect("chosen pair");
+        round += 2;
+    }
+
+    // Backward re-test of a two-cause model: the first cause must still be significant on top of
+    // the second (it was chosen when the second was still missing and may have absorbed part of
+    // it). Its own round-0 fit of the second alone is the reduced model.
+    if accepted.len() == 2 {
+        let (first, second) = (accepted[0], accepted[1]);
+        if let Some((_, without)) = alone.iter().find(|(ci, _)| *ci == second) {
+            let m = ctx.judge(
+                causes[first].name(),
+                without,
+                &cur,
+                alpha_each,
+                round,
+                opts.seed ^ 0xbac,
+            );
+            let keep = m.evidence.p_value < alpha_each && m.gain > 0.0;
+            candidates.push(Candidate {
+                evidence: Evidence {
+                    text: format!(
+                        "backward re-test of {} on top of {}: {}",
+                        causes[first].name(),
+                        causes[second].name(),
+                        m.evidence.text
+                    ),
+                    ..m.evidence.clone()
+                },
+                significant: keep,
+                ..m
+            });
+            if !keep {
+                // The first cause was a stand-in for the second: keep the second alone.
+                findings.remove(0);
+                accepted.remove(0);
+                let sec = candidates
+                    .iter()
+                    .find(|c| c.round == 0 && c.effect == causes[second].name())
+                    .cloned();
+                if let Some(c) = sec {
+                    findings[0] = finding(causes[second].as_ref(), &c);
+                }
+                cur = without.clone();
+            }
         }
     }
 
@@ -594,6 +876,12 @@ pub fn diagnose(
             in_sample_rms_rel_error: rms(&cur.full.residuals),
             modes: extended_rows,
         },
+        frf: crate::frf::compare(
+            &baseline_state.full.model,
+            &cur.full.model,
+            &measured.frfs,
+            &measured.rows,
+        ),
         extended_model: cur.full.model.clone(),
         baseline_model: baseline_state.full.model.clone(),
         measured: measured.clone(),

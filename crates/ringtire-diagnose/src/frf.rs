@@ -1,5 +1,8 @@
-//! Radial point receptance of the modal model at belt angle 0 (drive and response at the same
-//! point, at the irregularity when there is one), for FRF overlays and synthetic FRFs.
+//! FRF input and output of the diagnosis: the identification of measured FRF sets into a modal
+//! table ([`measured_from_frfs`], through `ringtire-ident`), the radial point receptance of the
+//! modal model at belt angle 0 (drive and response at the same point, at the irregularity when
+//! there is one) for FRF overlays and synthetic FRFs, and the measured-vs-model FRF error
+//! ([`compare`]).
 //!
 //! H(ω) = Σ_n g_n · [(K_n(1 + 2iζ) − ω²M_n)⁻¹]₀₀ with g_n the radial gain of the harmonic
 //! (n²/(πR) for the ring: u_r = −u_θ' in-extensible). Structural damping with loss factor 2ζ,
@@ -7,8 +10,9 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
+use crate::error::DiagnoseError;
 use crate::model::TireModel;
-use crate::table::ModalRow;
+use crate::table::{Frf, Measured, ModalRow, same};
 
 /// Damping ratio used for the FRF: the median of the finite measured ones, else 0.03.
 pub fn damping_for(rows: &[ModalRow]) -> f64 {
@@ -60,4 +64,149 @@ pub fn point_receptance(
             h.norm()
         })
         .collect()
+}
+
+/// Measured vs model FRF agreement (report.json `frf`): over every measured point FRF and every
+/// line f > 0, the rms of log10(|H_model|/|H_measured|) (0 = identical; 0.1 ≈ 26 % amplitude
+/// error), for the baseline and the extended model, both with the same damping ratio.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct FrfComparison {
+    pub baseline_rms_log10_error: f64,
+    pub extended_rms_log10_error: f64,
+    /// Damping ratio of both model FRFs ([`damping_for`]).
+    pub damping_ratio: f64,
+    /// Number of FRF lines compared.
+    pub lines: usize,
+}
+
+fn rms_log10(model: &TireModel, frfs: &[Frf], rows: &[ModalRow]) -> (f64, usize) {
+    let (mut s, mut m) = (0.0, 0usize);
+    for f in frfs {
+        let h = point_receptance(model, f.pressure_pa, &f.freq_hz, rows);
+        for ((&fr, &hm), &hp) in f.freq_hz.iter().zip(&f.magnitude).zip(&h) {
+            if fr > 0.0 && hm > 0.0 && hp > 0.0 && hm.is_finite() && hp.is_finite() {
+                s += (hp / hm).log10().powi(2);
+                m += 1;
+            }
+        }
+    }
+    ((s / m.max(1) as f64).sqrt(), m)
+}
+
+/// Compares the measured point FRFs with both models; None without FRFs.
+pub fn compare(
+    baseline: &TireModel,
+    extended: &TireModel,
+    frfs: &[Frf],
+    rows: &[ModalRow],
+) -> Option<FrfComparison> {
+    if frfs.is_empty() {
+        return None;
+    }
+    let (b, lines) = rms_log10(baseline, frfs, rows);
+    let (e, _) = rms_log10(extended, frfs, rows);
+    (lines > 0).then(|| FrfComparison {
+        baseline_rms_log10_error: b,
+        extended_rms_log10_error: e,
+        damping_ratio: damping_for(rows),
+        lines,
+    })
+}
+
+/// What [`measured_from_frfs`] did.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct FrfIdentification {
+    /// Operating points (pressure, speed) identified separately.
+    pub operating_points: usize,
+    /// Poles selected by the stabilisation diagram.
+    pub poles: usize,
+    /// Labelled (n, family known) modes kept for the diagnosis.
+    pub labelled: usize,
+    /// Poles dropped because their shape could not be labelled.
+    pub unlabelled: usize,
+}
+
+/// FRF input: every operating point of `sets` through the identification module
+/// (`ringtire_ident::ema::identify`: LSCE / LSCF / pLSCF poles, stabilisation, LSFD shapes,
+/// labels) into a modal table, plus the belt-radial drive-point FRF of each standing operating
+/// point (converted to receptance |H|/ω^k, m/N) for the measured-vs-model overlays. Unlabelled
+/// poles are dropped and counted (the diagnosis compares labelled modes).
+pub fn measured_from_frfs(
+    sets: &[ringtire_ident::frf::FrfSet],
+    opts: &ringtire_ident::ema::EmaOptions,
+) -> Result<(Measured, FrfIdentification), DiagnoseError> {
+    use ringtire_ident::frf::{Direction, FrfSet, Ring};
+    let bad = |reason: String| DiagnoseError::Parse {
+        file: "FRF set".into(),
+        line: 0,
+        reason,
+    };
+    let mut table = ringtire::modal_table::ModalTable { rows: Vec::new() };
+    let mut frfs = Vec::new();
+    let mut info = FrfIdentification {
+        operating_points: 0,
+        poles: 0,
+        labelled: 0,
+        unlabelled: 0,
+    };
+    for set in sets {
+        set.validate().map_err(bad)?;
+        // One identification per operating point.
+        let mut ops: Vec<(f64, f64)> = Vec::new();
+        for c in &set.channels {
+            if !ops
+                .iter()
+                .any(|&(p, v)| same(p, c.pressure_pa) && same(v, c.speed_mps))
+            {
+                ops.push((c.pressure_pa, c.speed_mps));
+            }
+        }
+        for (p, v) in ops {
+            let idx: Vec<usize> = (0..set.channels.len())
+                .filter(|&i| {
+                    same(set.channels[i].pressure_pa, p) && same(set.channels[i].speed_mps, v)
+                })
+                .collect();
+            let sub = FrfSet {
+                freq_hz: set.freq_hz.clone(),
+                channels: idx.iter().map(|&i| set.channels[i].clone()).collect(),
+                data: idx.iter().map(|&i| set.data[i].clone()).collect(),
+            };
+            let r = ringtire_ident::ema::identify(&sub, opts)
+                .map_err(|e| bad(format!("identification at {p} Pa, {v} m/s failed: {e}")))?;
+            info.operating_points += 1;
+            info.poles += r.table.rows.len();
+            for row in r.table.rows {
+                if row.n.is_some() && row.family.is_some() {
+                    info.labelled += 1;
+                    table.rows.push(row);
+                } else {
+                    info.unlabelled += 1;
+                }
+            }
+            let drive = sub.channels.iter().position(|c| {
+                c.response == c.reference
+                    && c.response.ring == Ring::Belt
+                    && c.response.direction == Direction::Radial
+            });
+            if let (Some(c), true) = (drive, v == 0.0) {
+                let k = sub.channels[c].quantity.power();
+                let (freq_hz, magnitude): (Vec<f64>, Vec<f64>) = sub
+                    .freq_hz
+                    .iter()
+                    .zip(&sub.data[c])
+                    .filter(|(f, _)| **f > 0.0)
+                    .map(|(&f, h)| (f, h.norm() / (2.0 * std::f64::consts::PI * f).powi(k)))
+                    .unzip();
+                frfs.push(Frf {
+                    pressure_pa: p,
+                    freq_hz,
+                    magnitude,
+                });
+            }
+        }
+    }
+    let mut measured = Measured::from_table(&table, "FRF identification", "")?;
+    measured.frfs = frfs;
+    Ok((measured, info))
 }

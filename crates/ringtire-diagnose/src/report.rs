@@ -118,6 +118,8 @@ pub struct Report {
     pub findings: Vec<Finding>,
     pub candidates: Vec<Candidate>,
     pub extended: Extended,
+    /// For FRF input: measured point FRFs against the baseline and the extended model.
+    pub frf: Option<crate::frf::FrfComparison>,
     #[serde(skip)]
     pub extended_model: TireModel,
     #[serde(skip)]
@@ -264,6 +266,12 @@ impl Report {
             pct(self.extended.heldout_rms_rel_error_after),
             if self.measured.frfs.is_empty() { "" } else { ", `frf_overlay.svg`" }
         ));
+        if let Some(f) = &self.frf {
+            s.push_str(&format!(
+                "\n## FRF\n\nMeasured point FRFs against the models ({} lines, damping ratio {:.3}): rms log10 amplitude error {:.3} (baseline) → {:.3} (extended). Overlay: `frf_overlay.svg`.\n",
+                f.lines, f.damping_ratio, f.baseline_rms_log10_error, f.extended_rms_log10_error
+            ));
+        }
         s
     }
 }

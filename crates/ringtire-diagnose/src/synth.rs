@@ -6,9 +6,16 @@
 //! one or two hidden causes from the catalogue.
 //!
 //! Magnitude, "detectable but not obvious": the effect's signature on the relative frequencies,
-//! after removing what the baseline parameters can absorb (a noise-free baseline refit of the
-//! extended model's frequencies), has an rms of t·σ with t drawn from [1.0, 2.0]. The baseline therefore
-//! misses by only 1.4-2.2× the noise, yet χ² sees it (N ≈ 60-150 modes).
+//! after removing what the baseline parameters (and the other hidden causes' parameters) can
+//! absorb (a noise-free refit of the extended model's frequencies from two starts), has an rms of
+//! t·σ with t drawn from [1.0, 2.0]. The baseline therefore misses by only 1.4-2.2× the noise, yet
+//! χ² sees it: the expected likelihood-ratio gain is ≈ N·t² ≥ 60 against a χ²_q threshold of
+//! ≈ 20 (N ≈ 60-250 modes). [`SynthCase::strength`] records the achieved t (within 10 % of the
+//! drawn one). When a cause's largest physical magnitude cannot reach t·σ (a cavity coupling at its
+//! positive-definiteness limit against ~1 % noise) the case's noise is lowered to what keeps t.
+//!
+//! Rotating runs ([`SynthOptions::rotating`]) add one pressure at one speed with the fixed-frame
+//! forward/backward split modes.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -24,6 +31,8 @@ use crate::table::{Frf, Measured, ModalRow};
 pub enum Hidden {
     /// One cause drawn at random from the catalogue (not `ring_coupling`, which is a model switch).
     Random,
+    /// Two distinct causes drawn at random from the catalogue (same pool as `Random`).
+    RandomPair,
     /// No effect: noise only.
     Null,
     /// These causes, by name.
@@ -55,26 +64,41 @@ fn gauss(rng: &mut ChaCha8Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
 }
 
-/// Noise-free rows of a model at the given pressures (doublets as two rows when split).
-fn clean_rows(model: &TireModel, pressures: &[f64], n_min: usize) -> Vec<ModalRow> {
+/// Noise-free rows of a model at the given operating points (pressure Pa, speed m/s): doublets
+/// as two rows when split; at speed > 0 the fixed-frame backward (−1) and forward (+1) waves.
+fn clean_rows(model: &TireModel, ops: &[(f64, f64)], n_min: usize) -> Vec<ModalRow> {
     let mut rows = Vec::new();
-    for &p in pressures {
-        for m in model.modes(p, 0.0) {
+    for &(p, v) in ops {
+        for m in model.modes(p, v) {
             if m.family == 0 || m.n < n_min || !m.freq_hz.is_finite() {
                 continue;
             }
             rows.push(ModalRow {
                 pressure_pa: p,
-                speed_mps: 0.0,
+                speed_mps: v,
                 n: m.n,
                 family: m.family,
-                direction: 0,
+                direction: m.direction,
                 freq_hz: m.freq_hz,
                 damping_ratio: f64::NAN,
             });
         }
     }
     rows
+}
+
+/// Options of [`generate_with`].
+#[derive(Clone, Debug, Default)]
+pub struct SynthOptions {
+    /// Some(true/false) forces FRFs on/off; None: ~30 % of cases have them.
+    pub frf: Option<bool>,
+    /// Add a rotating run: one of the pressures also measured at a speed drawn from 8-25 m/s,
+    /// with the fixed-frame forward/backward split modes (`direction` ±1). (One rotating
+    /// operating point: the core's rotating eigenproblem costs ~10× the standing one per fit
+    /// evaluation.) The nonuniformity is not
+    /// drawn then: a spinning irregularity makes the fixed-frame system time-periodic, which the
+    /// modal model (and the core's simulator) does not represent.
+    pub rotating: bool,
 }
 
 /// Sets a cause's parameters from a strength s ∈ [0, 1] along a random but fixed direction.
@@ -111,26 +135,53 @@ fn set_strength(cause: &str, model: &mut TireModel, s: f64, dir: &[f64; 4], cavi
 }
 
 /// Unabsorbable rms of the effect: the noise-free extended model's frequencies ("data") refitted
-/// with the baseline (its free parameters, LM from the plain truth); rms of what remains.
+/// with the baseline (its free parameters); rms of what remains. The refit starts both from the
+/// plain truth and from the nominal parameters (where `diagnose` starts) and keeps the better: a
+/// single local start can miss a baseline optimum that absorbs more of the effect, which would
+/// overstate the effect's detectability.
 fn unabsorbed_rms(
-    plain: &TireModel,
+    starts: &[&TireModel],
     ext: &TireModel,
-    pressures: &[f64],
+    ops: &[(f64, f64)],
     n_min: usize,
     free: &[FreeParam],
 ) -> f64 {
-    let rows = clean_rows(ext, pressures, n_min);
+    let rows = clean_rows(ext, ops, n_min);
     let prob = Problem::new(rows);
     let budget = crate::fitting::Budget {
-        lm_iter: 40,
+        lm_iter: 60,
         ..Default::default()
     };
-    let out = crate::fitting::fit(plain, free, &prob, 0, 0, budget);
-    (out.rss / prob.rows.len().max(1) as f64).sqrt()
+    let rss = starts
+        .iter()
+        .map(|s| crate::fitting::fit(s, free, &prob, 0, 0, budget).rss)
+        .filter(|r| r.is_finite())
+        .fold(f64::INFINITY, f64::min);
+    (rss / prob.rows.len().max(1) as f64).sqrt()
 }
 
 /// Generates the case of `seed`. `with_frf` forces FRFs on (otherwise ~30 % of cases have them).
 pub fn generate(seed: u64, hidden: &Hidden, with_frf: Option<bool>) -> SynthCase {
+    generate_with(
+        seed,
+        hidden,
+        &SynthOptions {
+            frf: with_frf,
+            rotating: false,
+        },
+    )
+}
+
+/// Lower end of the relative noise range.
+const NOISE_MIN: f64 = 0.002;
+/// Attempts at drawing a hidden cause whose achieved strength matches its drawn t (see below).
+const STRENGTH_ATTEMPTS: usize = 8;
+/// Accepted |achieved/t − 1| of the strength calibration.
+const STRENGTH_TOLERANCE: f64 = 0.1;
+
+/// [`generate`] with all options.
+pub fn generate_with(seed: u64, hidden: &Hidden, opts: &SynthOptions) -> SynthCase {
+    let with_frf = opts.frf;
     let mut rng =
         ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x2545_F491_4F6C_DD1D).wrapping_add(17));
     let base = if rng.gen_bool(0.5) {
@@ -156,74 +207,130 @@ pub fn generate(seed: u64, hidden: &Hidden, with_frf: Option<bool>) -> SynthCase
     }
     let mut pressures: Vec<f64> = idx[..k].iter().map(|&i| grid[i]).collect();
     pressures.sort_by(f64::total_cmp);
-    let noise = rng.gen_range(0.002..0.01);
+    let mut noise = rng.gen_range(NOISE_MIN..0.01);
     let n_min = if rng.gen_bool(0.5) { 0 } else { 1 };
+    let mut ops: Vec<(f64, f64)> = pressures.iter().map(|&p| (p, 0.0)).collect();
+    if opts.rotating {
+        let v = rng.gen_range(8.0..25.0);
+        let p = pressures[rng.gen_range(0..pressures.len())];
+        ops.push((p, v));
+    }
+    let pool: Vec<&str> = [
+        "cavity",
+        "pressure_nonlinearity",
+        "sidewall_pretension",
+        "nonuniformity",
+        "hub_compliance",
+    ]
+    .into_iter()
+    .filter(|c| !(opts.rotating && *c == "nonuniformity"))
+    .collect();
     let names: Vec<String> = match hidden {
         Hidden::Null => Vec::new(),
-        Hidden::Random => {
-            let all = [
-                "cavity",
-                "pressure_nonlinearity",
-                "sidewall_pretension",
-                "nonuniformity",
-                "hub_compliance",
-            ];
-            vec![all[rng.gen_range(0..all.len())].to_string()]
+        Hidden::Random => vec![pool[rng.gen_range(0..pool.len())].to_string()],
+        Hidden::RandomPair => {
+            let a = rng.gen_range(0..pool.len());
+            let b = (a + rng.gen_range(1..pool.len())) % pool.len();
+            vec![pool[a].to_string(), pool[b].to_string()]
         }
         Hidden::Given(v) => v.clone(),
     };
     let causes = catalogue();
-    let mut strength = Vec::new();
+    let mut unabsorbed = Vec::new();
     let mut truth_parameters = Vec::new();
+    // Parameters of the causes already hidden: free in the detectability refit of the next one,
+    // so "detectable" means "not absorbable by the baseline plus the other hidden causes".
+    let mut placed: Vec<FreeParam> = Vec::new();
+    let data = crate::causes::DataSummary {
+        pressures: pressures.len(),
+        has_n0: n_min == 0,
+        ..Default::default()
+    };
     for name in &names {
         let Some(cause) = causes.iter().find(|c| c.name() == name) else {
             continue;
         };
-        let dir: [f64; 4] = std::array::from_fn(|_| {
-            let m: f64 = rng.gen_range(0.3..1.0);
-            if rng.gen_bool(0.5) { m } else { -m }
-        });
-        let cavity_c = rng.gen_range(300.0..390.0);
-        let t = rng.gen_range(1.0..2.0);
         let plain = truth.clone();
-        let data = crate::causes::DataSummary {
-            pressures: pressures.len(),
-            ..Default::default()
-        };
-        let free = baseline_free(&plain, &data);
-        let with = |s: f64| {
-            let mut m = plain.clone();
-            cause.enable(&mut m);
-            set_strength(name, &mut m, s, &dir, cavity_c);
-            m
-        };
-        // Bisection on s for unabsorbed rms = t·σ (monotone in s over the searched range).
-        let (mut lo, mut hi) = (0.0, 1.0);
-        for _ in 0..14 {
-            let mid = 0.5 * (lo + hi);
-            let u = unabsorbed_rms(&plain, &with(mid), &pressures, n_min, &free);
-            if u.is_finite() && u < t * noise {
-                lo = mid
+        let mut free = baseline_free(&plain, &data);
+        free.extend(placed.iter().cloned());
+        // Bisection on s for unabsorbed rms = t·σ. The unabsorbed rms is not always monotone or
+        // continuous in s (a cavity mode crossing a structural one relabels the pair), so the
+        // bisection can end on a jump: the achieved strength is checked and the draw (direction,
+        // c, t) repeated when it misses t by more than STRENGTH_TOLERANCE. The recorded strength is
+        // the achieved one, never the requested one.
+        // (|achieved/t − 1|, model, achieved unabsorbed rms)
+        let mut best: Option<(f64, TireModel, f64)> = None;
+        for _ in 0..STRENGTH_ATTEMPTS {
+            let dir: [f64; 4] = std::array::from_fn(|_| {
+                let m: f64 = rng.gen_range(0.3..1.0);
+                if rng.gen_bool(0.5) { m } else { -m }
+            });
+            let cavity_c = rng.gen_range(300.0..390.0);
+            let t = rng.gen_range(1.0..2.0);
+            let with = |s: f64| {
+                let mut m = plain.clone();
+                cause.enable(&mut m);
+                set_strength(name, &mut m, s, &dir, cavity_c);
+                m
+            };
+            let u_of = |s: f64| unabsorbed_rms(&[&plain, &base], &with(s), &ops, n_min, &free);
+            // The strongest physical magnitude (s = 1) cannot reach t·σ (e.g. a cavity coupling at
+            // its positive-definiteness limit against 1 % noise): use it and record what it reaches.
+            let u1 = u_of(1.0);
+            if u1.is_finite() && u1 < t * noise {
+                // Then the case's noise is lowered to u1/t (kept ≥ the 0.2 % floor of the range):
+                // the case stays "detectable" by the same criterion instead of silently weaker.
+                noise = (u1 / t).max(NOISE_MIN);
+                best = Some((0.0, with(1.0), u1));
+                break;
+            }
+            let (mut lo, mut hi) = (0.0, 1.0);
+            let (mut u_lo, mut u_hi) = (0.0, f64::NAN);
+            for _ in 0..14 {
+                let mid = 0.5 * (lo + hi);
+                let u = u_of(mid);
+                if u.is_finite() && u < t * noise {
+                    (lo, u_lo) = (mid, u);
+                } else {
+                    (hi, u_hi) = (mid, u);
+                }
+            }
+            if u_hi.is_nan() {
+                u_hi = u_of(hi);
+            }
+            let (s, u) = if (u_hi / (t * noise) - 1.0).abs() < (u_lo / (t * noise) - 1.0).abs() {
+                (hi, u_hi)
             } else {
-                hi = mid
+                (lo, u_lo)
+            };
+            let miss = (u / (t * noise) - 1.0).abs();
+            if !miss.is_finite() {
+                continue;
+            }
+            if best.as_ref().is_none_or(|b| miss < b.0) {
+                best = Some((miss, with(s), u));
+            }
+            if miss <= STRENGTH_TOLERANCE {
+                break;
             }
         }
-        truth = with(0.5 * (lo + hi));
-        strength.push(t);
-        for fp in cause.parameters(
-            &base,
-            &crate::causes::DataSummary {
-                has_n0: n_min == 0,
-                ..data
-            },
-        ) {
+        let Some((_, model, achieved)) = best else {
+            continue;
+        };
+        truth = model;
+        unabsorbed.push(achieved);
+        let own = cause.parameters(&base, &data);
+        for fp in &own {
             truth_parameters.push((
                 fp.symbol.clone(),
                 truth.get_symbol(&fp.symbol).unwrap_or(f64::NAN),
             ));
         }
+        placed.extend(cause.extra_baseline(&base, &data));
+        placed.extend(own);
     }
-    let mut rows = clean_rows(&truth, &pressures, n_min);
+    let strength: Vec<f64> = unabsorbed.iter().map(|u| u / noise).collect();
+    let mut rows = clean_rows(&truth, &ops, n_min);
     for r in rows.iter_mut() {
         r.freq_hz *= 1.0 + noise * gauss(&mut rng);
         let w = 2.0 * std::f64::consts::PI * r.freq_hz;
@@ -264,7 +371,8 @@ pub fn generate(seed: u64, hidden: &Hidden, with_frf: Option<bool>) -> SynthCase
 pub fn ring_data_for_beam(seed: u64, pressures: &[f64], noise: f64) -> (TireModel, Measured) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let truth = TireModel::gl073a();
-    let mut rows = clean_rows(&truth, pressures, 1);
+    let ops: Vec<(f64, f64)> = pressures.iter().map(|&p| (p, 0.0)).collect();
+    let mut rows = clean_rows(&truth, &ops, 1);
     for r in rows.iter_mut() {
         r.freq_hz *= 1.0 + noise * gauss(&mut rng);
         r.damping_ratio = f64::NAN;

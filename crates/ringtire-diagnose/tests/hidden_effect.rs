@@ -14,9 +14,10 @@ const SEEDS: u64 = 50;
 /// single cases up to ~2σ, so each case must stay below 2.25σ and the median below 1.3σ.
 const AFTER_MAX_SIGMA: f64 = 2.25;
 const AFTER_MEDIAN_SIGMA: f64 = 1.3;
-/// At most this many seeds may miss (target: none; the known miss is seed 10, a cavity coupling
-/// at the highest noise, 0.95 %), and a miss must be a `none` verdict, never a wrong cause.
-const MAX_MISSES: usize = 1;
+// No seed may miss: every seed must name its cause. (Seed 10 used to miss: its cavity coupling,
+// at its positive-definiteness limit, reached only 0.78 σ of unabsorbable signature against
+// 0.95 % noise, an expected χ² gain of N·t² ≈ 48 but a held-out gain of 0.13 < 0.15. The
+// generator now lowers such a case's noise so that the drawn t ∈ [1, 2] holds, see `synth`.)
 
 #[test]
 fn hidden_effect_is_named_fitted_and_removed_for_50_seeds() {
@@ -64,16 +65,8 @@ fn hidden_effect_is_named_fitted_and_removed_for_50_seeds() {
     for f in &failures {
         println!("miss: {f}");
     }
-    let wrong: Vec<&String> = failures
-        .iter()
-        .filter(|f| !f.contains("verdict 'none'"))
-        .collect();
     assert!(
-        wrong.is_empty(),
-        "wrong cause, bad parameters or held-out error:\n{wrong:?}"
-    );
-    assert!(
-        failures.len() <= MAX_MISSES,
+        failures.is_empty(),
         "{} of {SEEDS} seeds failed:\n{}",
         failures.len(),
         failures.join("\n")

@@ -4,15 +4,20 @@ mod common;
 
 use rayon::prelude::*;
 use ringtire_diagnose::diagnose;
-use ringtire_diagnose::synth::{Hidden, generate};
+use ringtire_diagnose::synth::{Hidden, SynthOptions, generate_with};
 
+/// 64 standing cases and 6 with a rotating run (forward/backward split modes).
 #[test]
 fn null_data_yields_none_for_every_seed() {
-    let seeds = 40u64;
+    let seeds = 70u64;
     let bad: Vec<String> = (1000..1000 + seeds)
         .into_par_iter()
         .filter_map(|seed| {
-            let case = generate(seed, &Hidden::Null, Some(false));
+            let opts = SynthOptions {
+                frf: Some(false),
+                rotating: seed >= 1064,
+            };
+            let case = generate_with(seed, &Hidden::Null, &opts);
             match diagnose(&case.measured, &case.base, &common::options_for(&case)) {
                 Ok(r) if r.verdict == "none" && r.findings.is_empty() => None,
                 Ok(r) => Some(format!(

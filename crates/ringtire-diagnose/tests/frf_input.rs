@@ -1,0 +1,105 @@
+//! FRF input (issue 5): FRF sets synthesised from a tyre with a hidden sidewall pre-tension go
+//! through the identification module (`ringtire-ident` LSCE: poles, stabilisation, LSFD shapes,
+//! labels) into a modal table; the diagnosis names the cause, and the extended model's point FRF
+//! is closer to the measured one than the baseline's (report.json `frf`).
+
+use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
+use ringtire::params::{DampingModel, OperatingPoint};
+use ringtire_diagnose::frf::measured_from_frfs;
+use ringtire_diagnose::synth::{Hidden, generate};
+use ringtire_diagnose::{DiagnoseOptions, diagnose};
+use ringtire_ident::ema::{EmaOptions, Estimator};
+use ringtire_ident::frf::{Direction, Point, Quantity, Ring};
+use ringtire_ident::lsce::LsceOptions;
+use ringtire_ident::synth::{add_noise, ring_points, synthesize};
+
+/// Modal damping of the synthetic FRFs (a hammer-test value).
+const ZETA: f64 = 0.02;
+/// Relative complex noise on the FRFs (× channel rms).
+const FRF_NOISE: f64 = 0.005;
+
+#[test]
+fn frf_input_is_identified_diagnosed_and_the_extended_frf_fits_better() {
+    let case = generate(
+        21,
+        &Hidden::Given(vec!["sidewall_pretension".into()]),
+        Some(false),
+    );
+    let mut params = case.truth.to_params().unwrap();
+    params.damping.model = DampingModel::Modal;
+    params.damping.zeta = ZETA;
+    let mut pressures: Vec<f64> = case.measured.rows.iter().map(|r| r.pressure_pa).collect();
+    pressures.sort_by(f64::total_cmp);
+    pressures.dedup();
+    // 0-400 Hz covers n = 1..8 of both families of both tyres; 16 belt + 16 sidewall radial
+    // sensors resolve n ≤ 7 unaliased (the labeller's wave-number fit), drive point at 0°.
+    let freq: Vec<f64> = (0..=2048).map(|k| k as f64 * 400.0 / 2048.0).collect();
+    let mut resp = ring_points(Ring::Belt, Direction::Radial, 16, 0.0);
+    resp.extend(ring_points(Ring::Sidewall, Direction::Radial, 16, 0.0));
+    let opts = ModelOptions {
+        harmonics: 8,
+        frame: Frame::Fixed,
+        wheel: WheelBc::Fixed,
+        inextensible: true,
+    };
+    let sets: Vec<_> = pressures
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| {
+            let op = OperatingPoint {
+                pressure_pa: p,
+                speed_mps: 0.0,
+            };
+            let mut s = synthesize(
+                &params,
+                &op,
+                &opts,
+                &freq,
+                &resp,
+                &[Point::belt_radial(0.0)],
+                Quantity::Accelerance,
+            )
+            .unwrap();
+            add_noise(&mut s, FRF_NOISE, 100 + i as u64);
+            s
+        })
+        .collect();
+    let ema = EmaOptions {
+        estimator: Estimator::Lsce,
+        poles: LsceOptions {
+            max_order: 40,
+            f_lower: 20.0,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let (measured, info) = measured_from_frfs(&sets, &ema).unwrap();
+    println!("{info:?}; {} rows", measured.rows.len());
+    assert_eq!(info.operating_points, pressures.len());
+    assert_eq!(measured.frfs.len(), pressures.len());
+    let structural = measured.rows.iter().filter(|r| r.family != 0).count();
+    assert!(
+        structural >= 12 * pressures.len(),
+        "only {structural} labelled structural modes identified"
+    );
+    let rep = diagnose(&measured, &case.base, &DiagnoseOptions::default()).unwrap();
+    println!(
+        "verdict {} findings {:?}",
+        rep.verdict,
+        rep.findings.iter().map(|f| &f.effect).collect::<Vec<_>>()
+    );
+    assert_eq!(rep.verdict, "sidewall_pretension");
+    let f = rep.frf.as_ref().expect("FRF comparison for FRF input");
+    println!("{f:?}");
+    assert!(
+        f.extended_rms_log10_error < f.baseline_rms_log10_error,
+        "extended FRF error {} not below baseline {}",
+        f.extended_rms_log10_error,
+        f.baseline_rms_log10_error
+    );
+    let json: serde_json::Value = serde_json::from_str(&rep.to_json()).unwrap();
+    assert!(
+        json["frf"]["extended_rms_log10_error"].as_f64().unwrap()
+            < json["frf"]["baseline_rms_log10_error"].as_f64().unwrap()
+    );
+}
