@@ -806,7 +806,7 @@ mod fast {
         Some(d)
     }
 
-    /// Ω = 0, in-extensible, any extension, without assembling: the real half-size system of
+    /// In-extensible, any extension, without assembling: the real half-size system of
     /// the phase-changed coordinates of [`harmonic`] reduced to (V, V_s) = (u_θ, u_sθ) amplitudes
     /// (u_r = −nV, D§5.4), plus the wheel coordinate (x* at n = 1, γ at n = 0; hub compliance or
     /// wheel free) and the cavity amplitude a (n ≥ 1), with the terms of `harmonic::assemble`:
@@ -814,9 +814,11 @@ mod fast {
     /// A nonuniformity (Δm, k at θ0) splits the cos/sin pair: rotating the angle origin to θ0
     /// (which leaves the axisymmetric part unchanged) puts Δm on u_θ of one member (shape A) and
     /// Δm, k on u_r of the other (shape B: n²Δm, n²k on V), each solved as its own real system.
-    /// Labels as the shape classifier of `modes`: family 0 when wheel + cavity hold more than half
-    /// of Σ M_ii x_i², else 1 if V·V_s ≥ 0 (belt and sidewall in phase), 2 otherwise.
-    /// `false` (nothing pushed) when not applicable or not solvable here.
+    /// Labels as the shape classifier of `modes`: family 0 when the wheel or the cavity alone
+    /// holds more than half of Σ M_ii x_i², else 1 if V·V_s ≥ 0 (belt and sidewall in phase), 2.
+    /// Spinning (Ω ≠ 0, n ≥ 1) adds the gyroscopic terms (belt, sidewall, wheel; the cavity air
+    /// co-rotates without Coriolis) and goes through [`spinning_modes`]; n = 0 has none after the
+    /// reduction. `false` (nothing pushed) when not applicable or not solvable here.
     pub(super) fn inextensible_static(
         params: &TireParams,
         op: &OperatingPoint,
@@ -824,10 +826,13 @@ mod fast {
         n: usize,
         push: &mut dyn FnMut(ModeKey, f64),
     ) -> bool {
-        if !opts.inextensible || op.omega(params) != 0.0 {
+        let omega = op.omega(params);
+        let spinning = omega != 0.0 && n > 0;
+        // A spinning nonuniformity has no exact modal form (frozen mass, `block_modes`).
+        if !opts.inextensible || (omega != 0.0 && params.extensions.nonuniformity.is_some()) {
             return false;
         }
-        let c = coeffs(params, op.pressure_pa, 0.0, n, true);
+        let c = coeffs(params, op.pressure_pa, omega, n, true);
         let nf = n as f64;
         let f = c.f;
         // phase-changed 4×4 (ur, ut', usr, ust') as in `harmonic`, reduced by ur = −nV, usr = −nV_s
@@ -850,11 +855,34 @@ mod fast {
                 kk[i][j] = f * sum;
             }
         }
+        // gyroscopic H = i·G' of the phase-changed form (as `harmonic`), reduced the same way
+        let mut hh = [[0.0f64; 4]; 4];
+        if spinning {
+            let (hb, hs) = (2.0 * omega * c.rho_b * f, 2.0 * omega * c.rho_s * f);
+            let h4 = [
+                [0.0, hb, 0.0, 0.0],
+                [hb, 0.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, hs],
+                [0.0, 0.0, hs, 0.0],
+            ];
+            for i in 0..2 {
+                for j in 0..2 {
+                    let mut sum = 0.0;
+                    for p in 0..4 {
+                        for q in 0..4 {
+                            sum += t[p][i] * h4[p][q] * t[q][j];
+                        }
+                    }
+                    hh[i][j] = sum;
+                }
+            }
+        }
         let mut mm = [0.0f64; 4];
         mm[0] = f * c.rho_b * (1.0 + nf * nf);
         mm[1] = f * c.rho_s * (1.0 + nf * nf);
         let mut d = 2;
-        let mut extra = [false; 4];
+        // 0 ring, 1 wheel, 2 cavity (the classifier's energy groups)
+        let mut extra = [0u8; 4];
         let e = &params.extensions;
         if crate::harmonic::wheel_present(params, opts) && n <= 1 {
             let wp = &params.wheel;
@@ -867,12 +895,15 @@ mod fast {
                 kk[1][d] = -2.0 * PI * c.kt2 * rw;
             } else {
                 mm[d] = wp.mass_kg;
-                kk[d][d] = PI * (c.kr2 + c.kt2) + hub.map_or(0.0, |h| h.translational_n_per_m);
+                kk[d][d] = PI * (c.kr2 + c.kt2) - wp.mass_kg * omega * omega
+                    + hub.map_or(0.0, |h| h.translational_n_per_m);
+                // wheel Coriolis −2Ωm_w J on (x*, y*) ↦ H = −2Ωm_w
+                hh[d][d] = -2.0 * omega * wp.mass_kg;
                 // usr = −nV_s couples through −πk_r2, ust' = V_s through the J-term πk_θ2
                 kk[1][d] = PI * (nf * c.kr2 + c.kt2);
             }
             kk[d][1] = kk[1][d];
-            extra[d] = true;
+            extra[d] = 1;
             d += 1;
         }
         if let (Some(cav), true) = (e.cavity.as_ref(), n >= 1) {
@@ -886,8 +917,11 @@ mod fast {
             kk[0][d] = nf * kc;
             kk[d][0] = nf * kc;
             kk[0][0] += nf * nf * kc;
-            extra[d] = true;
+            extra[d] = 2;
             d += 1;
+        }
+        if spinning {
+            return spinning_modes(&kk, &hh, &mm, &extra, d, n, omega, opts.frame, push);
         }
         // (Δm on V, Δk on V) per reported member
         let mut variants = [(0.0f64, 0.0f64); 2];
@@ -943,22 +977,11 @@ mod fast {
                     continue;
                 }
                 // x = M^-½ v; energies M_ii x_i² = v_i²
-                let (mut ring, mut tot) = (0.0, 0.0);
+                let mut e = [0.0f64; 3];
                 for i in 0..d {
-                    let e = v[i][col] * v[i][col];
-                    tot += e;
-                    if !extra[i] {
-                        ring += e;
-                    }
+                    e[extra[i] as usize] += v[i][col] * v[i][col];
                 }
-                let share = if tot > 0.0 { ring / tot } else { 1.0 };
-                let family = if share < 0.5 {
-                    0
-                } else if v[0][col] * v[1][col] / (mv[0] * mv[1]).sqrt() >= 0.0 {
-                    1
-                } else {
-                    2
-                };
+                let (share, family) = label(e, v[0][col] * v[1][col]);
                 found[len] = (lam.sqrt() / (2.0 * PI), family, share);
                 len += 1;
             }
@@ -977,6 +1000,156 @@ mod fast {
             );
         }
         true
+    }
+
+    /// Rotating in-extensible harmonic n ≥ 1 with wheel and/or cavity coordinates: roots ω of
+    /// (K + ωH − ω²M)z = 0 through the Hermitian-definite linearisation of [`lin_roots`]
+    /// (K ≻ 0), solved with eigenvectors by Jacobi so that the modes can be labelled as the
+    /// classifier of `modes` does (displacement z = L⁻ᵀy₁). ω > 0 travels forward in the
+    /// rotating frame; the fixed frame adds nΩ (D§6). `false` if K is not positive definite.
+    #[allow(clippy::too_many_arguments)]
+    fn spinning_modes(
+        kk: &[[f64; 4]; 4],
+        hh: &[[f64; 4]; 4],
+        mm: &[f64; 4],
+        extra: &[u8; 4],
+        d: usize,
+        n: usize,
+        omega: f64,
+        frame: Frame,
+        push: &mut dyn FnMut(ModeKey, f64),
+    ) -> bool {
+        let mut l = [[0.0f64; 4]; 4];
+        for i in 0..d {
+            for j in 0..=i {
+                let mut sum = kk[i][j];
+                for p in 0..j {
+                    sum -= l[i][p] * l[j][p];
+                }
+                if i == j {
+                    if sum.is_nan() || sum <= 0.0 {
+                        return false;
+                    }
+                    l[i][i] = sum.sqrt();
+                } else {
+                    l[i][j] = sum / l[j][j];
+                }
+            }
+        }
+        let mut w = [[0.0f64; 4]; 4];
+        for c in 0..d {
+            for i in c..d {
+                let mut sum = if i == c { 1.0 } else { 0.0 };
+                for p in c..i {
+                    sum -= l[i][p] * w[p][c];
+                }
+                w[i][c] = sum / l[i][i];
+            }
+        }
+        // C = [[−W H Wᵀ, W M^½], [M^½ Wᵀ, 0]] (2d × 2d, symmetric), eigenvalues μ = 1/ω
+        let mut cm = [[0.0f64; 8]; 8];
+        for i in 0..d {
+            for j in 0..d {
+                let mut sum = 0.0;
+                for p in 0..=i {
+                    for q in 0..=j {
+                        sum += w[i][p] * hh[p][q] * w[j][q];
+                    }
+                }
+                cm[i][j] = -sum;
+            }
+            for j in 0..=i {
+                let v = w[i][j] * mm[j].sqrt();
+                cm[i][d + j] = v;
+                cm[d + j][i] = v;
+            }
+        }
+        for i in 0..d {
+            for j in 0..i {
+                let v = 0.5 * (cm[i][j] + cm[j][i]);
+                cm[i][j] = v;
+                cm[j][i] = v;
+            }
+        }
+        let mut v = [[0.0f64; 8]; 8];
+        if !jacobi(&mut cm, &mut v, 2 * d) {
+            return false;
+        }
+        let nf = n as f64;
+        let shift = if frame == Frame::Fixed {
+            nf * omega
+        } else {
+            0.0
+        };
+        let scale = {
+            let kmax = kk.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
+            let mmin = mm[..d].iter().fold(f64::INFINITY, |s, x| s.min(*x));
+            (kmax / mmin).sqrt() + nf * omega.abs()
+        };
+        let mut found = [(0.0f64, 0u8, 0i8, 0.0f64); 8];
+        let mut len = 0;
+        for col in 0..2 * d {
+            let mu = cm[col][col];
+            if !mu.is_finite() {
+                return false;
+            }
+            if mu == 0.0 {
+                continue;
+            }
+            let wf = 1.0 / mu + shift;
+            if wf.abs() < 1e-6 * scale {
+                continue;
+            }
+            // z = Wᵀ y₁; kinetic weights M_ii z_i²
+            let mut z = [0.0f64; 4];
+            for (i, zi) in z.iter_mut().enumerate().take(d) {
+                for p in i..d {
+                    *zi += w[p][i] * v[p][col];
+                }
+            }
+            let mut e = [0.0f64; 3];
+            for i in 0..d {
+                e[extra[i] as usize] += mm[i] * z[i] * z[i];
+            }
+            let (share, family) = label(e, z[0] * z[1]);
+            found[len] = (
+                wf.abs() / (2.0 * PI),
+                family,
+                if wf > 0.0 { 1 } else { -1 },
+                share,
+            );
+            len += 1;
+        }
+        let found = &mut found[..len];
+        found.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for &(freq_hz, family, direction, share) in found.iter() {
+            push(
+                ModeKey {
+                    n,
+                    family,
+                    direction,
+                    freq_hz,
+                },
+                share,
+            );
+        }
+        true
+    }
+
+    /// Structural share and family from the kinetic energies [ring, wheel, cavity] and the sign
+    /// of V·V_s, by the rules of `classify`: family 0 when the cavity or the wheel alone holds
+    /// more than half, else 1 (in phase, V·V_s ≥ 0) or 2.
+    fn label(e: [f64; 3], in_phase: f64) -> (f64, u8) {
+        let tot = e[0] + e[1] + e[2];
+        let share = if tot > 0.0 { e[0] / tot } else { 1.0 };
+        let family = if e[2] > 0.5 * tot || e[1] > 0.5 * tot {
+            0
+        } else if in_phase >= 0.0 {
+            1
+        } else {
+            2
+        };
+        (share, family)
     }
 
     /// Cyclic Jacobi on the leading d×d of the symmetric `a`: on return the diagonal holds the
@@ -1199,17 +1372,115 @@ mod tests {
     use super::fast::sym_eigenvalues;
     use nalgebra::SMatrix;
 
-    /// The in-extensible Ω = 0 fast path with extensions (cavity, hub compliance, free wheel,
-    /// nonuniformity, their combinations and their neutral "enabled but off" points) gives the
-    /// labels of `modes`, frequencies within 1e-9 of `modes` and of an independent real symmetric
-    /// solve of the assembled block, and a structural share that is 1 without extra DOFs and
-    /// < 0.5 exactly for the modes `modes` labels wheel or cavity. (Extensible blocks with
-    /// extensions go through `block_modes` itself.)
+    /// Fast path vs `modes` at one point; returns the number of modes compared.
+    fn compare_one(
+        p: &crate::params::TireParams,
+        op: &crate::params::OperatingPoint,
+        opts: &crate::harmonic::ModelOptions,
+        ctx: &str,
+    ) -> usize {
+        use super::{ModeKey, StructuralMode, modes, structural_frequencies, structural_modes};
+        let mut q = p.clone();
+        q.damping.model = crate::params::DampingModel::None;
+        let mut full = modes(&q, op, opts);
+        let mut fast: Vec<ModeKey> = Vec::new();
+        structural_frequencies(p, op, opts, &mut fast);
+        let mut with_share: Vec<StructuralMode> = Vec::new();
+        structural_modes(p, op, opts, &mut with_share);
+        assert_eq!(full.len(), fast.len(), "{ctx}\n{full:?}\n{fast:?}");
+        assert_eq!(fast.len(), with_share.len(), "{ctx}");
+        // ties (n = 1 in the fixed frame: no split) may come in either order
+        full.sort_by(|a, b| {
+            (a.n, a.family, a.direction)
+                .cmp(&(b.n, b.family, b.direction))
+                .then(a.freq_hz.total_cmp(&b.freq_hz))
+        });
+        fast.sort_by(|a, b| {
+            (a.n, a.family, a.direction)
+                .cmp(&(b.n, b.family, b.direction))
+                .then(a.freq_hz.total_cmp(&b.freq_hz))
+        });
+        with_share.sort_by(|a, b| {
+            let (a, b) = (a.key, b.key);
+            (a.n, a.family, a.direction)
+                .cmp(&(b.n, b.family, b.direction))
+                .then(a.freq_hz.total_cmp(&b.freq_hz))
+        });
+        // Independent reference at rest: nalgebra's real symmetric solver on L⁻¹KL⁻ᵀ of the
+        // assembled block. Both are backward stable, so they agree to ~ε·(f_max/f)² (a stiff
+        // hub or cavity mode sets f_max).
+        let reference: Option<Vec<Vec<f64>>> = (op.speed_mps == 0.0).then(|| {
+            (0..=opts.harmonics)
+                .map(|n| {
+                    let b = crate::harmonic::assemble(&q, op, opts, n);
+                    let li = b.m.clone().cholesky().unwrap().l().try_inverse().unwrap();
+                    let a = &li * &b.k * li.transpose();
+                    let a = (&a + a.transpose()) * 0.5;
+                    a.symmetric_eigen()
+                        .eigenvalues
+                        .iter()
+                        .map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+                        .collect()
+                })
+                .collect()
+        });
+        for ((a, b), c) in full.iter().zip(&fast).zip(&with_share) {
+            assert_eq!(
+                (a.n, a.family, a.direction),
+                (b.n, b.family, b.direction),
+                "{ctx}: {} vs {b:?}",
+                a.label
+            );
+            if let Some(reference) = &reference {
+                let fmax = reference.iter().flatten().fold(0.0f64, |s, v| s.max(*v));
+                let near = reference[b.n]
+                    .iter()
+                    .fold(f64::INFINITY, |s, r| s.min((r - b.freq_hz).abs()));
+                let tol = 1e-12_f64.max(4.0 * f64::EPSILON * (fmax / b.freq_hz).powi(2));
+                assert!(
+                    near / b.freq_hz < tol,
+                    "{ctx}: {b:?} vs reference {:?}",
+                    reference[b.n]
+                );
+            }
+            assert!(
+                ((a.freq_hz - b.freq_hz) / a.freq_hz).abs() < 1e-9,
+                "{ctx}: {} {} vs {b:?}",
+                a.label,
+                a.freq_hz
+            );
+            assert_eq!(c.key, *b, "{ctx}");
+            // the share of `modes`' shape (the energy weights of its classifier)
+            let block = crate::harmonic::assemble(&q, op, opts, a.n);
+            let share = super::structural_share(&block, &a.shape);
+            assert!(
+                (c.structural_fraction - share).abs() < 1e-6,
+                "{ctx}: {} share {} vs {share}",
+                a.label,
+                c.structural_fraction
+            );
+            if a.label.contains("cavity") || a.label.contains("wheel") {
+                assert!(c.structural_fraction < 0.5, "{ctx}: {}", a.label);
+            }
+            assert!(
+                (0.0..=1.0 + 1e-12).contains(&c.structural_fraction),
+                "{ctx}"
+            );
+        }
+        full.len()
+    }
+
+    /// The in-extensible fast path with extensions (cavity, hub compliance, free wheel,
+    /// nonuniformity, their combinations and their neutral "enabled but off" points; at rest and
+    /// spinning, rotating and fixed frame) gives the labels of `modes`, frequencies within 1e-9
+    /// of `modes` (and at rest of an independent real symmetric solve of the assembled block),
+    /// and a structural share that is 1 without extra DOFs and < 0.5 exactly for the modes
+    /// `modes` labels wheel or cavity. (Extensible blocks with extensions, and a spinning
+    /// nonuniformity, go through `block_modes` itself.)
     #[test]
     fn inextensible_static_fast_path_equals_modes_for_extensions() {
-        use super::{ModeKey, StructuralMode, modes, structural_frequencies, structural_modes};
-        use crate::harmonic::{ModelOptions, WheelBc};
-        use crate::params::{DampingModel, OperatingPoint, TireParams};
+        use crate::harmonic::{Frame, ModelOptions, WheelBc};
+        use crate::params::{OperatingPoint, TireParams};
         let sets: [&[(&str, f64)]; 9] = [
             &[("cav_k", 3e5), ("cav_R", 0.45), ("cav_m", 0.5)],
             &[("k_hub", 5e7), ("k_hub_rot", 2e6)],
@@ -1228,79 +1499,24 @@ mod tests {
                 p.set_symbol(s, *v).unwrap();
             }
             for wheel in [WheelBc::Fixed, WheelBc::Free] {
-                let opts = ModelOptions {
-                    inextensible: true,
-                    wheel,
-                    ..ModelOptions::default()
-                };
-                for pressure in [0.3e6, 0.8e6] {
-                    let op = OperatingPoint {
-                        pressure_pa: pressure,
-                        speed_mps: 0.0,
+                for (speed, frame) in [
+                    (0.0, Frame::Rotating),
+                    (60.0 / 3.6, Frame::Rotating),
+                    (60.0 / 3.6, Frame::Fixed),
+                ] {
+                    let opts = ModelOptions {
+                        inextensible: true,
+                        wheel,
+                        frame,
+                        ..ModelOptions::default()
                     };
-                    let mut q = p.clone();
-                    q.damping.model = DampingModel::None;
-                    let full = modes(&q, &op, &opts);
-                    let mut fast: Vec<ModeKey> = Vec::new();
-                    structural_frequencies(&p, &op, &opts, &mut fast);
-                    let mut with_share: Vec<StructuralMode> = Vec::new();
-                    structural_modes(&p, &op, &opts, &mut with_share);
-                    let ctx = format!("case {case} {opts:?} p={pressure}");
-                    assert_eq!(full.len(), fast.len(), "{ctx}\n{full:?}\n{fast:?}");
-                    assert_eq!(fast.len(), with_share.len(), "{ctx}");
-                    // Independent reference: nalgebra's real symmetric solver on L⁻¹KL⁻ᵀ of
-                    // the assembled block. Both are backward stable, so they agree to
-                    // ~ε·(f_max/f)² (a stiff hub or cavity mode sets f_max).
-                    let mut reference = Vec::new();
-                    for n in 0..=opts.harmonics {
-                        let b = crate::harmonic::assemble(&q, &op, &opts, n);
-                        let li = b.m.clone().cholesky().unwrap().l().try_inverse().unwrap();
-                        let a = &li * &b.k * li.transpose();
-                        let a = (&a + a.transpose()) * 0.5;
-                        let ev = a.symmetric_eigen().eigenvalues;
-                        reference.push(
-                            ev.iter()
-                                .map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
-                                .collect::<Vec<f64>>(),
-                        );
-                    }
-                    let fmax = reference.iter().flatten().fold(0.0f64, |s, v| s.max(*v));
-                    for ((a, b), c) in full.iter().zip(&fast).zip(&with_share) {
-                        assert_eq!(
-                            (a.n, a.family, a.direction),
-                            (b.n, b.family, b.direction),
-                            "{ctx}: {} vs {b:?}",
-                            a.label
-                        );
-                        let near = reference[b.n]
-                            .iter()
-                            .fold(f64::INFINITY, |s, r| s.min((r - b.freq_hz).abs()));
-                        let tol = 1e-12_f64.max(4.0 * f64::EPSILON * (fmax / b.freq_hz).powi(2));
-                        assert!(
-                            near / b.freq_hz < tol,
-                            "{ctx}: {b:?} vs reference {:?}",
-                            reference[b.n]
-                        );
-                        assert!(
-                            ((a.freq_hz - b.freq_hz) / a.freq_hz).abs() < 1e-9,
-                            "{ctx}: {} {} vs {b:?}",
-                            a.label,
-                            a.freq_hz
-                        );
-                        assert_eq!(c.key, *b, "{ctx}");
-                        let extra = a.label.contains("cavity") || a.label.contains("wheel");
-                        assert_eq!(
-                            c.structural_fraction < 0.5,
-                            extra,
-                            "{ctx}: {} share {}",
-                            a.label,
-                            c.structural_fraction
-                        );
-                        assert!(
-                            (0.0..=1.0 + 1e-12).contains(&c.structural_fraction),
-                            "{ctx}"
-                        );
-                        checked += 1;
+                    for pressure in [0.3e6, 0.8e6] {
+                        let op = OperatingPoint {
+                            pressure_pa: pressure,
+                            speed_mps: speed,
+                        };
+                        let ctx = format!("case {case} {opts:?} p={pressure} v={speed}");
+                        checked += compare_one(&p, &op, &opts, &ctx);
                     }
                 }
             }
