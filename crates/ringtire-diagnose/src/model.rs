@@ -8,12 +8,14 @@
 //!   extension adds the wheel DOFs, the Eq. 47 pressure law, and every extension of
 //!   `ringtire::extensions` (cavity, quadratic pressure law, sidewall pre-tension, nonuniformity,
 //!   hub compliance) as assembled by `ringtire::harmonic::assemble`. Speed > 0: fixed (Eulerian)
-//!   frame, i.e. the frequencies a stationary sensor sees (D§6).
+//!   frame, i.e. the frequencies a stationary sensor sees (D§6); n = 0 stays standing, and a
+//!   spinning nonuniformity is the core's frozen-mass approximation (standing modes only).
 //! * `Beam`: `ringtire::beam::BeamParams` (Eq. 1, corrected per E21) with the Eq. 47 springs;
 //!   radial only, no rotation, no extension terms (Eq. 1 has none).
 //!
 //! Geometry convention of this crate: R_s = L1 = L2 = r_w = R (D§8 default). Units: SI;
 //! frequencies in Hz.
+
 use nalgebra::{DMatrix, DVector};
 use ringtire::beam::BeamParams;
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
