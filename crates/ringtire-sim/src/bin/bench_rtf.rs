@@ -68,6 +68,10 @@ fn main() {
         Some("avx2") => Kernels::Avx2Fma,
         _ => Kernels::Avx512,
     };
+    if args.iter().any(|a| a == "--stations") {
+        station_study();
+        return;
+    }
     let mut ns: Vec<usize> = args.iter().filter_map(|a| a.parse().ok()).collect();
     if ns.is_empty() {
         ns = vec![8, 16, 32, 64];
@@ -180,6 +184,58 @@ fn main() {
                 e.outputs().fz_hub_n
             },
             r.outputs().fz_hub_n
+        );
+    }
+}
+
+/// `--stations`: accuracy and cost of the contact station count P (window ±0.5 rad) on the
+/// cleat run of the tests (N = 16, 15 mm, 10 × 20 mm cleat, 30 km/h), against P = 256: the
+/// static Fz, the Fz peak and dip, the Fx swing (N) and the time per internal step.
+fn station_study() {
+    let v = 30.0 / 3.6;
+    let lead = 0.5 * v + 0.6;
+    let dur = (lead + 0.25) / v + 0.12;
+    let run = |p: usize| {
+        let mut cfg = SlaveConfig::default_for(TireParams::gl073a());
+        cfg.contact.points = p;
+        let t0 = Instant::now();
+        let tab = ringtire_sim::scenarios::cleat(cfg, v, 0.015, 0.010, 0.020, lead, dur, 2e-4)
+            .expect("cleat");
+        let wall = t0.elapsed().as_secs_f64();
+        let (fz, fx, tr) = (
+            tab.column("fz_hub_n"),
+            tab.column("fx_hub_n"),
+            tab.column("travel_m"),
+        );
+        let i_set = tr.iter().position(|&s| s > lead - 0.6).unwrap_or(0);
+        let i_in = tr.iter().position(|&s| s > lead - 0.25).unwrap_or(0);
+        let i_out = tr.iter().position(|&s| s > lead + 0.25).unwrap_or(fz.len());
+        let fz0 = fz[i_set..i_in].iter().sum::<f64>() / (i_in - i_set).max(1) as f64;
+        let w = &fz[i_in..i_out];
+        let x = &fx[i_in..i_out];
+        let mx = |a: &[f64]| a.iter().cloned().fold(f64::MIN, f64::max);
+        let mn = |a: &[f64]| a.iter().cloned().fold(f64::MAX, f64::min);
+        ([fz0, mx(w), mn(w), mn(x), mx(x)], wall / (dur / 1e-4) * 1e6)
+    };
+    let (r256, _) = run(256);
+    println!(
+        "P    Fz0      Fz_max   Fz_min   Fx_min   Fx_max   max|diff| vs P=256 [N] (% of Fz0)  us/step(incl. 0.2 ms outputs)"
+    );
+    for p in [16usize, 24, 32, 48, 64, 128, 256] {
+        let (r, us) = run(p);
+        let d = r
+            .iter()
+            .zip(&r256)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "{p:<4} {:<8.1} {:<8.1} {:<8.1} {:<8.1} {:<8.1} {d:<8.1} ({:.2} %)                  {us:.2}",
+            r[0],
+            r[1],
+            r[2],
+            r[3],
+            r[4],
+            100.0 * d / r256[0]
         );
     }
 }
