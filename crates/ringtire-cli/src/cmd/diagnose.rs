@@ -1,9 +1,16 @@
 //! `ringtire diagnose`: what the model gets wrong on measured modal data, which physical effect
-//! of the catalogue explains it, and the held-out gain (`ringtire_diagnose::diagnose`).
+//! of the catalogue explains it, and the held-out gain (`ringtire_diagnose::diagnose`). The data
+//! are a modal-table CSV, or FRFs (one UFF58 / FRF-CSV file or a directory of them), which go
+//! through the identification module into a modal table first; the report then also compares
+//! the measured drive-point FRFs with the baseline and the extended model.
+
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use ringtire::TireParams;
+use ringtire_diagnose::frf::measured_from_frfs;
 use ringtire_diagnose::{DiagnoseOptions, Measured, TireModel, diagnose};
+use ringtire_ident::ema::EmaOptions;
 
 use crate::args::DiagnoseArgs;
 use crate::common;
@@ -20,13 +27,90 @@ pub fn model_from(p: &TireParams) -> TireModel {
     m
 }
 
+/// FRF files of a directory (UFF58 `.uff`/`.unv` or the FRF CSV), sorted by name.
+fn frf_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read directory {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.is_file()
+                && p.extension().and_then(|e| e.to_str()).is_some_and(|e| {
+                    matches!(e.to_ascii_lowercase().as_str(), "csv" | "uff" | "unv")
+                })
+        })
+        .collect();
+    v.sort();
+    if v.is_empty() {
+        anyhow::bail!(
+            "{}: no FRF file (.csv, .uff, .unv) in the directory",
+            dir.display()
+        );
+    }
+    Ok(v)
+}
+
+/// FRF sets through the identification module (LSCE, poles above 20 Hz) into a modal table.
+fn from_frfs(paths: &[PathBuf]) -> Result<Measured> {
+    let sets = paths
+        .iter()
+        .map(|p| crate::cmd::ema::load(p).with_context(|| format!("reading FRFs {}", p.display())))
+        .collect::<Result<Vec<_>>>()?;
+    let mut o = EmaOptions::default();
+    o.poles.f_lower = 20.0;
+    let sp = common::spinner("identifying modes from the FRFs (ringtire-ident)");
+    let r = measured_from_frfs(&sets, &o);
+    sp.finish_and_clear();
+    let (m, info) = r.context("modal identification of the FRF input")?;
+    eprintln!(
+        "identified {} labelled modes ({} unlabelled poles dropped) at {} operating point(s)",
+        info.labelled, info.unlabelled, info.operating_points
+    );
+    Ok(m)
+}
+
+/// Relative 1-σ frequency noise assumed for FRF input when `--noise` is not given.
+const FRF_DEFAULT_NOISE: f64 = 0.002;
+
+/// The measured data: a modal-table CSV, one FRF file, or a directory of FRF files; `true` when
+/// the data came from FRFs.
+fn load_measured(path: &Path) -> Result<(Measured, bool)> {
+    if path.is_dir() {
+        return Ok((from_frfs(&frf_files(path)?)?, true));
+    }
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    match Measured::from_csv_str(&text, &path.display().to_string()) {
+        Ok(m) => Ok((m, false)),
+        Err(table_err) => from_frfs(&[path.to_path_buf()])
+            .map(|m| (m, true))
+            .map_err(|frf_err| {
+                anyhow::anyhow!(
+                    "{} is neither a modal table ({table_err}) nor an FRF file ({frf_err:#})",
+                    path.display()
+                )
+            }),
+    }
+}
+
 pub fn run(a: &DiagnoseArgs) -> Result<()> {
     let params = common::load_params(&a.p)?;
-    let text = std::fs::read_to_string(&a.data)
-        .with_context(|| format!("cannot read {}", a.data.display()))?;
-    let measured = Measured::from_csv_str(&text, &a.data.display().to_string())?;
+    let (measured, from_frf) = load_measured(&a.data)?;
+    // Frequencies identified from one FRF set scatter far less than the same tyre between tests
+    // (temperature, mounting); estimating the noise from such residuals would let any cause
+    // absorb identification bias (e.g. damped vs undamped frequency, ζ²/2 ≈ 2e-4). Without
+    // --noise, FRF input is judged against FRF_DEFAULT_NOISE, a test-to-test repeatability.
+    let noise = match (a.noise, from_frf) {
+        (Some(s), _) => Some(s),
+        (None, true) => {
+            eprintln!(
+                "FRF input without --noise: judging against {FRF_DEFAULT_NOISE} relative frequency noise"
+            );
+            Some(FRF_DEFAULT_NOISE)
+        }
+        (None, false) => None,
+    };
     let opts = DiagnoseOptions {
-        noise: a.noise,
+        noise,
         seed: a.seed,
         ..DiagnoseOptions::default()
     };
