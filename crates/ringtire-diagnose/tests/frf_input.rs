@@ -97,6 +97,17 @@ fn frf_input_is_identified_diagnosed_and_the_extended_frf_fits_better() {
         f.extended_rms_log10_error,
         f.baseline_rms_log10_error
     );
+    // The overlay plot (measured, baseline and extended FRF per pressure) is written.
+    let dir = std::env::temp_dir().join(format!("ringtire-diagnose-frf-{}", std::process::id()));
+    let files = rep.write(&dir).unwrap();
+    for name in ["frf_overlay.svg", "frf_overlay.png"] {
+        assert!(files.iter().any(|f| f.ends_with(name)), "missing {name}");
+    }
+    let svg = std::fs::read_to_string(dir.join("frf_overlay.svg")).unwrap();
+    assert!(svg.contains("measured") && svg.contains("baseline") && svg.contains("extended"));
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(md.contains("## FRF"));
+    let _ = std::fs::remove_dir_all(&dir);
     let json: serde_json::Value = serde_json::from_str(&rep.to_json()).unwrap();
     assert!(
         json["frf"]["extended_rms_log10_error"].as_f64().unwrap()
