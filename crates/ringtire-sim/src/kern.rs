@@ -2,11 +2,23 @@
 //!
 //! Every kernel is `#[inline(always)]` and written on fixed 8-wide chunks (tables padded with
 //! zeros to a multiple of [`LANES`]), so LLVM vectorises it for the target features of the
-//! function it is inlined into. [`crate::slave::TireSlave`] instantiates its step twice: the
-//! baseline (x86-64 SSE2, `F = false`, `a·b + c` with two roundings) and, when the CPU reports
-//! AVX2 and FMA at construction, inside one `#[target_feature(enable = "avx2,fma")]` function
-//! with `F = true` (`mul_add`, one rounding). The two differ at round-off level only. The
-//! baseline never calls `mul_add`: without hardware FMA that is a libm call.
+//! function it is inlined into. [`crate::slave::TireSlave`] compiles its step three times
+//! ([`crate::Kernels`]): the baseline (x86-64 SSE2, `F = false`, `a·b + c` with two roundings)
+//! and, inside `#[target_feature(enable = "avx2,fma")]` / `"avx512f,avx2,fma"` functions,
+//! with `F = true` (`mul_add`, one rounding); the best one the CPU reports at construction is
+//! used. They differ at round-off level only (AVX2 and AVX-512 agree bit for bit: same
+//! operation order). The baseline never calls `mul_add`: without hardware FMA that is a libm
+//! call. Why `unsafe` appears in this crate (beside the FMI layer's FFI): calling a
+//! `#[target_feature]` function is `unsafe`; the three dispatch points in `slave.rs` and
+//! [`fma_peak_gflops`] call them only below [`crate::Kernels::available`] (runtime CPUID), which
+//! is the whole soundness argument. No intrinsics with pointers, no raw memory access.
+//!
+//! Patterns that keep LLVM's vectoriser at full width (checked on the generated code): partial
+//! sums as separately named `[f64; 8]` arrays (indexed nested arrays or a reference picked at
+//! run time end up scalar on the stack), results stored as arrays rather than reduced
+//! horizontally inside the kernel, lanes = stations / sensors / harmonics rather than dot
+//! products, and no closures inside the target-feature functions (a closure is not inlined
+//! there and its `mul_add` would become a libm call).
 
 /// Chunk width of the kernels (one AVX-512 or two AVX2 registers of f64).
 pub const LANES: usize = 8;

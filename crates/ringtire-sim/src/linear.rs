@@ -276,7 +276,7 @@ pub fn rk4_step<F: Fn(f64, &mut [f64])>(
 /// Exact quadratic integral over one free step: returns `W` (2d × 2d) with
 /// `∫₀ʰ x(t)ᵀ Q x(t) dt = x0ᵀ W x0` for `ẋ = A x` (Van Loan 1978:
 /// `exp([[−Aᵀ, Q], [0, A]] h) = [[F11, F12], [0, F22]]`, `W = F22ᵀ F12`).
-/// Used for the exact dissipated work `∫ q̇ᵀ C q̇ dt` (Q = blockdiag(0, 2C)/2·2 = [[0,0],[0,C]]).
+/// Used for the exact dissipated work `∫ q̇ᵀ C q̇ dt` (`Q = [[0, 0], [0, C]]`).
 pub fn quadratic_integral(cb: &ContinuousBlock, q: &[f64], h: f64) -> Result<Vec<f64>, ExpmError> {
     let s = 2 * cb.d;
     let n = 2 * s;

@@ -177,7 +177,7 @@ fn roll(s: &mut TireSlave, t: f64, v: f64, z: f64, r: f64) {
 
 /// Free rolling on a flat road at `speed_mps` with the hub at `-deflection_m`, spin from
 /// [`free_rolling_omega`] (no drive torque): the hub is lowered in 0.1 s, then rolled for
-/// `duration_s`. Columns as [`HUB_COLS`].
+/// `duration_s`. Columns: t_s, fx_hub_n, fz_hub_n, my_hub_nm, contact_length_m, contact_center_m, deflection_m, energy_j.
 pub fn flat_rolling(
     cfg: SlaveConfig,
     speed_mps: f64,
@@ -314,7 +314,7 @@ pub fn cleat_with_road(
 
 /// Pressure step: standing tyre at `-deflection_m`, the inflation pressure jumps from p0 to
 /// `p1_pa` at `t_step_s` (the Eq. 47 stiffnesses and the belt pre-tension change, the matrices
-/// are rebuilt). Columns as [`HUB_COLS`] plus the pressure.
+/// are rebuilt). Columns as [`flat_rolling`] plus the pressure.
 pub fn pressure_step(
     cfg: SlaveConfig,
     deflection_m: f64,

@@ -25,6 +25,13 @@
 //! simplification, error ≈ ring mass × longitudinal acceleration in Fx). Hub z is measured from
 //! the position at which the unloaded tyre touches a road of height 0.
 //! Outputs `fx_hub_n`, `fz_hub_n`, `my_hub_nm` are what the tyre exerts ON the wheel centre.
+//!
+//! # Kernels
+//! The step (exact and RK4 reference) and the output evaluation run in the best compilation
+//! the CPU supports ([`Kernels`], runtime detection; the binary itself targets baseline
+//! x86-64, so the FMU stays portable). Results of the compilations differ at round-off level;
+//! scenarios that amplify round-off (a tyre dropped onto the road: stations switching with
+//! damping) differ accordingly between machines with and without AVX2/FMA.
 
 use crate::blocks::{BlockFrame, Coord};
 use crate::contact::{ContactParams, Road};

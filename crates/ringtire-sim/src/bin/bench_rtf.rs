@@ -1,12 +1,17 @@
 //! Real-time factor of `TireSlave` and exact-step vs RK4-baseline speed-up.
 //!
-//! `cargo run --release -p ringtire-sim --bin bench_rtf` (one thread). For N = 8, 16, 32, 64:
-//! rolling at 30 km/h, 15 mm deflection, contact active, 10 kHz internal rate, communication step
-//! 1 ms; prints wall time per simulated second, RTF, µs per internal step and the estimated flops
-//! per internal step (modal step: 2×2 rotations, V⁻¹Γ0 f, the V rows of the belt coefficients;
-//! contact: skip bound, u_r at the stations actually evaluated, rates and projection at the
-//! contact stations), then the RK4 reference (contact at every stage, step limited by
-//! ω_max·h ≤ 2.5) on the same model. Run it pinned: `taskset -c 1 target/release/bench_rtf`.
+//! `cargo build --release -p ringtire-sim --bin bench_rtf && taskset -c 1 target/release/bench_rtf`
+//! (one thread, pinned). For N = 8, 16, 32, 64 (or the N given as arguments): rolling at
+//! 30 km/h, 15 mm deflection, contact active, 10 kHz internal rate, communication step 1 ms;
+//! prints the best of 40 windows of 0.1 s simulated (and the median): wall time per simulated
+//! second, RTF, µs per internal step, the useful flops per internal step (see [`flops`]) and
+//! the achieved GFLOP/s, then the split into the marginal cost of one sub-step (10 ms
+//! communication steps) and the fixed cost of one communication step (outputs, x = V z). The
+//! first line gives the kernel compilation used and this core's measured FMA throughput in
+//! it. Then the RK4 reference (contact at every stage, step limited by ω_max·h ≤ 2.5, same
+//! kernels) on the same model and the exact-step speed-up over it.
+//! Options: `--kernels=baseline|avx2|avx512` (cap), `--no-rk4`, `--stations` (accuracy and
+//! cost of the contact station count on the cleat run, against 256 stations).
 
 use ringtire::params::TireParams;
 use ringtire_sim::{Kernels, SlaveConfig, TireSlave};
