@@ -1,6 +1,7 @@
 //! The hidden-effect suite (issue 5): 50 seeded cases, each with one cause from the catalogue
 //! hidden in generated modal data; `diagnose` must name it, fit its parameters close to the truth,
-//! and bring the held-out error down to the noise level. A failure prints the seed.
+//! and bring the held-out error down to the noise level; with FRFs, the extended model's FRF must
+//! match the measured one better than the baseline's. A failure prints the seed.
 
 mod common;
 
@@ -37,6 +38,17 @@ fn hidden_effect_is_named_fitted_and_removed_for_50_seeds() {
                     ));
                 }
                 common::check_parameters(&case, &rep, &effect)?;
+                // Cases with FRFs (~30 %): the extended model's point FRF must match the
+                // measured one better than the baseline's.
+                if !case.measured.frfs.is_empty() {
+                    let f = rep.frf.as_ref().ok_or("FRF input but no FRF comparison")?;
+                    if f.extended_rms_log10_error >= f.baseline_rms_log10_error {
+                        return Err(format!(
+                            "extended FRF log10 error {:.4} not below baseline {:.4}",
+                            f.extended_rms_log10_error, f.baseline_rms_log10_error
+                        ));
+                    }
+                }
                 let after = rep.findings[0].heldout_rms_rel_error_after / case.noise;
                 if after > AFTER_MAX_SIGMA {
                     return Err(format!(
