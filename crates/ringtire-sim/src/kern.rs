@@ -136,7 +136,8 @@ pub fn col8x2<const F: bool>(
 
 /// Projection of station loads on the harmonics: `q_r = Σ_j qr_j t_j`, `q_t = Σ_j qt_j t_j`
 /// for the stations j in `js` (rows `t_j = trig[j·kp..]`, kp a multiple of [`LANES`]),
-/// harmonics in lanes. Overwrites `q_r`, `q_t` (length kp).
+/// harmonics in lanes, the station sum in registers (one chunk of 8 harmonics at a time; the
+/// chunks are independent chains). Overwrites `q_r`, `q_t` (length kp).
 #[inline(always)]
 pub fn project<const F: bool>(
     trig: &[f64],
@@ -147,27 +148,24 @@ pub fn project<const F: bool>(
     q_r: &mut [f64],
     q_t: &mut [f64],
 ) {
-    q_r.fill(0.0);
-    q_t.fill(0.0);
-    for j in js {
-        let t = &trig[j * kp..(j + 1) * kp];
-        let (ca, cb) = (qr[j], qt[j]);
-        for ((x, a), b) in t
-            .chunks_exact(LANES)
-            .zip(q_r.chunks_exact_mut(LANES))
-            .zip(q_t.chunks_exact_mut(LANES))
-        {
-            // through local arrays: LLVM then vectorises at full register width
-            let (mut av, mut bv) = ([0.0; LANES], [0.0; LANES]);
-            av.copy_from_slice(a);
-            bv.copy_from_slice(b);
+    let (qr, qt) = (&qr[js.clone()], &qt[js.clone()]);
+    for ((c, or), ot) in (0..kp)
+        .step_by(LANES)
+        .zip(q_r.chunks_exact_mut(LANES))
+        .zip(q_t.chunks_exact_mut(LANES))
+    {
+        let (mut ar, mut at) = ([0.0; LANES], [0.0; LANES]);
+        let mut o = js.start * kp + c;
+        for (cr, ct) in qr.iter().zip(qt) {
+            let t = &trig[o..o + LANES];
             for i in 0..LANES {
-                av[i] = mla::<F>(ca, x[i], av[i]);
-                bv[i] = mla::<F>(cb, x[i], bv[i]);
+                ar[i] = mla::<F>(*cr, t[i], ar[i]);
+                at[i] = mla::<F>(*ct, t[i], at[i]);
             }
-            a.copy_from_slice(&av);
-            b.copy_from_slice(&bv);
+            o += kp;
         }
+        or.copy_from_slice(&ar);
+        ot.copy_from_slice(&at);
     }
 }
 
