@@ -804,17 +804,18 @@ pub fn diagnose(
                 significant: keep,
                 ..m
             });
-            if !keep {
-                // The first cause was a stand-in for the second: keep the second alone.
-                findings.remove(0);
+            // The second alone, as judged in round 0 against the baseline.
+            let sec = candidates
+                .iter()
+                .find(|c| c.round == 0 && c.effect == causes[second].name())
+                .cloned();
+            if let (false, Some(c)) = (keep, sec.filter(|c| c.significant)) {
+                // The first cause was a stand-in for the second, which is significant on its
+                // own: keep the second alone. (If the second alone is not, neither model is
+                // reducible and both findings stay.)
+                findings.clear();
+                findings.push(finding(causes[second].as_ref(), &c));
                 accepted.remove(0);
-                let sec = candidates
-                    .iter()
-                    .find(|c| c.round == 0 && c.effect == causes[second].name())
-                    .cloned();
-                if let Some(c) = sec {
-                    findings[0] = finding(causes[second].as_ref(), &c);
-                }
                 cur = without.clone();
             }
         }
