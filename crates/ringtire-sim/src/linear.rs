@@ -528,6 +528,29 @@ impl ModalBlock {
         }
     }
 
+    /// [`ModalBlock::step_k`] overwriting z (the new state is built in registers): halves the
+    /// state's share of the cache footprint of a sub-step. Needs s ≤ 32 (16 coordinates).
+    #[inline(always)]
+    pub(crate) fn step_inplace_k<const F: bool>(&self, z: &mut [f64], f: &[f64]) {
+        match self.s {
+            16 => {
+                let mut o = [0.0; 16];
+                self.step_n::<F, 16>(z, f, &mut o);
+                z[..16].copy_from_slice(&o);
+            }
+            8 => {
+                let mut o = [0.0; 8];
+                self.step_n::<F, 8>(z, f, &mut o);
+                z[..8].copy_from_slice(&o);
+            }
+            s => {
+                let mut o = [0.0; 32];
+                self.step_any::<F>(z, f, &mut o[..s]);
+                z[..s].copy_from_slice(&o[..s]);
+            }
+        }
+    }
+
     #[inline(always)]
     fn step_n<const F: bool, const S: usize>(&self, z: &[f64], f: &[f64], out: &mut [f64]) {
         use crate::kern::mla;

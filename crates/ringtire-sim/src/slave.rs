@@ -1480,13 +1480,14 @@ impl TireSlave {
             let r = b.xo..b.xo + s;
             let f = &self.f[b.fo..b.fo + b.d];
             match &b.modal {
-                Some(m) => m.step_k::<F>(&self.z[r.clone()], f, &mut self.zn[r]),
-                None => b
-                    .disc
-                    .step(&self.z[r.clone()], f, None, b.ncol, &mut self.zn[r]),
+                Some(m) => m.step_inplace_k::<F>(&mut self.z[r], f),
+                None => {
+                    b.disc
+                        .step(&self.z[r.clone()], f, None, b.ncol, &mut self.zn[r.clone()]);
+                    self.z[r.clone()].copy_from_slice(&self.zn[r]);
+                }
             }
         }
-        std::mem::swap(&mut self.z, &mut self.zn);
         self.travel += self.inputs.hub_vx_mps * h;
     }
 
