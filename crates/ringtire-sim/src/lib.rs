@@ -18,7 +18,7 @@ pub mod blocks;
 pub mod contact;
 pub mod error;
 pub mod expm;
-pub mod kern;
+mod kern;
 pub mod linear;
 pub mod model;
 pub mod scenarios;
@@ -26,6 +26,7 @@ pub mod slave;
 
 pub use contact::{ContactParams, Road, RoadProfile};
 pub use error::SimError;
+pub use kern::fma_peak_gflops;
 pub use slave::{
     BlockMatrices, HubCoupling, Kernels, SensorOutputs, SlaveConfig, SlaveInputs, SlaveOutputs,
     TireSlave,

@@ -338,8 +338,8 @@ const MAX_DIM: usize = 16;
 /// 2: the modal coordinates z follow x (bit-identical continuation after a restore).
 const VERSION: u32 = 2;
 
-/// Which compilation of the step kernels runs (see [`crate::kern`]). All give the same
-/// arithmetic up to round-off (fused vs separate multiply-add, different vector widths).
+/// Which compilation of the step kernels runs (see the [`crate::slave`] docs, "Kernels"). All
+/// give the same arithmetic up to round-off (fused vs separate multiply-add, vector widths).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Kernels {
     /// Baseline x86-64 (SSE2) or the target's default; separate multiply and add.

@@ -84,7 +84,7 @@ fn main() {
     let v = 30.0 / 3.6;
     let used = setup(8, kernels).kernels();
     let peak = (0..20)
-        .map(|_| ringtire_sim::kern::fma_peak_gflops(used, 200_000))
+        .map(|_| ringtire_sim::fma_peak_gflops(used, 200_000))
         .fold(0.0, f64::max);
     println!(
         "kernels: {used:?} (CPU supports up to {:?}); FMA throughput of this core in that compilation: {peak:.1} GFLOP/s",
