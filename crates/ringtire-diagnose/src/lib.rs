@@ -6,8 +6,11 @@
 //!    AA..DD free) or of the beam of Eq. 1; per-mode measured vs predicted table;
 //! 2. every applicable [`causes::Cause`] of the catalogue is fitted on top (DE on its own few
 //!    parameters from the baseline optimum, then LM on all);
-//! 3. held-out comparison (leave-one-pressure-out with ≥ 3 pressures, else an interleaved split of
-//!    modes) and a χ² / F test against the noise; greedy forward selection names one or more causes;
+//! 3. held-out comparison (with ≥ 3 pressures: leave-one-interior-pressure-out pooled with an
+//!    interleaved mode split — leaving an end pressure out would test extrapolation of the
+//!    pressure law, not physics; otherwise the mode split alone) and a χ² / F test against the
+//!    noise; greedy forward selection, with a joint fit of pairs when no single cause passes,
+//!    names one or more causes;
 //! 4. the gain 1 − after/before with a seeded bootstrap uncertainty, and the extended parameter file.
 //!
 //! One physics implementation: [`model::TireModel`] is a parameter adapter (the paper's symbols,

@@ -276,23 +276,11 @@ impl Report {
     }
 }
 
-/// Maps a fitted [`TireModel`] onto the core's `TireParams` by symbol (R_s = R as in this crate's
-/// reduced model) and renders the core's TOML.
+/// The core parameter file of a fitted [`TireModel`] (`extended_params.toml`): [`TireModel::to_core_toml`],
+/// the one symbol mapping of `model.rs` (R_s = L1 = L2 = r_w = R), so the file gives the fitted modes.
 pub fn core_params_toml(model: &TireModel) -> Result<String, String> {
-    if model.kind != ModelKind::Ring {
-        return Err("the beam of Eq. 1 is not a TireParams model".into());
-    }
-    let mut p = ringtire::TireParams::gl073a();
-    let mut syms = model.symbol_map();
-    // Geometry first (R_s follows R), so intermediate states stay valid.
-    syms.sort_by_key(|(s, _)| if s == "R" { 0 } else { 1 });
-    for (s, v) in syms {
-        p.set_symbol(&s, v).map_err(|e| e.to_string())?;
-        if s == "R" {
-            p.set_symbol("R_s", v).map_err(|e| e.to_string())?;
-        }
-    }
-    Ok(p.to_toml_string())
+    // one mapping (model.rs: R_s = L1 = L2 = r_w = R), so the file gives the fitted frequencies
+    model.to_core_toml().map_err(|e| e.to_string())
 }
 
 impl TireModel {

@@ -5,7 +5,7 @@
 //!    complex eigen-analysis) in labels and frequencies, for the baseline and every extension,
 //!    standing and rolling;
 //! 3. the extended model written as TOML (`to_params().to_toml_string()`, `to_core_toml()` and
-//!    the report's `core_params_toml` for GL073A) loads in the core with the same frequencies;
+//!    the report's `core_params_toml`, both tyres) loads in the core with the same frequencies;
 //! 4. the second tyre is the core parameter file `data/tires/st_9_5r17_5.toml`.
 
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
@@ -220,12 +220,17 @@ fn extended_model_as_toml_loads_in_the_core_with_the_same_frequencies() {
                 0.0,
                 1e-9,
             );
-            if base.name == "GL073A" {
-                // The report's writer (GL073A: its defaults already have L1 = L2 = r_w = R).
-                let rep = TireParams::from_toml_str(&core_params_toml(&m).unwrap()).unwrap();
-                let core = core_modes(&rep, &m, 6e5, 0.0);
-                assert_same(&format!("{name} report toml"), &m, &core, 6e5, 0.0, 1e-9);
-            }
+            // The report's writer (`extended_params.toml`), for both tyres.
+            let rep = TireParams::from_toml_str(&core_params_toml(&m).unwrap()).unwrap();
+            let core = core_modes(&rep, &m, 6e5, 0.0);
+            assert_same(
+                &format!("{} {name} report toml", base.name),
+                &m,
+                &core,
+                6e5,
+                0.0,
+                1e-9,
+            );
         }
     }
 }
