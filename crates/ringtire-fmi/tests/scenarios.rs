@@ -168,3 +168,36 @@ fn force_in_mode_settles_under_a_hub_load() {
         "tyre carries the load: Fz_hub = {fz}"
     );
 }
+
+/// The `hub_compliance` extension is a model feature of the FMU, not only of the fitter: with
+/// `k_hub` = 1e6 N/m set as a parameter (the order of the tyre's own vertical stiffness), the
+/// hub spring acts in series with the tyre (secant stiffness ≈ 1.5 MN/m at 30 mm), so the same
+/// 30 mm hub lowering carries 0.3-0.8 of the rigid-hub load: series secant k_t·k_h/(k_t + k_h)
+/// ≈ 0.4 k_t, lowered a little more by the contact's progressive stiffness at the smaller tyre
+/// deflection (the sim's own test checks the series law to 0.5 %).
+#[test]
+fn hub_compliance_parameter_softens_the_static_load() {
+    let res = resource_dir("hubc");
+    let run = |k_hub: Option<f64>| {
+        let f = Fmu::new("hubc", &res);
+        assert_eq!(f.set_str("road_profile_file", ""), fmi2OK);
+        if let Some(k) = k_hub {
+            assert_eq!(f.set("k_hub", k), fmi2OK, "{:?}", f.lines());
+        }
+        f.init(0.0, None);
+        let h = 1e-3;
+        for k in 0..1500 {
+            let ramp = ((k + 1) as f64 / 300.0).min(1.0);
+            assert_eq!(f.set("hub_z", -0.03 * ramp), fmi2OK);
+            assert_eq!(f.step(k as f64 * h, h), fmi2OK, "{:?}", f.lines());
+        }
+        f.get("Fz_hub")
+    };
+    let rigid = run(None);
+    let soft = run(Some(1e6));
+    assert!(rigid > 1e4, "rigid hub carries the load: {rigid}");
+    assert!(
+        soft < 0.8 * rigid && soft > 0.3 * rigid,
+        "compliant hub {soft} N vs rigid {rigid} N"
+    );
+}

@@ -32,6 +32,14 @@
 //! x86-64, so the FMU stays portable). Results of the compilations differ at round-off level;
 //! scenarios that amplify round-off (a tyre dropped onto the road: stations switching with
 //! damping) differ accordingly between machines with and without AVX2/FMA.
+//!
+//! # Compliant hub (`hub_compliance` extension)
+//! With `k_hub`/`k_hub_rot` set, the rim is not held rigidly (Eq. 34 relaxed): in motion-in mode
+//! the wheel coordinates of n = 0 (γ) and n = 1 (x, z) are integrated, the rim hangs on the hub
+//! springs whose other end follows the prescribed hub motion, and the hub forces are the spring
+//! forces `k_hub·(rim − hub)`, `My = −k_hub_rot·γ`. In force-in mode the hub is a massless point
+//! on those springs: the loads pass to the rim unchanged and the reported hub position is offset
+//! by F/k_hub.
 
 use crate::blocks::{BlockFrame, Coord};
 use crate::contact::{ContactParams, Road};
@@ -385,17 +393,6 @@ impl TireSlave {
             message: e.to_string(),
         })?;
         cfg.contact.validate()?;
-        if cfg.params.extensions.hub_compliance.is_some() {
-            // The hub is coupled through the inputs (prescribed motion or applied forces); springs
-            // to ground would be counted in the hub force outputs as if they were tyre forces.
-            return Err(SimError::Config {
-                field: "params.extensions.hub_compliance",
-                value: "not supported by the time-domain engine: the hub is coupled through the \
-                        inputs (MotionIn prescribes its motion, ForceIn takes its loads); model \
-                        the hub compliance in the vehicle"
-                    .into(),
-            });
-        }
         if cfg.harmonics < 1 || cfg.harmonics > 256 {
             return Err(SimError::Config {
                 field: "harmonics",
@@ -432,6 +429,9 @@ impl TireSlave {
         }
         let nh = cfg.harmonics;
         let force_in = cfg.coupling == HubCoupling::ForceIn;
+        // the wheel coordinates are integrated when the wheel is free (force in) or held by the
+        // compliant hub (motion in with `hub_compliance`)
+        let wheel_dynamic = force_in || cfg.params.extensions.hub_compliance.is_some();
         let mut blocks = Vec::with_capacity(nh + 1);
         let (mut xo, mut fo) = (0, 0);
         let mut maxaug = 0;
@@ -467,7 +467,7 @@ impl TireSlave {
                         message: format!("harmonic {n} has no {kind:?} coordinate"),
                     })?;
             }
-            let d = if force_in { nr + nw } else { nr };
+            let d = if wheel_dynamic { nr + nw } else { nr };
             // inputs: n ≤ 1 take wheel-spring and hub loads on every coordinate; n ≥ 2 only the
             // belt loads, on the first 4 coordinates (checked)
             let ncol = if n <= 1 {
@@ -685,6 +685,7 @@ impl TireSlave {
         }
         let rc = model::ring_consts(params, p, om);
         let force_in = self.cfg.coupling == HubCoupling::ForceIn;
+        let hub = self.hub_springs();
         let mut wmax: f64 = 0.0;
         for b in self.blocks.iter_mut() {
             let pb = model::block(
@@ -707,6 +708,19 @@ impl TireSlave {
             let gc = &pb.g + &pb.c;
             let (m, gc, k) = if force_in {
                 (pb.m.clone(), gc, pb.k.clone())
+            } else if let Some((k_hub, k_rot)) = hub {
+                // motion in, compliant hub: the wheel hangs on the hub springs (the core's
+                // `hub_compliance` terms; the prescribed hub motion enters as a force)
+                let mut k = pb.k.clone();
+                match b.n {
+                    0 => k[(b.nr, b.nr)] += k_rot,
+                    1 => {
+                        k[(b.nr, b.nr)] += k_hub;
+                        k[(b.nr + 1, b.nr + 1)] += k_hub;
+                    }
+                    _ => {}
+                }
+                (pb.m.clone(), gc, k)
             } else {
                 (
                     pb.m.view((0, 0), (d, d)).into_owned(),
@@ -750,6 +764,22 @@ impl TireSlave {
         self.om_cur = om;
         self.odd_h = f64::NAN;
         Ok(())
+    }
+
+    /// Hub springs `(k_hub N/m, k_hub_rot N·m/rad)` of the `hub_compliance` extension, when the
+    /// coupling is motion in (the rim hangs on them from the prescribed hub); `None` otherwise.
+    /// In force-in mode the hub is a massless point: the applied loads pass straight to the rim
+    /// and the springs only offset the reported hub position (see `update_outputs`).
+    fn hub_springs(&self) -> Option<(f64, f64)> {
+        match (
+            &self.cfg.params.extensions.hub_compliance,
+            self.cfg.coupling,
+        ) {
+            (Some(h), HubCoupling::MotionIn) => {
+                Some((h.translational_n_per_m, h.rotational_nm_per_rad))
+            }
+            _ => None,
+        }
     }
 
     /// Mutable access to the inputs (held constant over the next `do_step`).
@@ -1066,6 +1096,7 @@ impl TireSlave {
         let i = self.inputs;
         let hw = self.cfg.belt_load_half_width_rad;
         let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
+        let hub = self.hub_springs();
         let (wx, wz) = (i.hub_x_m - self.x0 - self.travel, i.hub_z_m);
         self.wx = wx;
         for b in &self.blocks {
@@ -1089,7 +1120,11 @@ impl TireSlave {
                 self.fconst[fo + ix[3]] += sinc * i.belt_load_tangential_n * s;
             }
             let nf = b.nr + b.nw;
-            if motion_in && b.n == 1 {
+            if let (Some((k_hub, _)), 1) = (hub, b.n) {
+                // compliant hub: the springs pull the rim towards the prescribed hub position
+                self.fconst[fo + b.nr] += k_hub * wx;
+                self.fconst[fo + b.nr + 1] += k_hub * wz;
+            } else if motion_in && b.n == 1 {
                 // f_ring = −K_rw w − C_rw ẇ, w = (x_rel, z), ẇ = (0, vz)
                 for r in 0..b.nr {
                     let kx = b.kf[r * nf + b.nr];
@@ -1526,6 +1561,7 @@ impl TireSlave {
         }
         let inp = self.inputs;
         let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
+        let hub = self.hub_springs();
         // the prescribed longitudinal offset used over the last step (relative to the frame)
         let (wx, wz) = (self.wx, inp.hub_z_m);
         let mut out = SlaveOutputs::default();
@@ -1539,7 +1575,7 @@ impl TireSlave {
             let mut vf = [0.0f64; MAX_DIM];
             qf[..d].copy_from_slice(&x[..d]);
             vf[..d].copy_from_slice(&x[d..2 * d]);
-            if motion_in && b.n == 1 {
+            if motion_in && hub.is_none() && b.n == 1 {
                 qf[b.nr] = wx;
                 qf[b.nr + 1] = wz;
                 vf[b.nr + 1] = inp.hub_vz_mps;
@@ -1567,13 +1603,29 @@ impl TireSlave {
                 }
                 v
             };
-            if b.n == 1 {
-                out.fx_hub_n = -wrow(b.nr);
-                out.fz_hub_n = -wrow(b.nr + 1);
-            }
-            if b.n == 0 {
-                // tyre torque on γ (about −Y) = −row; My about +Y = +row
-                out.my_hub_nm = wrow(b.nr);
+            if let Some((k_hub, k_rot)) = hub {
+                // compliant hub: the hub feels its springs, stretched by rim − hub (the rim
+                // rotation γ is about −Y, the hub's is held at 0 by the prescribed spin)
+                if b.n == 1 {
+                    let (ex, ez) = (qf[b.nr] - wx, qf[b.nr + 1] - wz);
+                    out.fx_hub_n = k_hub * ex;
+                    out.fz_hub_n = k_hub * ez;
+                    energy += 0.5 * k_hub * (ex * ex + ez * ez);
+                }
+                if b.n == 0 {
+                    let g = qf[b.nr];
+                    out.my_hub_nm = -k_rot * g;
+                    energy += 0.5 * k_rot * g * g;
+                }
+            } else {
+                if b.n == 1 {
+                    out.fx_hub_n = -wrow(b.nr);
+                    out.fz_hub_n = -wrow(b.nr + 1);
+                }
+                if b.n == 0 {
+                    // tyre torque on γ (about −Y) = −row; My about +Y = +row
+                    out.my_hub_nm = wrow(b.nr);
+                }
             }
         }
         out.total_energy_j = energy;
@@ -1587,8 +1639,17 @@ impl TireSlave {
             let b = &self.blocks[1];
             let x = &self.x[b.xo..b.xo + 2 * b.d];
             let w = b.nr;
-            out.hub_x_m = self.x0 + self.travel + x[w];
-            out.hub_z_m = x[w + 1];
+            // a compliant hub is a massless point on the rim springs: offset F/k (statically
+            // exact; its velocity offset Ḟ/k is not reported)
+            let (ox, oz) = match &self.cfg.params.extensions.hub_compliance {
+                Some(h) => (
+                    inp.hub_fx_n / h.translational_n_per_m,
+                    inp.hub_fz_n / h.translational_n_per_m,
+                ),
+                None => (0.0, 0.0),
+            };
+            out.hub_x_m = self.x0 + self.travel + x[w] + ox;
+            out.hub_z_m = x[w + 1] + oz;
             out.hub_vx_mps = inp.hub_vx_mps + x[b.d + w];
             out.hub_vz_mps = x[b.d + w + 1];
         }

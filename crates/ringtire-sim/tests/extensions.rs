@@ -1,10 +1,11 @@
 //! The core's physical extensions reach the engine (its blocks come from
-//! `ringtire::harmonic::assemble`), and the ones a time-domain engine cannot honour are rejected.
+//! `ringtire::harmonic::assemble`), hub compliance included; the non-uniformity of a spinning tyre
+//! (time-varying fixed-frame matrices) is rejected.
 
 use ringtire::harmonic::{DofKind, Frame, ModelOptions, Trig, WheelBc, assemble};
 use ringtire::params::{DampingModel, OperatingPoint, TireParams};
 use ringtire_sim::blocks::Coord;
-use ringtire_sim::{SimError, SlaveConfig, TireSlave};
+use ringtire_sim::{SlaveConfig, TireSlave};
 
 fn undamped(p: TireParams, n: usize) -> SlaveConfig {
     let mut cfg = SlaveConfig::default_for(p);
@@ -161,18 +162,112 @@ fn sidewall_pretension_blocks_equal_core() {
     }
 }
 
-/// Hub compliance is rejected with an error naming it; the non-uniformity is accepted standing
-/// and rejected, naming it, as soon as the wheel spins.
+/// Hub compliance (`k_hub` = 2e6 N/m, `k_hub_rot` = 1e6 N·m/rad), motion in with the hub held
+/// at 0: the rim now hangs on the hub springs, so the n = 1 modes of the free hammer response
+/// move to the core's hub-compliant n = 1 frequencies (`modal::modes`, wheel fixed + hub
+/// springs). Each core n = 1 mode below 300 Hz has a spectral local maximum within one bin
+/// (Δf = 0.25 Hz), and the lowest one lies more than 4 bins from every rigid-hub n = 1 mode
+/// (the check would fail if the springs were ignored).
 #[test]
-fn unsupported_extensions_are_rejected_by_name() {
-    let mut p = TireParams::gl073a();
-    p.set_symbol("k_hub", 1e7).unwrap();
-    match TireSlave::new(undamped(p, 4)) {
-        Err(SimError::Config { field, .. }) => {
-            assert_eq!(field, "params.extensions.hub_compliance")
-        }
-        other => panic!("hub compliance accepted: {:?}", other.map(|_| ())),
+fn hub_compliance_modes_appear_in_hammer_spectrum() {
+    let mut base = TireParams::gl073a();
+    base.damping.model = DampingModel::None;
+    let mut p = base.clone();
+    p.set_symbol("k_hub", 2e6).unwrap();
+    p.set_symbol("k_hub_rot", 1e6).unwrap();
+    let dt = 1e-4;
+    let (df, amp) = spectrum(&p, dt);
+    let opts = ModelOptions {
+        harmonics: 2,
+        frame: Frame::Fixed,
+        wheel: WheelBc::Fixed,
+        inextensible: false,
+    };
+    let op = OperatingPoint {
+        pressure_pa: p.pressure_law.reference_pressure_pa,
+        speed_mps: 0.0,
+    };
+    let n1 = |q: &TireParams| -> Vec<f64> {
+        let mut f: Vec<f64> = ringtire::modal::modes(q, &op, &opts)
+            .iter()
+            .filter(|m| m.n == 1 && m.freq_hz < 300.0)
+            .map(|m| m.freq_hz)
+            .collect();
+        f.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+        f
+    };
+    let hub = n1(&p);
+    let rigid = n1(&base);
+    assert!(!hub.is_empty(), "no hub-compliant n = 1 mode below 300 Hz");
+    let shift = rigid
+        .iter()
+        .map(|f| (f - hub[0]).abs())
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        shift > 4.0 * df,
+        "lowest hub mode {} Hz too close to the rigid-hub modes {rigid:?}",
+        hub[0]
+    );
+    for f in hub {
+        let k0 = (f / df).round() as usize;
+        assert!(
+            (k0 - 1..=k0 + 1).any(|k| amp[k] > amp[k - 1] && amp[k] >= amp[k + 1]),
+            "no spectral peak within {df} Hz of the hub-compliant n = 1 mode {f} Hz"
+        );
     }
+}
+
+/// Static load through a compliant hub (`k_hub` = 1e6 N/m, of the order of the tyre's own
+/// vertical stiffness): the hub spring and the tyre act in series. Lowering the hub by d gives a
+/// load Fz_c with the rim lifted by Fz_c/k_hub, so a rigid-hub tyre lowered by d − Fz_c/k_hub
+/// must carry the same load (to 0.5 %; measured 0.03 % after the 2 s hold, which the rim's bounce
+/// on the soft hub spring needs: it is damped only through the tread and the ring damping). The compliant run also carries clearly less (< 80 %) than
+/// the rigid one at the same d, and the undamped compliant hammer run conserves energy (1e-9).
+#[test]
+fn hub_compliance_acts_in_series_with_the_tyre() {
+    use ringtire_sim::scenarios::static_deflection;
+    let rigid = TireParams::gl073a();
+    let mut soft = rigid.clone();
+    let k_hub = 1e6;
+    soft.set_symbol("k_hub", k_hub).unwrap();
+    let mut cfg = SlaveConfig::default_for(soft.clone());
+    cfg.harmonics = 8;
+    let d = 0.03;
+    let fz_c = static_deflection(cfg.clone(), &[d], 0.3, 2.0)
+        .unwrap()
+        .column("fz_hub_n")[0];
+    cfg.params = rigid.clone();
+    let fz_r = static_deflection(cfg.clone(), &[d], 0.3, 2.0)
+        .unwrap()
+        .column("fz_hub_n")[0];
+    let fz_eq = static_deflection(cfg, &[d - fz_c / k_hub], 0.3, 2.0)
+        .unwrap()
+        .column("fz_hub_n")[0];
+    assert!(
+        fz_c > 1e3 && fz_c < 0.8 * fz_r,
+        "Fz compliant {fz_c}, rigid {fz_r}"
+    );
+    assert!(
+        (fz_eq - fz_c).abs() < 0.005 * fz_c,
+        "series check: Fz compliant {fz_c} vs rigid at the tyre deflection {fz_eq}"
+    );
+    let mut hcfg = undamped(soft, 4);
+    hcfg.damping_enabled = false;
+    let e = ringtire_sim::scenarios::hammer(hcfg, 1.0, 1e-3, 0.5, 1e-3)
+        .unwrap()
+        .column("energy_j");
+    let e0 = e[0];
+    let drift = e.iter().map(|v| (v - e0).abs()).fold(0.0, f64::max);
+    assert!(
+        e0 > 0.0 && drift < 1e-9 * e0,
+        "energy {e0} J drifts by {drift:e} J"
+    );
+}
+
+/// The non-uniformity is accepted standing and rejected, naming it, as soon as the wheel spins
+/// (the point mass turns with the wheel: the fixed-frame matrices would be time-varying).
+#[test]
+fn spinning_nonuniformity_is_rejected_by_name() {
     let mut p = TireParams::gl073a();
     p.set_symbol("nu_m", 0.5).unwrap();
     let mut s = TireSlave::new(undamped(p, 4)).expect("standing non-uniform tyre");
