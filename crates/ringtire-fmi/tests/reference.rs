@@ -1,6 +1,7 @@
 //! Reference trajectories from the plain Rust step loop (`ringtire_sim::TireSlave` driven
-//! directly, configured from the FMU's start values), committed in tests/data/ and reproduced by
-//! python/tests/test_fmu_simulate.py through the packed FMU with fmpy.
+//! directly, configured from the FMU's start values), committed in tests/data/ (baseline
+//! kernels, machine independent) and reproduced by python/tests/test_fmu_simulate.py through the
+//! packed FMU with fmpy (against this machine's run, written to target/ringtire-fmi-reference/).
 //! Refresh: `RINGTIRE_REGEN=1 cargo test -p ringtire-fmi --test reference` (needed whenever the
 //! engine's physics changes: the committed CSVs pin it). Every run also writes the current
 //! results to target/ringtire-fmi-reference/, which the Python test prefers.
@@ -9,7 +10,7 @@ use ringtire::params::TireParams;
 use ringtire_fmi::instance::start_setup;
 use ringtire_fmi::sim_engine::slave_config;
 use ringtire_fmi::variables::DEFAULT_PRESSURE;
-use ringtire_sim::{SlaveInputs, SlaveOutputs, TireSlave};
+use ringtire_sim::{Kernels, SlaveInputs, SlaveOutputs, TireSlave};
 use std::path::PathBuf;
 
 /// Communication step of the reference (s).
@@ -90,11 +91,13 @@ fn scenarios() -> Vec<Scenario> {
     ]
 }
 
-fn run(s: &Scenario) -> Vec<Vec<f64>> {
+/// The scenario in the step kernels `kernels` (capped at what this CPU has).
+fn run(s: &Scenario, kernels: Kernels) -> Vec<Vec<f64>> {
     let mut setup = start_setup(TireParams::gl073a());
     setup.contact_enabled = s.contact;
     setup.road_file = s.road.then(ringtire_fmi::pack::default_road_profile_path);
     let mut slave = TireSlave::new(slave_config(&setup).unwrap()).unwrap();
+    slave.set_kernels(kernels);
     let n = (s.stop / H).round() as usize;
     let mut rows = Vec::with_capacity(n);
     let row0 = |o: &SlaveOutputs| s.outputs.iter().map(|(_, f)| f(o)).collect::<Vec<_>>();
@@ -118,30 +121,40 @@ fn path(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("tests/data/reference_{name}.csv"))
 }
 
+fn to_csv(s: &Scenario, rows: &[Vec<f64>]) -> String {
+    let mut csv = String::from("time");
+    for (n, _) in s.outputs {
+        csv.push(',');
+        csv.push_str(n);
+    }
+    csv.push('\n');
+    for r in rows {
+        let line: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
+        csv.push_str(&line.join(","));
+        csv.push('\n');
+    }
+    csv
+}
+
+/// The committed CSVs are computed with the baseline kernels (separate multiply and add, fixed
+/// summation order), which every x86-64 CPU runs bit for bit alike, so the comparison does not
+/// depend on the machine: the vector kernels (fused multiply-add) differ at round-off, which
+/// the tyre drop of `static` amplifies to ~6e-5 of range. The FMU runs the best kernels of the
+/// CPU, so the file for the Python test is computed with those.
 #[test]
 fn reference_csvs_are_fresh() {
     for s in scenarios() {
-        let rows = run(&s);
-        let mut csv = String::from("time");
-        for (n, _) in s.outputs {
-            csv.push(',');
-            csv.push_str(n);
-        }
-        csv.push('\n');
-        for r in &rows {
-            let line: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
-            csv.push_str(&line.join(","));
-            csv.push('\n');
-        }
         // The current Rust step loop's result, for python/tests/test_fmu_simulate.py (which
         // prefers it to the committed copy, so the FMU is compared with the engine it wraps).
+        let csv = to_csv(&s, &run(&s, Kernels::available()));
         let fresh =
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/ringtire-fmi-reference");
         std::fs::create_dir_all(&fresh).unwrap();
         std::fs::write(fresh.join(format!("reference_{}.csv", s.name)), &csv).unwrap();
+        let rows = run(&s, Kernels::Baseline);
         let p = path(s.name);
         if std::env::var("RINGTIRE_REGEN").as_deref() == Ok("1") {
-            std::fs::write(&p, &csv).unwrap();
+            std::fs::write(&p, to_csv(&s, &rows)).unwrap();
             continue;
         }
         let committed = std::fs::read_to_string(&p).unwrap_or_else(|e| {
