@@ -422,7 +422,7 @@ pub struct FitArgs {
 
 #[derive(Args, Debug)]
 pub struct DiagnoseArgs {
-    /// Measured data: a modal table CSV (or a directory the diagnosis crate understands).
+    /// Measured data: a modal table CSV, or FRFs (one UFF58 / FRF-CSV file, or a directory of them, one per operating point) identified into a modal table first.
     pub data: PathBuf,
     #[command(flatten)]
     pub p: ParamArgs,

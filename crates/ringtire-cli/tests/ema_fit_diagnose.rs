@@ -149,4 +149,18 @@ fn diagnose_finds_nothing_on_model_data_and_writes_the_report() {
         1,
         &["noise"],
     );
+    // A tyre the in-extensible ring model cannot represent (R_s ≠ R) is refused by name, not
+    // diagnosed as a different tyre.
+    fails(
+        &[
+            "diagnose",
+            table.to_str().unwrap(),
+            "--set",
+            "R_s=0.55",
+            "--out",
+            d.to_str().unwrap(),
+        ],
+        1,
+        &["R_s"],
+    );
 }

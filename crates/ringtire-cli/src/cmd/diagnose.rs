@@ -15,16 +15,14 @@ use ringtire_ident::ema::EmaOptions;
 use crate::args::DiagnoseArgs;
 use crate::common;
 
-/// The diagnosis crate's model with every core symbol it knows taken from `p`.
-pub fn model_from(p: &TireParams) -> TireModel {
-    let mut m = TireModel::gl073a();
-    for s in TireParams::SYMBOLS {
-        if let Ok(v) = p.get_symbol(s) {
-            // Symbols the reduced model does not carry (EA, chi, L1, ...) are not needed there.
-            let _ = m.set_symbol(s, v);
-        }
-    }
-    m
+/// The diagnosis crate's model of the tyre `p` (`TireModel::from_params`): an error, not a
+/// silently different tyre, when `p` uses a geometry the fitted model cannot represent.
+pub fn model_from(p: &TireParams, name: &str) -> Result<TireModel> {
+    TireModel::from_params(p, name).with_context(|| {
+        format!(
+            "the tyre parameters ({name}) cannot be diagnosed with the in-extensible ring model"
+        )
+    })
 }
 
 /// FRF files of a directory (UFF58 `.uff`/`.unv` or the FRF CSV), sorted by name.
@@ -115,7 +113,13 @@ pub fn run(a: &DiagnoseArgs) -> Result<()> {
         ..DiagnoseOptions::default()
     };
     let sp = common::spinner("diagnosing (baseline fit, cause catalogue, held-out test)");
-    let r = diagnose(&measured, &model_from(&params), &opts);
+    let name =
+        a.p.params
+            .as_deref()
+            .and_then(|f| f.file_stem())
+            .map_or("GL073A".to_string(), |s| s.to_string_lossy().into_owned());
+    let base = model_from(&params, &name)?;
+    let r = diagnose(&measured, &base, &opts);
     sp.finish_and_clear();
     let r = r.with_context(|| format!("diagnosing {}", a.data.display()))?;
     let files = r.write(&a.out)?;
