@@ -1277,48 +1277,59 @@ impl TireSlave {
             }
         }
         let skip = modal && self.skip_enabled;
-        // stations the bound cannot exclude: their range [lo, hi)
-        let (mut lo, mut hi) = (np, 0);
-        for j in 0..np {
-            self.cand[j] = true;
-            if skip {
-                let bound = self.gap[j] + self.ur_last[j] + (self.drift - self.drift_at[j]);
-                if bound <= 0.0 {
-                    self.delta[j] = bound;
-                    self.press[j] = 0.0;
-                    self.cand[j] = false;
-                    continue;
-                }
+        // stations the bound cannot exclude: `cand`, their range [lo, hi). Both loops are
+        // branch-free (they vectorise); an excluded station keeps δ = its bound (≤ 0).
+        let (lo, hi) = if skip {
+            let dr = self.drift;
+            for j in 0..np {
+                let bound = self.gap[j] + self.ur_last[j] + (dr - self.drift_at[j]);
+                self.delta[j] = bound;
+                self.press[j] = 0.0;
+                self.cand[j] = bound > 0.0;
             }
-            lo = lo.min(j);
-            hi = j + 1;
-        }
+            match self.cand[..np].iter().position(|&c| c) {
+                Some(l) => (
+                    l,
+                    np - self.cand[..np].iter().rev().position(|&c| c).unwrap_or(0),
+                ),
+                None => (np, np),
+            }
+        } else {
+            self.cand[..np].fill(true);
+            self.press[..np].fill(0.0);
+            (0, np)
+        };
         // u_r over the range, 8 stations per pass (results of excluded stations are unused)
         let (pp, kl) = (self.pp, kern::LANES);
         for j0 in (lo..hi).step_by(kl) {
             let u = kern::col8::<F>(&self.tt, pp, j0, &self.a_ur[..kc]);
             self.c_ur[j0..j0 + kl].copy_from_slice(&u);
         }
-        let (mut clo, mut chi) = (np, 0);
+        let mut evaluated = 0;
+        let dr = self.drift;
         for j in lo..hi {
-            if !self.cand[j] {
-                continue;
-            }
-            let ur = self.c_ur[j];
-            self.station_eval_count += 1;
+            let (c, ur) = (self.cand[j], self.c_ur[j]);
+            evaluated += c as u64;
             if modal {
                 // the bound chains along hot-path states only (a_ur_prev is one of them)
-                self.ur_last[j] = ur;
-                self.drift_at[j] = self.drift;
+                self.ur_last[j] = if c { ur } else { self.ur_last[j] };
+                self.drift_at[j] = if c { dr } else { self.drift_at[j] };
             }
-            let delta = ur + self.gap[j];
-            self.delta[j] = delta;
-            self.press[j] = 0.0;
-            if delta > 0.0 {
-                clo = clo.min(j);
-                chi = j + 1;
-            }
+            self.delta[j] = if c { ur + self.gap[j] } else { self.delta[j] };
         }
+        self.station_eval_count += evaluated;
+        // contact stations: δ > 0 (an excluded station's δ is its bound ≤ 0)
+        let (clo, chi) = match self.delta[lo..hi].iter().position(|&d| d > 0.0) {
+            Some(l) => (
+                lo + l,
+                hi - self.delta[lo..hi]
+                    .iter()
+                    .rev()
+                    .position(|&d| d > 0.0)
+                    .unwrap_or(0),
+            ),
+            None => (np, 0),
+        };
         // rates over the contact range; pressure and slip at the contact stations
         for j0 in (clo..chi).step_by(kl) {
             let (v, w) = kern::col8x2::<F>(&self.tt, pp, j0, &self.a_vr[..kc], &self.a_w[..kc]);
