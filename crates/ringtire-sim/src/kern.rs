@@ -136,8 +136,9 @@ pub fn col8x2<const F: bool>(
 
 /// Projection of station loads on the harmonics: `q_r = Σ_j qr_j t_j`, `q_t = Σ_j qt_j t_j`
 /// for the stations j in `js` (rows `t_j = trig[j·kp..]`, kp a multiple of [`LANES`]),
-/// harmonics in lanes, the station sum in registers (one chunk of 8 harmonics at a time; the
-/// chunks are independent chains). Overwrites `q_r`, `q_t` (length kp).
+/// harmonics in lanes, the station sum in registers, two chunks of 8 harmonics per pass (four
+/// independent FMA chains; each lane still sums the stations in order). Overwrites `q_r`,
+/// `q_t` (length kp).
 #[inline(always)]
 pub fn project<const F: bool>(
     trig: &[f64],
@@ -149,11 +150,28 @@ pub fn project<const F: bool>(
     q_t: &mut [f64],
 ) {
     let (qr, qt) = (&qr[js.clone()], &qt[js.clone()]);
-    for ((c, or), ot) in (0..kp)
-        .step_by(LANES)
-        .zip(q_r.chunks_exact_mut(LANES))
-        .zip(q_t.chunks_exact_mut(LANES))
-    {
+    let mut c = 0;
+    while c + 2 * LANES <= kp {
+        let (mut ar, mut at) = ([0.0; LANES], [0.0; LANES]);
+        let (mut br, mut bt) = ([0.0; LANES], [0.0; LANES]);
+        let mut o = js.start * kp + c;
+        for (cr, ct) in qr.iter().zip(qt) {
+            let t = &trig[o..o + 2 * LANES];
+            for i in 0..LANES {
+                ar[i] = mla::<F>(*cr, t[i], ar[i]);
+                at[i] = mla::<F>(*ct, t[i], at[i]);
+                br[i] = mla::<F>(*cr, t[LANES + i], br[i]);
+                bt[i] = mla::<F>(*ct, t[LANES + i], bt[i]);
+            }
+            o += kp;
+        }
+        q_r[c..c + LANES].copy_from_slice(&ar);
+        q_t[c..c + LANES].copy_from_slice(&at);
+        q_r[c + LANES..c + 2 * LANES].copy_from_slice(&br);
+        q_t[c + LANES..c + 2 * LANES].copy_from_slice(&bt);
+        c += 2 * LANES;
+    }
+    if c < kp {
         let (mut ar, mut at) = ([0.0; LANES], [0.0; LANES]);
         let mut o = js.start * kp + c;
         for (cr, ct) in qr.iter().zip(qt) {
@@ -164,8 +182,8 @@ pub fn project<const F: bool>(
             }
             o += kp;
         }
-        or.copy_from_slice(&ar);
-        ot.copy_from_slice(&at);
+        q_r[c..c + LANES].copy_from_slice(&ar);
+        q_t[c..c + LANES].copy_from_slice(&at);
     }
 }
 
