@@ -8,6 +8,7 @@
 //! The free response is exact up to round-off for any h, so no step-size stability limit exists.
 
 use crate::expm::{ExpmError, ExpmScratch, expm};
+use crate::kern::Aligned;
 use nalgebra::DMatrix;
 
 /// Continuous-time block in first-order form, stored dense row-major.
@@ -323,16 +324,16 @@ pub struct ModalBlock {
     /// V (s × s, row-major): x = V z.
     pub v: Vec<f64>,
     /// V by columns (`vc[k·s + i] = V[i][k]`), for the vector form of x = V z.
-    vc: Vec<f64>,
+    vc: Aligned,
     /// V⁻¹ (s × s, row-major).
     pub vinv: Vec<f64>,
     /// Per 2×2 pair p: E entries [e00, e01, e10, e11].
     e: Vec<[f64; 4]>,
     /// E as two diagonals for the vector step: `(E z)_i = ea_i z_i + eb_i z_{i xor 1}`.
-    ea: Vec<f64>,
-    eb: Vec<f64>,
+    ea: Aligned,
+    eb: Aligned,
     /// V⁻¹ Γ0 stored by columns (ncol columns of length s).
-    g0t: Vec<f64>,
+    g0t: Aligned,
 }
 
 impl ModalBlock {
@@ -502,12 +503,12 @@ impl ModalBlock {
             s,
             ncol,
             v: v.transpose().as_slice().to_vec(),
-            vc: v.as_slice().to_vec(),
+            vc: Aligned::from_slice(v.as_slice()),
             vinv: vinv.transpose().as_slice().to_vec(),
-            ea: e.iter().flat_map(|e| [e[0], e[3]]).collect(),
-            eb: e.iter().flat_map(|e| [e[1], e[2]]).collect(),
+            ea: Aligned::from_slice(&e.iter().flat_map(|e| [e[0], e[3]]).collect::<Vec<_>>()),
+            eb: Aligned::from_slice(&e.iter().flat_map(|e| [e[1], e[2]]).collect::<Vec<_>>()),
             e,
-            g0t,
+            g0t: Aligned::from_slice(&g0t),
         })
     }
 
@@ -554,14 +555,17 @@ impl ModalBlock {
     #[inline(always)]
     fn step_n<const F: bool, const S: usize>(&self, z: &[f64], f: &[f64], out: &mut [f64]) {
         use crate::kern::mla;
-        let (ea, eb, z) = (&self.ea[..S], &self.eb[..S], &z[..S]);
+        let (ea, eb, z) = (&self.ea.get()[..S], &self.eb.get()[..S], &z[..S]);
         let mut o = [0.0; S];
         for i in 0..S {
             o[i] = mla::<F>(ea[i], z[i], eb[i] * z[i ^ 1]);
         }
         // odd input columns into a second sum: halves the FMA latency chain
         let mut o2 = [0.0; S];
-        let (mut g2, mut f2) = (self.g0t.chunks_exact(2 * S), f[..self.ncol].chunks_exact(2));
+        let (mut g2, mut f2) = (
+            self.g0t.get().chunks_exact(2 * S),
+            f[..self.ncol].chunks_exact(2),
+        );
         for (col, ff) in (&mut g2).zip(&mut f2) {
             for i in 0..S {
                 o[i] = mla::<F>(col[i], ff[0], o[i]);
@@ -589,7 +593,7 @@ impl ModalBlock {
             o[0] = mla::<F>(e[0], zz[0], e[1] * zz[1]);
             o[1] = mla::<F>(e[2], zz[0], e[3] * zz[1]);
         }
-        for (col, &fj) in self.g0t.chunks_exact(s).zip(&f[..self.ncol]) {
+        for (col, &fj) in self.g0t.get().chunks_exact(s).zip(&f[..self.ncol]) {
             if fj == 0.0 {
                 continue;
             }
@@ -621,7 +625,7 @@ impl ModalBlock {
     fn to_physical_n<const F: bool, const S: usize>(&self, z: &[f64], x: &mut [f64]) {
         use crate::kern::mla;
         let mut o = [0.0; S];
-        for (col, &zk) in self.vc.chunks_exact(S).zip(&z[..S]) {
+        for (col, &zk) in self.vc.get().chunks_exact(S).zip(&z[..S]) {
             for i in 0..S {
                 o[i] = mla::<F>(col[i], zk, o[i]);
             }

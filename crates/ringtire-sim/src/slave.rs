@@ -46,6 +46,7 @@ use crate::contact::{ContactParams, Road};
 use crate::error::SimError;
 use crate::expm::ExpmScratch;
 use crate::kern;
+use crate::kern::Aligned;
 use crate::linear::{ContinuousBlock, DiscreteBlock, ModalBlock, dot4};
 use crate::model;
 use ringtire::params::TireParams;
@@ -232,7 +233,7 @@ struct Block {
     grow: [usize; 8],
     /// those 8 rows of V (dense blocks: of the identity) stored by columns, `gv8[k·8 + i]`
     /// (n = 0: odd rows zero), for the one-pass gather [`kern::gather8`]
-    gv8: Vec<f64>,
+    gv8: Aligned,
     /// full wheel-including block, row-major (nr+nw)²: K̃, C, M, for couplings / outputs / energy
     kf: Vec<f64>,
     cf: Vec<f64>,
@@ -280,10 +281,10 @@ pub struct TireSlave {
     inv_sinp: Vec<f64>,
     cosp: Vec<f64>,
     w: Vec<f64>,
-    trig: Vec<f64>,
+    trig: Aligned,
     /// the same table by harmonic rows (`tt[k·pp + j]`, row length pp = P + 8, zero padded):
     /// u_r, u̇_r, w at 8 stations per pass
-    tt: Vec<f64>,
+    tt: Aligned,
     pp: usize,
     /// sensor trig rows by harmonic: `sens_tt[k·16 + i]` (16 sensors = two 8-lane passes)
     sens_tt: Vec<f64>,
@@ -512,7 +513,7 @@ impl TireSlave {
                     d + ix[2],
                     d + ix[3],
                 ],
-                gv8: vec![0.0; 16 * d],
+                gv8: Aligned::zeros(16 * d),
                 kf: vec![0.0; nf * nf],
                 cf: vec![0.0; nf * nf],
                 mf: vec![0.0; nf * nf],
@@ -606,8 +607,8 @@ impl TireSlave {
             inv_sinp,
             cosp,
             w,
-            trig,
-            tt,
+            trig: Aligned::from_slice(&trig),
+            tt: Aligned::from_slice(&tt),
             pp,
             sens_tt,
             load_trig,
@@ -745,13 +746,14 @@ impl TireSlave {
                 })?;
             b.modal = ModalBlock::new(&b.cont, &b.disc, b.ncol, Some((&m, &k)));
             let s = 2 * d;
-            b.gv8.fill(0.0);
+            let gv8 = b.gv8.get_mut();
+            gv8.fill(0.0);
             for (i, &row) in b.grow.iter().enumerate() {
                 if b.n == 0 && i % 2 == 1 {
                     continue;
                 }
                 for k in 0..s {
-                    b.gv8[k * 8 + i] = match &b.modal {
+                    gv8[k * 8 + i] = match &b.modal {
                         Some(md) => md.row(row)[k],
                         None => f64::from(k == row),
                     };
@@ -1152,7 +1154,7 @@ impl TireSlave {
     fn gather_modal<const F: bool>(&mut self) {
         for b in &self.blocks {
             let s = 2 * b.d;
-            let gv = kern::gather8::<F>(&b.gv8, &self.z[b.xo..b.xo + s]);
+            let gv = kern::gather8::<F>(b.gv8.get(), &self.z[b.xo..b.xo + s]);
             let g = |i: usize| gv[i];
             if b.n == 0 {
                 self.a_ur[0] = g(0);
@@ -1302,7 +1304,7 @@ impl TireSlave {
         // u_r over the range, 8 stations per pass (results of excluded stations are unused)
         let (pp, kl) = (self.pp, kern::LANES);
         for j0 in (lo..hi).step_by(kl) {
-            let u = kern::col8::<F>(&self.tt, pp, j0, &self.a_ur[..kc]);
+            let u = kern::col8::<F>(self.tt.get(), pp, j0, &self.a_ur[..kc]);
             self.c_ur[j0..j0 + kl].copy_from_slice(&u);
         }
         let mut evaluated = 0;
@@ -1332,7 +1334,8 @@ impl TireSlave {
         };
         // rates over the contact range; pressure and slip at the contact stations
         for j0 in (clo..chi).step_by(kl) {
-            let (v, w) = kern::col8x2::<F>(&self.tt, pp, j0, &self.a_vr[..kc], &self.a_w[..kc]);
+            let (v, w) =
+                kern::col8x2::<F>(self.tt.get(), pp, j0, &self.a_vr[..kc], &self.a_w[..kc]);
             self.c_vr[j0..j0 + kl].copy_from_slice(&v);
             self.c_vw[j0..j0 + kl].copy_from_slice(&w);
         }
@@ -1369,7 +1372,7 @@ impl TireSlave {
         }
         if clo < chi {
             kern::project::<F>(
-                &self.trig,
+                self.trig.get(),
                 kp,
                 clo..chi,
                 &self.c_qr,
