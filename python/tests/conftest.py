@@ -10,17 +10,26 @@ import pathlib
 import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
-# Rust step-loop reference trajectories: the current ones written by
-# `cargo test -p ringtire-fmi --test reference` (scripts/test-all runs cargo before pytest), else
-# the committed copies. RINGTIRE_REFERENCE_DIR overrides both.
-_FRESH = REPO / "target" / "ringtire-fmi-reference"
-_COMMITTED = REPO / "crates" / "ringtire-fmi" / "tests" / "data"
+# Rust step-loop reference trajectories of this machine, written by
+# `cargo test -p ringtire-fmi --test reference` (scripts/test-all runs cargo before pytest) with the
+# step kernels the FMU picks on this CPU. The committed copies in crates/ringtire-fmi/tests/data are
+# computed with the baseline kernels (machine-independent), which differ from the vector kernels at
+# round-off, amplified to ~6e-5 of range by the tyre drop: they are not a valid fallback here.
+# RINGTIRE_REFERENCE_DIR overrides the directory.
 REFERENCE_DIR = pathlib.Path(
-    os.environ.get(
-        "RINGTIRE_REFERENCE_DIR",
-        _FRESH if (_FRESH / "reference_cleat.csv").is_file() else _COMMITTED,
-    )
+    os.environ.get("RINGTIRE_REFERENCE_DIR", REPO / "target" / "ringtire-fmi-reference")
 )
+
+
+def reference_csv(name):
+    """Path of reference_<name>.csv; a clear failure when the Rust reference run is missing."""
+    path = REFERENCE_DIR / f"reference_{name}.csv"
+    if not path.is_file():
+        pytest.fail(
+            f"{path} missing: run `cargo test -p ringtire-fmi --test reference` first "
+            "(it writes this machine's Rust step-loop reference), or set RINGTIRE_REFERENCE_DIR"
+        )
+    return path
 
 
 @pytest.fixture(scope="session")

@@ -1,7 +1,6 @@
 """fmpy.simulate_fmu runs the hammer, static-load and cleat scenarios at several output
-intervals and reproduces the plain Rust step loop (crates/ringtire-fmi/tests/reference.rs; CSVs
-from target/ringtire-fmi-reference/ when cargo has just written them, else the committed ones in
-crates/ringtire-fmi/tests/data/, see conftest.py).
+intervals and reproduces the plain Rust step loop (crates/ringtire-fmi/tests/reference.rs, which
+writes this machine's run to target/ringtire-fmi-reference/, see conftest.py).
 
 The inputs below are the fmpy form of the Rust scenario inputs: fmpy samples an input table by
 linear interpolation at each communication point and holds it over the step, so
@@ -10,7 +9,7 @@ linear interpolation at each communication point and holds it over the step, so
 - cleat: hub_x = 5 t is linear, so interpolation is exact.
 Output intervals are multiples of internal_step (1e-4 s), so the internal sub-steps are the same
 as in the Rust loop and results agree to rounding. Two checks:
-- against the committed CSV, 1e-5 of each signal's range: far below any modelling or coupling
+- against the Rust step loop's CSV, 1e-5 of each signal's range: far below any modelling or coupling
   error (a wrong sign, unit or a one-step delay is >1e-2) while tolerating a numerically
   equivalent engine revision (FP reassociation amplified by contact switching, ~1e-6);
 - across output intervals of the same FMU, 1e-9 of the range: sub-stepping is exact.
@@ -19,14 +18,14 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import REFERENCE_DIR
+from conftest import reference_csv
 
 # The hammer pulse lasts one 1 ms reference step, so its grids must resolve 1 ms.
 INTERVALS = {"hammer": [2e-4, 5e-4, 1e-3], "static": [5e-4, 1e-3, 2e-3], "cleat": [5e-4, 1e-3, 2e-3]}
 
 
 def reference(name):
-    data = np.genfromtxt(REFERENCE_DIR / f"reference_{name}.csv", delimiter=",", names=True)
+    data = np.genfromtxt(reference_csv(name), delimiter=",", names=True)
     return data
 
 
@@ -70,7 +69,7 @@ def test_simulate_reproduces_rust_step_loop(ringtire_fmu, name, interval):
     outputs = [n for n in ref.dtype.names if n != "time"]
     # fmpy's structured arrays mangle names like "sensor[5].belt_ur"; map by position
     ref_cols = [ref[n] for n in ref.dtype.names[1:]]
-    with open(REFERENCE_DIR / f"reference_{name}.csv") as f:
+    with open(reference_csv(name)) as f:
         header = f.readline().strip().split(",")[1:]
     res = simulate_fmu(
         str(ringtire_fmu),
@@ -99,7 +98,7 @@ def test_simulate_reproduces_rust_step_loop(ringtire_fmu, name, interval):
 @pytest.mark.parametrize("name", ["hammer", "static", "cleat"])
 def test_output_interval_does_not_change_results(ringtire_fmu, name):
     sc = SCENARIOS[name]
-    with open(REFERENCE_DIR / f"reference_{name}.csv") as f:
+    with open(reference_csv(name)) as f:
         header = f.readline().strip().split(",")[1:]
     runs = {}
     for dt in INTERVALS[name]:

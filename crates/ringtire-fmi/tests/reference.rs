@@ -137,7 +137,8 @@ fn to_csv(s: &Scenario, rows: &[Vec<f64>]) -> String {
 }
 
 /// The committed CSVs are computed with the baseline kernels (separate multiply and add, fixed
-/// summation order), which every x86-64 CPU runs bit for bit alike, so the comparison does not
+/// summation order), which every x86-64 CPU runs bit for bit alike (up to the system libm's
+/// sin/cos in the station tables), so the comparison does not
 /// depend on the machine: the vector kernels (fused multiply-add) differ at round-off, which
 /// the tyre drop of `static` amplifies to ~6e-5 of range. The FMU runs the best kernels of the
 /// CPU, so the file for the Python test is computed with those.
