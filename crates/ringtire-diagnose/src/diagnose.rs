@@ -674,7 +674,7 @@ pub fn diagnose(
             .filter(|&k| round_cands[k].evidence.p_value < alpha_each)
             .collect();
         candidates.extend(round_cands);
-        if promising.len() < 2 || round + 2 > opts.max_findings.max(2) {
+        if promising.len() < 2 || round + 2 > opts.max_findings {
             break;
         }
         let pairs: Vec<(usize, usize)> = promising

@@ -807,9 +807,9 @@ mod tests {
         assert_eq!(b.k_r1_n_per_m2, t.springs(5e5)[0]);
     }
 
-    /// The FRF systems reproduce the receptance of the core's own FRF module (`ringtire::frf`,
-    /// state-space residues) on an undamped-in-the-limit comparison: at frequencies between
-    /// resonances, with ζ → 0, both are rᵀ(K − ω²M)⁻¹r.
+    /// The FRF systems reproduce the undamped radial point receptance rᵀ(K − ω²M)⁻¹r of the
+    /// core's assembled block (`ringtire::assemble`, belt-radial output row at θ = 0), solved
+    /// directly by LU, at frequencies between resonances, with a cavity and a non-uniformity.
     #[test]
     fn frf_systems_equal_direct_solution() {
         let mut t = TireModel::gl073a();

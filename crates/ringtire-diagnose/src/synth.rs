@@ -6,12 +6,12 @@
 //! one or two hidden causes from the catalogue.
 //!
 //! Magnitude, "detectable but not obvious": the effect's signature on the relative frequencies,
-//! after removing what the baseline parameters (and the other hidden causes' parameters) can
+//! after removing what the baseline parameters (and those of the causes hidden before it) can
 //! absorb (a noise-free refit of the extended model's frequencies from two starts), has an rms of
 //! t·σ with t drawn from [1.0, 2.0]. The baseline therefore misses by only 1.4-2.2× the noise, yet
 //! χ² sees it: the expected likelihood-ratio gain is ≈ N·t² ≥ 60 against a χ²_q threshold of
-//! ≈ 20 (N ≈ 60-250 modes). [`SynthCase::strength`] records the achieved t (within 10 % of the
-//! drawn one). When a cause's largest physical magnitude cannot reach t·σ (a cavity coupling at its
+//! ≈ 20 (N ≈ 60-250 modes). [`SynthCase::strength`] records the achieved t against the case's
+//! final noise: within 10 % of the drawn one, or above it when a later cause lowered the noise. When a cause's largest physical magnitude cannot reach t·σ (a cavity coupling at its
 //! positive-definiteness limit against ~1 % noise) the case's noise is lowered to what keeps t.
 //!
 //! Rotating runs ([`SynthOptions::rotating`]) add one pressure at one speed with the fixed-frame
@@ -246,6 +246,8 @@ pub fn generate_with(seed: u64, hidden: &Hidden, opts: &SynthOptions) -> SynthCa
         has_n0: n_min == 0,
         ..Default::default()
     };
+    // the causes actually hidden (a name the catalogue lacks, or one no draw could place, is not)
+    let mut effects: Vec<String> = Vec::new();
     for name in &names {
         let Some(cause) = causes.iter().find(|c| c.name() == name) else {
             continue;
@@ -318,6 +320,7 @@ pub fn generate_with(seed: u64, hidden: &Hidden, opts: &SynthOptions) -> SynthCa
             continue;
         };
         truth = model;
+        effects.push(name.clone());
         unabsorbed.push(achieved);
         let own = cause.parameters(&base, &data);
         for fp in &own {
@@ -358,7 +361,7 @@ pub fn generate_with(seed: u64, hidden: &Hidden, opts: &SynthOptions) -> SynthCa
         seed,
         base,
         truth,
-        effects: names,
+        effects,
         truth_parameters,
         noise,
         strength,
