@@ -618,6 +618,40 @@ mod fast {
 
     type Matrix4x2 = SMatrix<f64, 4, 2>;
 
+    /// W = L⁻¹ (lower triangular) of the Cholesky factor K = LLᵀ of the leading d × d block of
+    /// the symmetric `k` (entries beyond d stay 0); `None` if that block is not positive definite.
+    fn chol_inv<const H: usize>(k: &[[f64; H]; H], d: usize) -> Option<[[f64; H]; H]> {
+        let mut l = [[0.0f64; H]; H];
+        for i in 0..d {
+            for j in 0..=i {
+                let mut sum = k[i][j];
+                for p in 0..j {
+                    sum -= l[i][p] * l[j][p];
+                }
+                if i == j {
+                    if sum.is_nan() || sum <= 0.0 {
+                        return None;
+                    }
+                    l[i][i] = sum.sqrt();
+                } else {
+                    l[i][j] = sum / l[j][j];
+                }
+            }
+        }
+        // forward substitution, column by column
+        let mut w = [[0.0f64; H]; H];
+        for c in 0..d {
+            for i in c..d {
+                let mut sum = if i == c { 1.0 } else { 0.0 };
+                for p in c..i {
+                    sum -= l[i][p] * w[p][c];
+                }
+                w[i][c] = sum / l[i][i];
+            }
+        }
+        Some(w)
+    }
+
     /// Roots ω of (K + ωH − ω²M)z = 0 for real symmetric K ≻ 0, H, and diagonal M ≻ 0 via
     /// μ = 1/ω of [[−H, M], [M, 0]] x = μ blockdiag(K, M) x (Hermitian-definite): with K = LLᵀ,
     /// the symmetric matrix [[−L⁻¹HL⁻ᵀ, L⁻¹M^½], [M^½L⁻ᵀ, 0]] has eigenvalues μ.
@@ -628,35 +662,10 @@ mod fast {
         mdiag: &[f64; H],
         out: &mut [f64; H2],
     ) -> bool {
-        // Cholesky K = LLᵀ
-        let mut l = [[0.0f64; H]; H];
-        for i in 0..H {
-            for j in 0..=i {
-                let mut sum = k[i][j];
-                for p in 0..j {
-                    sum -= l[i][p] * l[j][p];
-                }
-                if i == j {
-                    if sum.is_nan() || sum <= 0.0 {
-                        return false;
-                    }
-                    l[i][i] = sum.sqrt();
-                } else {
-                    l[i][j] = sum / l[j][j];
-                }
-            }
-        }
-        // W = L⁻¹ (lower triangular) by forward substitution
-        let mut w = [[0.0f64; H]; H];
-        for c in 0..H {
-            for i in c..H {
-                let mut sum = if i == c { 1.0 } else { 0.0 };
-                for p in c..i {
-                    sum -= l[i][p] * w[p][c];
-                }
-                w[i][c] = sum / l[i][i];
-            }
-        }
+        // W = L⁻¹ with K = LLᵀ
+        let Some(w) = chol_inv(k, H) else {
+            return false;
+        };
         // WH
         let mut wh = [[0.0f64; H]; H];
         for i in 0..H {
@@ -1019,33 +1028,9 @@ mod fast {
         frame: Frame,
         push: &mut dyn FnMut(ModeKey, f64),
     ) -> bool {
-        let mut l = [[0.0f64; 4]; 4];
-        for i in 0..d {
-            for j in 0..=i {
-                let mut sum = kk[i][j];
-                for p in 0..j {
-                    sum -= l[i][p] * l[j][p];
-                }
-                if i == j {
-                    if sum.is_nan() || sum <= 0.0 {
-                        return false;
-                    }
-                    l[i][i] = sum.sqrt();
-                } else {
-                    l[i][j] = sum / l[j][j];
-                }
-            }
-        }
-        let mut w = [[0.0f64; 4]; 4];
-        for c in 0..d {
-            for i in c..d {
-                let mut sum = if i == c { 1.0 } else { 0.0 };
-                for p in c..i {
-                    sum -= l[i][p] * w[p][c];
-                }
-                w[i][c] = sum / l[i][i];
-            }
-        }
+        let Some(w) = chol_inv(kk, d) else {
+            return false;
+        };
         // C = [[−W H Wᵀ, W M^½], [M^½ Wᵀ, 0]] (2d × 2d, symmetric), eigenvalues μ = 1/ω
         let mut cm = [[0.0f64; 8]; 8];
         for i in 0..d {
