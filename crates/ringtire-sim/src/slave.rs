@@ -282,8 +282,9 @@ pub struct TireSlave {
     cosp: Vec<f64>,
     w: Vec<f64>,
     trig: Aligned,
-    /// the same table by harmonic rows (`tt[k·pp + j]`, row length pp = P + 8, zero padded):
-    /// u_r, u̇_r, w at 8 stations per pass
+    /// the same table by harmonic rows (`tt[k·pp + j]`, row length pp = P + 16, zero padded);
+    /// the vector compilations read only its cos φ, sin φ rows (u_r, u̇_r, w by recurrence,
+    /// 16 stations per pass), the baseline all of it
     tt: Aligned,
     pp: usize,
     /// sensor trig rows by harmonic: `sens_tt[k·16 + i]` (16 sensors = two 8-lane passes)
@@ -553,7 +554,7 @@ impl TireSlave {
         for j in 0..p {
             trig_row(phi[j], &mut trig[j * kp..j * kp + kc], None);
         }
-        let pp = p + kern::LANES;
+        let pp = p + 2 * kern::LANES;
         let mut tt = vec![0.0; kc * pp];
         for j in 0..p {
             for k in 0..kc {
@@ -1301,11 +1302,32 @@ impl TireSlave {
             self.press[..np].fill(0.0);
             (0, np)
         };
-        // u_r over the range, 8 stations per pass (results of excluded stations are unused)
-        let (pp, kl) = (self.pp, kern::LANES);
-        for j0 in (lo..hi).step_by(kl) {
-            let u = kern::col8::<F>(self.tt.get(), pp, j0, &self.a_ur[..kc]);
-            self.c_ur[j0..j0 + kl].copy_from_slice(&u);
+        // u_r over the range (results of excluded stations are unused). Vector compilations:
+        // with u̇_r and w, 16 stations per pass, trig values by recurrence from the table's
+        // cos φ, sin φ rows (no table streamed); baseline: from the table, 8 per pass, the
+        // rates later over the contact range only (its results are the committed reference).
+        let (pp, kl, w16) = (self.pp, kern::LANES, 2 * kern::LANES);
+        if F {
+            let tt = self.tt.get();
+            let (c1, s1) = (&tt[pp..2 * pp], &tt[2 * pp..3 * pp]);
+            for j0 in (lo..hi).step_by(w16) {
+                let (u, v, w) = kern::trig_eval16::<F>(
+                    c1,
+                    s1,
+                    j0,
+                    &self.a_ur[..kc],
+                    &self.a_vr[..kc],
+                    &self.a_w[..kc],
+                );
+                self.c_ur[j0..j0 + w16].copy_from_slice(&u);
+                self.c_vr[j0..j0 + w16].copy_from_slice(&v);
+                self.c_vw[j0..j0 + w16].copy_from_slice(&w);
+            }
+        } else {
+            for j0 in (lo..hi).step_by(kl) {
+                let u = kern::col8::<F>(self.tt.get(), pp, j0, &self.a_ur[..kc]);
+                self.c_ur[j0..j0 + kl].copy_from_slice(&u);
+            }
         }
         let mut evaluated = 0;
         let dr = self.drift;
@@ -1332,13 +1354,15 @@ impl TireSlave {
             ),
             None => (np, 0),
         };
-        // rates over the contact range; pressure and slip at the contact stations
-        for j0 in (clo..chi).step_by(kl) {
-            let (v, w) =
-                kern::col8x2::<F>(self.tt.get(), pp, j0, &self.a_vr[..kc], &self.a_w[..kc]);
-            self.c_vr[j0..j0 + kl].copy_from_slice(&v);
-            self.c_vw[j0..j0 + kl].copy_from_slice(&w);
+        if !F {
+            for j0 in (clo..chi).step_by(kl) {
+                let (v, w) =
+                    kern::col8x2::<F>(self.tt.get(), pp, j0, &self.a_vr[..kc], &self.a_w[..kc]);
+                self.c_vr[j0..j0 + kl].copy_from_slice(&v);
+                self.c_vw[j0..j0 + kl].copy_from_slice(&w);
+            }
         }
+        // pressure and slip at the contact stations
         for j in clo..chi {
             let delta = self.delta[j];
             if delta <= 0.0 {

@@ -42,9 +42,10 @@ fn roll(s: &mut TireSlave, t: f64, v: f64, z: f64) {
 
 /// Useful flops of one hot-path sub-step (padding lanes not counted): per block the one-pass
 /// gather of the 8 belt rows of V (n = 0: 4), the 2×2 rotations (3 per state) and V⁻¹Γ0 f;
-/// the contact: a_w and the skip drift (6 K), the bound (3 per station), u_r at the evaluated
-/// stations, u̇_r and w at the contact stations, ~60 for pressure, slip and tanh there, and the
-/// projection of q_r, q_t.
+/// the contact: a_w and the skip drift (6 K), the bound (3 per station), u_r, u̇_r and w at the
+/// evaluated stations (2 flops per coefficient each, + 3 per coefficient for the trig
+/// recurrence; vector compilations), ~60 for pressure, slip and tanh at the contact stations, and the projection of
+/// q_r, q_t.
 fn flops(s: &TireSlave, n: usize, evaluated: f64) -> (f64, usize) {
     let mut f = 0.0;
     for b in 0..=n {
@@ -58,7 +59,7 @@ fn flops(s: &TireSlave, n: usize, evaluated: f64) -> (f64, usize) {
     let p = s.station_angles().len() as f64;
     let pc = s.station_pressures().iter().filter(|&&x| x > 0.0).count();
     let c = pc as f64;
-    f += 6.0 * kc + 3.0 * p + 2.0 * evaluated * kc + 4.0 * c * kc + 60.0 * c + 4.0 * c * kc;
+    f += 6.0 * kc + 3.0 * p + 9.0 * evaluated * kc + 60.0 * c + 4.0 * c * kc;
     (f, pc)
 }
 
