@@ -35,9 +35,14 @@
 //!
 //! # Compliant hub (`hub_compliance` extension)
 //! With `k_hub`/`k_hub_rot` set, the rim is not held rigidly (Eq. 34 relaxed): in motion-in mode
-//! the wheel coordinates of n = 0 (γ) and n = 1 (x, z) are integrated, the rim hangs on the hub
-//! springs whose other end follows the prescribed hub motion, and the hub forces are the spring
-//! forces `k_hub·(rim − hub)`, `My = −k_hub_rot·γ`. In force-in mode the hub is a massless point
+//! the rim's offset from the prescribed hub, e = rim − hub (n = 1: x, z) and γ (n = 0), is
+//! integrated; the hub motion drives ring and rim through K̃ and C as with a rigid hub, the hub
+//! springs act on e alone (so k_hub → ∞ tends to the rigid hub), and the hub forces are the spring
+//! forces `k_hub·e`, `My = −k_hub_rot·γ`. The hub's acceleration is not fed to the rim's inertia
+//! (error ≈ m_w·a_hub, as for the frame acceleration above). The hub position is held over each
+//! communication step, so each step's jump Δz rings the nearly undamped rim-on-hub mode with a
+//! force amplitude ≈ K̃_zz·Δz (the tyre's stiffness on the rim), whatever k_hub: small
+//! communication steps keep that noise small while the hub moves fast. In force-in mode the hub is a massless point
 //! on those springs: the loads pass to the rim unchanged and the reported hub position is offset
 //! by F/k_hub.
 
@@ -395,6 +400,26 @@ impl TireSlave {
             message: e.to_string(),
         })?;
         cfg.contact.validate()?;
+        if let Some(h) = &cfg.params.extensions.hub_compliance {
+            for (field, v) in [
+                (
+                    "params.extensions.hub_compliance.k_hub",
+                    h.translational_n_per_m,
+                ),
+                (
+                    "params.extensions.hub_compliance.k_hub_rot",
+                    h.rotational_nm_per_rad,
+                ),
+            ] {
+                // 0 would leave the rim free (and divide by zero in force-in mode)
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(SimError::Config {
+                        field,
+                        value: format!("{v}: a hub stiffness must be finite and > 0"),
+                    });
+                }
+            }
+        }
         if cfg.harmonics < 1 || cfg.harmonics > 256 {
             return Err(SimError::Config {
                 field: "harmonics",
@@ -1123,13 +1148,12 @@ impl TireSlave {
                 self.fconst[fo + ix[3]] += sinc * i.belt_load_tangential_n * s;
             }
             let nf = b.nr + b.nw;
-            if let (Some((k_hub, _)), 1) = (hub, b.n) {
-                // compliant hub: the springs pull the rim towards the prescribed hub position
-                self.fconst[fo + b.nr] += k_hub * wx;
-                self.fconst[fo + b.nr + 1] += k_hub * wz;
-            } else if motion_in && b.n == 1 {
-                // f_ring = −K_rw w − C_rw ẇ, w = (x_rel, z), ẇ = (0, vz)
-                for r in 0..b.nr {
+            if motion_in && b.n == 1 {
+                // f = −K̃_{:,w} w − C_{:,w} ẇ, w = (x_rel, z), ẇ = (0, vz), on the ring (rigid hub)
+                // or on the ring and the rim offset e = rim − hub (compliant hub: the hub springs
+                // act on e alone, so a stiff hub tends to the rigid one)
+                let rows = if hub.is_some() { nf } else { b.nr };
+                for r in 0..rows {
                     let kx = b.kf[r * nf + b.nr];
                     let kz = b.kf[r * nf + b.nr + 1];
                     let cz = b.cf[r * nf + b.nr + 1];
@@ -1613,10 +1637,13 @@ impl TireSlave {
             let mut vf = [0.0f64; MAX_DIM];
             qf[..d].copy_from_slice(&x[..d]);
             vf[..d].copy_from_slice(&x[d..2 * d]);
-            if motion_in && hub.is_none() && b.n == 1 {
-                qf[b.nr] = wx;
-                qf[b.nr + 1] = wz;
-                vf[b.nr + 1] = inp.hub_vz_mps;
+            if motion_in && b.n == 1 {
+                // rim = hub (+ the integrated offset e with a compliant hub)
+                let e = if hub.is_some() { 1.0 } else { 0.0 };
+                qf[b.nr] = wx + e * qf[b.nr];
+                qf[b.nr + 1] = wz + e * qf[b.nr + 1];
+                vf[b.nr] *= e;
+                vf[b.nr + 1] = inp.hub_vz_mps + e * vf[b.nr + 1];
             }
             // energy ½vᵀMv + ½qᵀK̃q over the wheel-including block (wheel KE only when free)
             // as row sums y = Σ_i q_i K̃[i,:] (vectorises, no per-row reduction), then q·y

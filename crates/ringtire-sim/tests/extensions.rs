@@ -264,6 +264,102 @@ fn hub_compliance_acts_in_series_with_the_tyre() {
     );
 }
 
+/// A stiff hub tends to the rigid one. With `k_hub` = 1e10 N/m, or with only `k_hub_rot` set
+/// (the translational stiffness then takes its 1e12 default), the hub is lowered smoothly to
+/// 20 mm in 0.3 s and held 0.2 s in 1 ms communication steps:
+/// - in the hold, Fz equals the rigid hub's to 0.2 % (series compliance Fz/k_hub ≤ 2 µm against
+///   20 mm; measured 0.02 %);
+/// - while the hub moves, the hub position is held over each step (zero-order hold, as an FMI
+///   master gives it), so each step's jump Δz changes the rim's load by K̃_zz·Δz (K̃_zz: the
+///   tyre's stiffness on the rim's vertical coordinate) and rings the nearly undamped
+///   rim-on-hub mode with that force amplitude, whatever the hub stiffness. Fz stays within
+///   2·K̃_zz·max Δz + 1 % of the rigid hub's (≈ 1.3 kN at 0.1 m/s and 1 ms here; with the old
+///   absolute rim coordinate it grew with k_hub, to −33 MN at the 1e12 default).
+/// A hub stiffness of 0 (which the core reads as a free rim; negative ones it refuses itself) is
+/// refused, naming the field.
+#[test]
+fn stiff_hub_tends_to_the_rigid_hub() {
+    let dt = 1e-3;
+    let (tr, depth) = (0.3, 0.02);
+    let z_at = |t: f64| -0.5 * depth * (1.0 - (std::f64::consts::PI * t.min(tr) / tr).cos());
+    let run = |p: TireParams| -> (Vec<f64>, f64) {
+        let mut cfg = SlaveConfig::default_for(p);
+        cfg.harmonics = 8;
+        let mut s = TireSlave::new(cfg).unwrap();
+        let mut fz = Vec::new();
+        for k in 0..500 {
+            // half-cosine lowering with its velocity
+            let t = (k + 1) as f64 * dt;
+            s.inputs_mut().hub_z_m = z_at(t);
+            s.inputs_mut().hub_vz_mps = (z_at(t + 1e-6) - z_at(t - 1e-6)) / 2e-6;
+            s.do_step(k as f64 * dt, dt).unwrap();
+            fz.push(s.outputs().fz_hub_n);
+        }
+        let b = s.block_matrices(1).unwrap();
+        let iz = b
+            .coords
+            .iter()
+            .position(|&(c, _)| c == Coord::WheelZ)
+            .unwrap();
+        (fz, b.k[iz * b.coords.len() + iz])
+    };
+    let (rigid, k_zz) = run(TireParams::gl073a());
+    let scale = rigid[rigid.len() - 1];
+    assert!(scale > 1e4, "rigid hub load {scale} N");
+    let dz_max = (0..500)
+        .map(|k| (z_at((k + 1) as f64 * dt) - z_at(k as f64 * dt)).abs())
+        .fold(0.0, f64::max);
+    let ramp_bound = 2.0 * k_zz * dz_max + 0.01 * scale;
+    let mut stiff = TireParams::gl073a();
+    stiff.set_symbol("k_hub", 1e10).unwrap();
+    let mut rot_only = TireParams::gl073a();
+    rot_only.set_symbol("k_hub_rot", 1e6).unwrap();
+    for (name, p) in [("k_hub = 1e10", stiff), ("k_hub_rot only", rot_only)] {
+        let (fz, _) = run(p);
+        for (k, (a, b)) in fz.iter().zip(&rigid).enumerate() {
+            let bound = if k >= 400 { 0.002 * scale } else { ramp_bound };
+            assert!(
+                (a - b).abs() <= bound,
+                "{name}, step {k}: Fz {a} N vs rigid {b} N (bound {bound} N)"
+            );
+        }
+    }
+    for (sym, v) in [("k_hub", 0.0), ("k_hub_rot", 0.0)] {
+        let mut p = TireParams::gl073a();
+        p.set_symbol(sym, v).unwrap();
+        match TireSlave::new(undamped(p, 4)) {
+            Err(e) => assert!(e.to_string().contains(sym), "{sym}: {e}"),
+            Ok(_) => panic!("{sym} = {v} accepted"),
+        }
+    }
+}
+
+/// Force in with a compliant hub: the hub is a massless point on the hub springs, so the rim's
+/// motion is that of the rigid-hub run bit for bit and the reported hub position is offset by
+/// exactly F/k_hub (here −20 kN / 1e6 N/m = −20 mm, to 1e-12 m).
+#[test]
+fn force_in_compliant_hub_offsets_the_hub_by_f_over_k() {
+    use ringtire_sim::HubCoupling;
+    let run = |p: TireParams| {
+        let mut cfg = SlaveConfig::default_for(p);
+        cfg.harmonics = 4;
+        cfg.coupling = HubCoupling::ForceIn;
+        let mut s = TireSlave::new(cfg).unwrap();
+        for k in 0..200 {
+            s.inputs_mut().hub_fz_n = -2e4 * ((k + 1) as f64 / 100.0).min(1.0);
+            s.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        }
+        *s.outputs()
+    };
+    let rigid = run(TireParams::gl073a());
+    let mut p = TireParams::gl073a();
+    p.set_symbol("k_hub", 1e6).unwrap();
+    let soft = run(p);
+    assert_eq!(soft.fz_hub_n, rigid.fz_hub_n, "rim dynamics unchanged");
+    let dz = soft.hub_z_m - rigid.hub_z_m;
+    assert!((dz - (-2e4 / 1e6)).abs() < 1e-12, "hub offset {dz} m");
+}
+
 /// The non-uniformity is accepted standing and rejected, naming it, as soon as the wheel spins
 /// (the point mass turns with the wheel: the fixed-frame matrices would be time-varying).
 #[test]
