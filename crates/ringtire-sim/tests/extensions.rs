@@ -275,6 +275,7 @@ fn hub_compliance_acts_in_series_with_the_tyre() {
 ///   rim-on-hub mode with that force amplitude, whatever the hub stiffness. Fz stays within
 ///   2·K̃_zz·max Δz + 1 % of the rigid hub's (≈ 1.3 kN at 0.1 m/s and 1 ms here; with the old
 ///   absolute rim coordinate it grew with k_hub, to −33 MN at the 1e12 default).
+///
 /// A hub stiffness of 0 (which the core reads as a free rim; negative ones it refuses itself) is
 /// refused, naming the field.
 #[test]
