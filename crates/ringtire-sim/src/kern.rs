@@ -323,7 +323,10 @@ pub fn tanh<const F: bool>(x: f64) -> f64 {
     // n ∈ [−58, 0]: 2ⁿ is a normal number
     let ni = (k.to_bits() as i64).wrapping_sub(MAGIC.to_bits() as i64);
     let e = p * f64::from_bits(((ni + 1023) as u64) << 52);
-    ((1.0 - e) / (1.0 + e)).copysign(x)
+    let t = ((1.0 - e) / (1.0 + e)).copysign(x);
+    // NaN propagates (the clamp above maps it to 20): a diverged slip must not read as ±1. A
+    // select, not a branch, so the batched loops still vectorise.
+    if x.is_nan() { x } else { t }
 }
 
 /// Measured multiply-add throughput of this core (GFLOP/s, 2 flops per FMA) for compilation
@@ -407,6 +410,7 @@ mod tests {
         assert_eq!(tanh::<false>(0.0), 0.0);
         assert_eq!(tanh::<false>(1e300), 1.0);
         assert_eq!(tanh::<false>(-1e300), -1.0);
+        assert!(tanh::<false>(f64::NAN).is_nan() && tanh::<true>(f64::NAN).is_nan());
         // odd and monotone on a fine grid around the regularisation scale
         let mut prev = -1.0;
         for i in -2000..=2000 {

@@ -72,7 +72,11 @@ fn main() {
     let kernels = match args.iter().find_map(|a| a.strip_prefix("--kernels=")) {
         Some("baseline") => Kernels::Baseline,
         Some("avx2") => Kernels::Avx2Fma,
-        _ => Kernels::Avx512,
+        Some("avx512") | None => Kernels::Avx512,
+        Some(other) => {
+            eprintln!("--kernels={other}: expected baseline, avx2 or avx512");
+            std::process::exit(2);
+        }
     };
     if args.iter().any(|a| a == "--stations") {
         station_study();
