@@ -36,6 +36,21 @@ fn spectrum(p: &TireParams, dt: f64) -> (f64, Vec<f64>) {
     (df, buf.iter().take(nfft / 2).map(|c| c.norm()).collect())
 }
 
+/// The core's view of the hammer runs: n ≤ 2, fixed frame, wheel held, standing, at p0.
+fn standing_hub_held(p: &TireParams) -> (ModelOptions, OperatingPoint) {
+    let opts = ModelOptions {
+        harmonics: 2,
+        frame: Frame::Fixed,
+        wheel: WheelBc::Fixed,
+        inextensible: false,
+    };
+    let op = OperatingPoint {
+        pressure_pa: p.pressure_law.reference_pressure_pa,
+        speed_mps: 0.0,
+    };
+    (opts, op)
+}
+
 /// Cavity on (`cav_k` = 2e5 N/m²): the free hammer response of the belt (undamped, hub fixed,
 /// Δf = 0.25 Hz, Hann window) has a spectral local maximum within one bin of each of the core's
 /// cavity modes (n = 1, 2; `modal::modes`, label "cavity"), and there the amplitude is at least
@@ -50,16 +65,7 @@ fn cavity_mode_appears_in_hammer_spectrum() {
     let dt = 1e-4;
     let (df, amp) = spectrum(&p, dt);
     let (_, amp0) = spectrum(&base, dt);
-    let opts = ModelOptions {
-        harmonics: 2,
-        frame: Frame::Fixed,
-        wheel: WheelBc::Fixed,
-        inextensible: false,
-    };
-    let op = OperatingPoint {
-        pressure_pa: p.pressure_law.reference_pressure_pa,
-        speed_mps: 0.0,
-    };
+    let (opts, op) = standing_hub_held(&p);
     let cav: Vec<f64> = ringtire::modal::modes(&p, &op, &opts)
         .iter()
         .filter(|m| m.n >= 1 && m.label.contains("cavity"))
@@ -177,16 +183,7 @@ fn hub_compliance_modes_appear_in_hammer_spectrum() {
     p.set_symbol("k_hub_rot", 1e6).unwrap();
     let dt = 1e-4;
     let (df, amp) = spectrum(&p, dt);
-    let opts = ModelOptions {
-        harmonics: 2,
-        frame: Frame::Fixed,
-        wheel: WheelBc::Fixed,
-        inextensible: false,
-    };
-    let op = OperatingPoint {
-        pressure_pa: p.pressure_law.reference_pressure_pa,
-        speed_mps: 0.0,
-    };
+    let (opts, op) = standing_hub_held(&p);
     let n1 = |q: &TireParams| -> Vec<f64> {
         let mut f: Vec<f64> = ringtire::modal::modes(q, &op, &opts)
             .iter()
