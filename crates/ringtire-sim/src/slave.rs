@@ -1638,14 +1638,14 @@ impl TireSlave {
             qf[..d].copy_from_slice(&x[..d]);
             vf[..d].copy_from_slice(&x[d..2 * d]);
             if motion_in && b.n == 1 {
-                // rim = hub (+ the integrated offset e with a compliant hub)
-                let e = if hub.is_some() { 1.0 } else { 0.0 };
-                qf[b.nr] = wx + e * qf[b.nr];
-                qf[b.nr + 1] = wz + e * qf[b.nr + 1];
-                vf[b.nr] *= e;
-                vf[b.nr + 1] = inp.hub_vz_mps + e * vf[b.nr + 1];
+                // rim = hub + the integrated offset e (compliant hub; with a rigid hub the wheel
+                // coordinates are not integrated, d = nr, and their slots are still 0)
+                qf[b.nr] += wx;
+                qf[b.nr + 1] += wz;
+                vf[b.nr + 1] += inp.hub_vz_mps;
             }
-            // energy ½vᵀMv + ½qᵀK̃q over the wheel-including block (wheel KE only when free)
+            // energy ½vᵀMv + ½qᵀK̃q over the wheel-including block (wheel KE when its
+            // coordinates are integrated: free wheel or compliant hub)
             // as row sums y = Σ_i q_i K̃[i,:] (vectorises, no per-row reduction), then q·y
             let (mut yk, mut ym) = ([0.0f64; MAX_DIM], [0.0f64; MAX_DIM]);
             for i in 0..nf {
