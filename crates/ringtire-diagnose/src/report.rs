@@ -155,7 +155,7 @@ impl Report {
         put("report.md", self.to_markdown())?;
         // The core's parameter file (loadable by `ringtire::TireParams::from_toml_file` and the FMU)
         // when the model maps onto it (ring baseline); this crate's own by-symbol file always.
-        match core_params_toml(&self.extended_model) {
+        match self.extended_model.to_core_toml() {
             Ok(t) => put("extended_params.toml", t)?,
             Err(e) => put(
                 "extended_params.toml",
@@ -274,13 +274,6 @@ impl Report {
         }
         s
     }
-}
-
-/// The core parameter file of a fitted [`TireModel`] (`extended_params.toml`): [`TireModel::to_core_toml`],
-/// the one symbol mapping of `model.rs` (R_s = L1 = L2 = r_w = R), so the file gives the fitted modes.
-pub fn core_params_toml(model: &TireModel) -> Result<String, String> {
-    // one mapping (model.rs: R_s = L1 = L2 = r_w = R), so the file gives the fitted frequencies
-    model.to_core_toml().map_err(|e| e.to_string())
 }
 
 impl TireModel {

@@ -4,15 +4,14 @@
 //! 2. `TireModel::modes` (the core's fast path) equals `ringtire::modal::modes` (the full
 //!    complex eigen-analysis) in labels and frequencies, for the baseline and every extension,
 //!    standing and rolling;
-//! 3. the extended model written as TOML (`to_params().to_toml_string()`, `to_core_toml()` and
-//!    the report's `core_params_toml`, both tyres) loads in the core with the same frequencies;
+//! 3. the extended model written as TOML (`to_params().to_toml_string()`, and `to_core_toml()`,
+//!    the report's `extended_params.toml`, both tyres) loads in the core with the same frequencies;
 //! 4. the second tyre is the core parameter file `data/tires/st_9_5r17_5.toml`.
 
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
 use ringtire::params::DampingModel;
 use ringtire::{OperatingPoint, TireParams};
 use ringtire_diagnose::model::SYMBOLS;
-use ringtire_diagnose::report::core_params_toml;
 use ringtire_diagnose::{ModelKind, TireModel};
 
 /// Every extension of the catalogue alone, two combinations, and the neutral "enabled but off"
@@ -208,29 +207,21 @@ fn extended_model_as_toml_loads_in_the_core_with_the_same_frequencies() {
                     1e-9,
                 );
             }
-            // The parameter file for the FMU: same model, with the core's default damping.
+            // The parameter file for the FMU (the report's `extended_params.toml`): same model,
+            // with the core's default damping.
             let file = TireParams::from_toml_str(&m.to_core_toml().unwrap()).unwrap();
             assert_eq!(file.damping, TireParams::gl073a().damping);
-            let core = core_modes(&file, &m, 5e5, 0.0);
-            assert_same(
-                &format!("{} {name} core toml", base.name),
-                &m,
-                &core,
-                5e5,
-                0.0,
-                1e-9,
-            );
-            // The report's writer (`extended_params.toml`), for both tyres.
-            let rep = TireParams::from_toml_str(&core_params_toml(&m).unwrap()).unwrap();
-            let core = core_modes(&rep, &m, 6e5, 0.0);
-            assert_same(
-                &format!("{} {name} report toml", base.name),
-                &m,
-                &core,
-                6e5,
-                0.0,
-                1e-9,
-            );
+            for pressure in [5e5, 6e5] {
+                let core = core_modes(&file, &m, pressure, 0.0);
+                assert_same(
+                    &format!("{} {name} core toml", base.name),
+                    &m,
+                    &core,
+                    pressure,
+                    0.0,
+                    1e-9,
+                );
+            }
         }
     }
 }
@@ -240,7 +231,6 @@ fn extended_model_as_toml_loads_in_the_core_with_the_same_frequencies() {
 fn beam_has_no_core_parameter_file() {
     let mut m = TireModel::gl073a();
     m.kind = ModelKind::Beam;
-    assert!(core_params_toml(&m).is_err());
     assert!(m.to_core_toml().is_err());
 }
 
