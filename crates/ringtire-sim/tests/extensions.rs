@@ -36,6 +36,12 @@ fn spectrum(p: &TireParams, dt: f64) -> (f64, Vec<f64>) {
     (df, buf.iter().take(nfft / 2).map(|c| c.norm()).collect())
 }
 
+/// Bin of a spectral local maximum within one bin (Δf = `df`) of `f_hz`, if any.
+fn peak_near(amp: &[f64], df: f64, f_hz: f64) -> Option<usize> {
+    let k0 = (f_hz / df).round() as usize;
+    (k0 - 1..=k0 + 1).find(|&k| amp[k] > amp[k - 1] && amp[k] >= amp[k + 1])
+}
+
 /// The core's view of the hammer runs: n ≤ 2, fixed frame, wheel held, standing, at p0.
 fn standing_hub_held(p: &TireParams) -> (ModelOptions, OperatingPoint) {
     let opts = ModelOptions {
@@ -73,9 +79,7 @@ fn cavity_mode_appears_in_hammer_spectrum() {
         .collect();
     assert!(cav.len() >= 2, "core cavity modes {cav:?}");
     for f in cav {
-        let k0 = (f / df).round() as usize;
-        let k = (k0 - 1..=k0 + 1)
-            .find(|&k| amp[k] > amp[k - 1] && amp[k] >= amp[k + 1])
+        let k = peak_near(&amp, df, f)
             .unwrap_or_else(|| panic!("no spectral peak within {df} Hz of the cavity mode {f} Hz"));
         assert!(
             amp[k] > 100.0 * amp0[k],
@@ -206,9 +210,8 @@ fn hub_compliance_modes_appear_in_hammer_spectrum() {
         hub[0]
     );
     for f in hub {
-        let k0 = (f / df).round() as usize;
         assert!(
-            (k0 - 1..=k0 + 1).any(|k| amp[k] > amp[k - 1] && amp[k] >= amp[k + 1]),
+            peak_near(&amp, df, f).is_some(),
             "no spectral peak within {df} Hz of the hub-compliant n = 1 mode {f} Hz"
         );
     }
