@@ -37,6 +37,34 @@ pub struct Outputs {
     pub sensors: [Sensor; N_SENSORS],
 }
 
+/// The hub part of [`Outputs`] (same fields, same meaning): what a vehicle master reads every
+/// communication step; always current after a step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HubOutputs {
+    pub fx_hub_n: f64,
+    pub fz_hub_n: f64,
+    pub my_hub_nm: f64,
+    pub hub_x_m: f64,
+    pub hub_z_m: f64,
+    pub hub_vx_mps: f64,
+    pub hub_vz_mps: f64,
+    pub deflection_m: f64,
+}
+
+impl Outputs {
+    /// Overwrite the hub fields with `h`.
+    pub fn set_hub(&mut self, h: &HubOutputs) {
+        self.fx_hub_n = h.fx_hub_n;
+        self.fz_hub_n = h.fz_hub_n;
+        self.my_hub_nm = h.my_hub_nm;
+        self.hub_x_m = h.hub_x_m;
+        self.hub_z_m = h.hub_z_m;
+        self.hub_vx_mps = h.hub_vx_mps;
+        self.hub_vz_mps = h.hub_vz_mps;
+        self.deflection_m = h.deflection_m;
+    }
+}
+
 /// Everything fixed at initialisation (FMI `fixed` parameters), mirrors `ringtire_sim::SlaveConfig`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Setup<P> {
@@ -82,8 +110,11 @@ pub trait Engine: Clone + Send + Sized + 'static {
     fn build(setup: &Setup<Self::Params>) -> Result<Self, EngineError>;
     /// Advance from `t` by `h` with `inputs` held over the step.
     fn step(&mut self, inputs: &Inputs, t: f64, h: f64) -> Result<(), EngineError>;
-    /// Outputs consistent with the state at the end of the last step.
-    fn outputs(&self) -> Outputs;
+    /// All outputs, consistent with the state at the end of the last step (the engine may
+    /// evaluate the non-hub part here, on demand).
+    fn outputs(&mut self) -> Outputs;
+    /// The hub outputs at the end of the last step (cheap; equal to those of `outputs`).
+    fn hub_outputs(&self) -> HubOutputs;
     /// Engine time, s.
     fn time(&self) -> f64;
     /// Versioned engine state (including its inputs).

@@ -193,6 +193,10 @@ pub struct Data<E: Engine> {
     pub engine: Option<E>,
     dirty: bool,
     pub out: Outputs,
+    /// `out` is complete; otherwise only its hub part belongs to the current state (the rest
+    /// is fetched from the engine on the first read that needs it, so a master that reads only
+    /// the hub forces does not pay for sensors, patch and energy)
+    out_complete: bool,
     pub time: f64,
     pub start_time: f64,
     pub stop_time: Option<f64>,
@@ -296,6 +300,19 @@ fn config_real<P>(s: &Setup<P>, f: ConfigField) -> f64 {
 }
 
 #[inline]
+/// A hub output (always current after a step); every other output binding needs the complete
+/// outputs. Non-output bindings count as hub (they need nothing from the engine's outputs).
+fn is_hub_output(b: Binding) -> bool {
+    match b {
+        Binding::Output(f) => !matches!(
+            f,
+            OutputField::ContactLength | OutputField::ContactCenter | OutputField::TotalEnergy
+        ),
+        Binding::Sensor(..) => false,
+        _ => true,
+    }
+}
+
 fn output_value(o: &Outputs, b: Binding) -> f64 {
     match b {
         Binding::Output(f) => match f {
@@ -354,6 +371,7 @@ impl<E: Engine> Instance<E> {
             engine: None,
             dirty: true,
             out: Outputs::default(),
+            out_complete: true,
             time: 0.0,
             start_time: 0.0,
             stop_time: None,
@@ -477,6 +495,7 @@ impl<E: Engine> Instance<E> {
         d.engine = None;
         d.dirty = true;
         d.out = Outputs::default();
+        d.out_complete = true;
         d.time = 0.0;
         d.start_time = 0.0;
         d.stop_time = None;
@@ -497,8 +516,10 @@ impl<E: Engine> Instance<E> {
         } else {
             Some(self.resolve(&self.data.road_profile_file, "road_profile_file")?)
         };
-        let e = E::build(&setup).map_err(|m| err(format!("cannot build the tire engine: {m}")))?;
+        let mut e =
+            E::build(&setup).map_err(|m| err(format!("cannot build the tire engine: {m}")))?;
         self.data.out = e.outputs();
+        self.data.out_complete = true;
         self.data.setup = setup;
         self.data.engine = Some(e);
         self.data.dirty = false;
@@ -538,6 +559,16 @@ impl<E: Engine> Instance<E> {
             });
         if needs_engine {
             self.ensure_engine()?;
+        }
+        if !self.data.out_complete
+            && vrs.iter().any(|&vr| {
+                tab.slot(VarType::Real, vr)
+                    .is_some_and(|v| !is_hub_output(v.binding))
+            })
+            && let Some(e) = self.data.engine.as_mut()
+        {
+            self.data.out = e.outputs();
+            self.data.out_complete = true;
         }
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
             let Some(s) = tab.slot(VarType::Real, *vr) else {
@@ -826,7 +857,8 @@ impl<E: Engine> Instance<E> {
         let te = engine.time();
         match engine.step(&u, te, end - te) {
             Ok(()) => {
-                d.out = engine.outputs();
+                d.out.set_hub(&engine.hub_outputs());
+                d.out_complete = false;
                 d.time = end;
                 d.last_successful_time = end;
                 Ok(())
@@ -1028,6 +1060,7 @@ impl<E: Engine> Instance<E> {
             engine: None,
             dirty: true,
             out: Outputs::default(),
+            out_complete: true,
             time,
             start_time,
             stop_time: has_stop.then_some(stop),
@@ -1053,6 +1086,7 @@ impl<E: Engine> Instance<E> {
             e.deserialize(blob)
                 .map_err(|m| err(format!("serialized FMU state: engine: {m}")))?;
             tmp.data.out = e.outputs();
+            tmp.data.out_complete = true;
             data = tmp.data;
         }
         Ok(data)

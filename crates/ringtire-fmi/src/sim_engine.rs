@@ -1,7 +1,7 @@
 //! The shipped engine: [`Engine`] for `ringtire_sim::TireSlave` (the Sim contract of
 //! docs/ARCHITECTURE.md). Field-by-field mapping only; no physics here.
 
-use crate::engine::{Engine, EngineError, Inputs, Outputs, Sensor, Setup};
+use crate::engine::{Engine, EngineError, HubOutputs, Inputs, Outputs, Sensor, Setup};
 use crate::variables::InputField as I;
 use ringtire::params::TireParams;
 use ringtire_sim::{
@@ -107,7 +107,20 @@ impl Engine for SimEngine {
         *self.slave.inputs_mut() = slave_inputs(u);
         self.slave.do_step(t, h).map_err(|e| e.to_string())
     }
-    fn outputs(&self) -> Outputs {
+    fn hub_outputs(&self) -> HubOutputs {
+        let h = self.slave.hub_outputs();
+        HubOutputs {
+            fx_hub_n: h.fx_hub_n,
+            fz_hub_n: h.fz_hub_n,
+            my_hub_nm: h.my_hub_nm,
+            hub_x_m: h.hub_x_m,
+            hub_z_m: h.hub_z_m,
+            hub_vx_mps: h.hub_vx_mps,
+            hub_vz_mps: h.hub_vz_mps,
+            deflection_m: h.deflection_m,
+        }
+    }
+    fn outputs(&mut self) -> Outputs {
         let o = self.slave.outputs();
         let mut out = Outputs {
             fx_hub_n: o.fx_hub_n,

@@ -561,3 +561,46 @@ fn writing_back_all_start_values_changes_nothing() {
     };
     assert_eq!(run(false), run(true));
 }
+
+/// The sensors, patch and energy are fetched from the engine only when read: an instance that
+/// reads just `Fz_hub` every step and everything at a few points (also right after restoring
+/// an FMU state taken while they were unread) reports exactly what an instance reading
+/// everything every step reports, and its run is the same.
+#[test]
+fn outputs_read_late_equal_outputs_read_every_step() {
+    let res = resource_dir("late");
+    let (every, late) = (Fmu::new("every", &res), Fmu::new("late", &res));
+    let outs = output_vrs();
+    let fz = vr("Fz_hub");
+    let h = 1e-3;
+    let mut snap: fmi2FMUstate = std::ptr::null_mut();
+    let mut at_snap = Vec::new();
+    for f in [&every, &late] {
+        f.init(0.0, None);
+        loaded(f);
+    }
+    for k in 0..40 {
+        let t = k as f64 * h;
+        assert_eq!(every.step(t, h), fmi2OK);
+        assert_eq!(late.step(t, h), fmi2OK);
+        let all = every.get_many(&outs);
+        assert_eq!(
+            late.get("Fz_hub"),
+            all[outs.iter().position(|&v| v == fz).unwrap()]
+        );
+        if k == 20 {
+            assert_eq!(unsafe { fmi2GetFMUstate(late.c, &mut snap) }, fmi2OK);
+            at_snap = all.clone();
+        }
+        if k % 13 == 7 || k == 39 {
+            assert_eq!(late.get_many(&outs), all, "step {k}");
+        }
+    }
+    assert_eq!(unsafe { fmi2SetFMUstate(late.c, snap) }, fmi2OK);
+    assert_eq!(late.get_many(&outs), at_snap);
+    assert!(
+        at_snap.iter().filter(|v| **v != 0.0).count() > 50,
+        "outputs must respond"
+    );
+    unsafe { assert_eq!(fmi2FreeFMUstate(late.c, &mut snap), fmi2OK) };
+}

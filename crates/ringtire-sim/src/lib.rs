@@ -28,6 +28,6 @@ pub use contact::{ContactParams, Road, RoadProfile};
 pub use error::SimError;
 pub use kern::fma_peak_gflops;
 pub use slave::{
-    BlockMatrices, HubCoupling, Kernels, SensorOutputs, SlaveConfig, SlaveInputs, SlaveOutputs,
-    TireSlave,
+    BlockMatrices, HubCoupling, HubOutputs, Kernels, SensorOutputs, SlaveConfig, SlaveInputs,
+    SlaveOutputs, TireSlave,
 };

@@ -60,8 +60,8 @@ const HUB_COLS: [&str; 8] = [
     "energy_j",
 ];
 
-fn hub_row(s: &TireSlave) -> Vec<f64> {
-    let o = s.outputs();
+fn hub_row(s: &mut TireSlave) -> Vec<f64> {
+    let o = *s.outputs();
     vec![
         s.time(),
         o.fx_hub_n,
@@ -198,7 +198,7 @@ pub fn flat_rolling(
         s.do_step(t, dt_s)?;
         t = s.time();
         let _ = k;
-        tab.rows.push(hub_row(&s));
+        tab.rows.push(hub_row(&mut s));
     }
     Ok(tab)
 }
@@ -258,7 +258,7 @@ pub fn free_rolling_omega(
             q.do_step(t, dt)?;
             t = q.time();
             if k >= 500 {
-                acc += q.outputs().my_hub_nm;
+                acc += q.hub_outputs().my_hub_nm;
             }
         }
         Ok(acc / 100.0)
@@ -305,7 +305,7 @@ pub fn cleat_with_road(
         s.inputs_mut().wheel_omega_radps = w_free;
         s.do_step(t, dt_s)?;
         t = s.time();
-        let mut row = hub_row(&s);
+        let mut row = hub_row(&mut s);
         row.push(speed_mps * t);
         tab.rows.push(row);
     }
@@ -341,7 +341,7 @@ pub fn pressure_step(
         let p = i.inflation_pressure_pa;
         s.do_step(t, dt_s)?;
         t = s.time();
-        let mut row = hub_row(&s);
+        let mut row = hub_row(&mut s);
         row.push(p);
         tab.rows.push(row);
     }

@@ -169,6 +169,28 @@ pub struct SensorOutputs {
     pub side_ut_m: f64,
 }
 
+/// The hub part of [`SlaveOutputs`] (same fields, same meaning), see
+/// [`TireSlave::hub_outputs`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HubOutputs {
+    /// Force of the tyre on the wheel centre along X (N).
+    pub fx_hub_n: f64,
+    /// Force of the tyre on the wheel centre along Z (N); > 0 under static load.
+    pub fz_hub_n: f64,
+    /// Moment of the tyre on the wheel about +Y (N·m).
+    pub my_hub_nm: f64,
+    /// Wheel-centre X (m).
+    pub hub_x_m: f64,
+    /// Wheel-centre Z (m).
+    pub hub_z_m: f64,
+    /// Wheel-centre X speed (m/s).
+    pub hub_vx_mps: f64,
+    /// Wheel-centre Z speed (m/s).
+    pub hub_vz_mps: f64,
+    /// Tyre deflection: road height under the centre minus hub z (m).
+    pub deflection_m: f64,
+}
+
 /// Outputs at the end of the last step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SlaveOutputs {
@@ -251,6 +273,10 @@ pub struct TireSlave {
     cfg: SlaveConfig,
     inputs: SlaveInputs,
     outputs: SlaveOutputs,
+    /// sensors, patch and energy in `outputs` belong to an earlier state: evaluated on demand
+    detail_stale: bool,
+    /// the inputs the current state was reached with (for the deferred output evaluation)
+    out_inputs: SlaveInputs,
     time: f64,
     h_int: f64,
     omega_max: f64,
@@ -609,6 +635,8 @@ impl TireSlave {
         let mut s = Self {
             inputs,
             outputs: SlaveOutputs::default(),
+            detail_stale: true,
+            out_inputs: SlaveInputs::default(),
             time: 0.0,
             h_int: cfg.internal_step_s,
             omega_max: 0.0,
@@ -820,9 +848,33 @@ impl TireSlave {
         &self.inputs
     }
 
-    /// Outputs, consistent with the state at the end of the last step.
-    pub fn outputs(&self) -> &SlaveOutputs {
+    /// All outputs, consistent with the state at the end of the last step and the inputs held
+    /// over it. The sensors, the contact patch and the energy are evaluated here, on the first
+    /// call after a step (about the cost of one contact evaluation); the hub part is already
+    /// current, see [`TireSlave::hub_outputs`].
+    pub fn outputs(&mut self) -> &SlaveOutputs {
+        if self.detail_stale {
+            self.refresh_detail();
+        }
         &self.outputs
+    }
+
+    /// The hub forces and motion and the deflection at the end of the last step: what a
+    /// vehicle master reads every communication step. Always current (computed by every step
+    /// from the wheel rows of harmonics 0 and 1, no contact evaluation); equal to the same
+    /// fields of [`TireSlave::outputs`].
+    pub fn hub_outputs(&self) -> HubOutputs {
+        let o = &self.outputs;
+        HubOutputs {
+            fx_hub_n: o.fx_hub_n,
+            fz_hub_n: o.fz_hub_n,
+            my_hub_nm: o.my_hub_nm,
+            hub_x_m: o.hub_x_m,
+            hub_z_m: o.hub_z_m,
+            hub_vx_mps: o.hub_vx_mps,
+            hub_vz_mps: o.hub_vz_mps,
+            deflection_m: o.deflection_m,
+        }
     }
 
     /// Simulated time (s).
@@ -858,6 +910,10 @@ impl TireSlave {
     /// Mutable raw state (for tests and initial conditions); outputs refresh on the next step
     /// or on [`TireSlave::refresh_outputs`].
     pub fn state_mut(&mut self) -> &mut [f64] {
+        // the outputs stay those of the state before the edit
+        if self.detail_stale {
+            self.refresh_detail();
+        }
         self.z_valid = false;
         &mut self.x
     }
@@ -885,8 +941,12 @@ impl TireSlave {
         })
     }
 
-    /// Normal pressure per unit belt length at each contact station at the current state (N/m).
-    pub fn station_pressures(&self) -> &[f64] {
+    /// Normal pressure per unit belt length at each contact station at the current state (N/m)
+    /// (evaluated with the deferred outputs, see [`TireSlave::outputs`]).
+    pub fn station_pressures(&mut self) -> &[f64] {
+        if self.detail_stale {
+            self.refresh_detail();
+        }
         &self.press
     }
 
@@ -1038,29 +1098,35 @@ impl TireSlave {
         self.do_step_impl::<true>(t_s, h_s)
     }
 
-    /// Outputs at the current state, in the same instantiation as the steps (so that a
-    /// restored or refreshed slave reports bit-identical outputs).
+    /// All outputs at the current state and inputs.
     fn refresh(&mut self) {
+        self.update_hub_outputs();
+        self.refresh_detail();
+    }
+
+    /// The deferred outputs (sensors, patch, energy), in the same instantiation as the steps
+    /// (so that a restored or refreshed slave reports bit-identical outputs).
+    fn refresh_detail(&mut self) {
         // SAFETY: as in `do_step`.
         #[cfg(target_arch = "x86_64")]
         match self.kernels {
-            Kernels::Avx512 => return unsafe { self.update_outputs_avx512() },
-            Kernels::Avx2Fma => return unsafe { self.update_outputs_avx2() },
+            Kernels::Avx512 => return unsafe { self.update_detail_outputs_avx512() },
+            Kernels::Avx2Fma => return unsafe { self.update_detail_outputs_avx2() },
             Kernels::Baseline => {}
         }
-        self.update_outputs::<false>();
+        self.update_detail_outputs::<false>();
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx2,fma")]
-    fn update_outputs_avx512(&mut self) {
-        self.update_outputs::<true>();
+    fn update_detail_outputs_avx512(&mut self) {
+        self.update_detail_outputs::<true>();
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn update_outputs_avx2(&mut self) {
-        self.update_outputs::<true>();
+    fn update_detail_outputs_avx2(&mut self) {
+        self.update_detail_outputs::<true>();
     }
 
     /// Run the steps in compilation `k`, or the best one below it that this CPU supports;
@@ -1113,7 +1179,7 @@ impl TireSlave {
         }
         self.sync_physical::<F>();
         self.time = t_s + h_s;
-        self.update_outputs::<F>();
+        self.update_hub_outputs();
         Ok(())
     }
 
@@ -1537,7 +1603,7 @@ impl TireSlave {
         }
         self.z_valid = false;
         self.time = t_s + h_s;
-        self.update_outputs::<F>();
+        self.update_hub_outputs();
         Ok(())
     }
 
@@ -1607,60 +1673,21 @@ impl TireSlave {
         self.travel += self.inputs.hub_vx_mps * h;
     }
 
+    /// The hub side of the outputs at the current state (forces, hub motion, deflection): blocks
+    /// n = 0, 1 only, no contact evaluation, so a master that reads only these every
+    /// communication step does not pay for the rest. Marks the rest (sensors, patch, energy)
+    /// stale and records the inputs of this state for its deferred evaluation.
     #[inline(always)]
-    fn update_outputs<const F: bool>(&mut self) {
-        // Contact at the current state (consistent with the state at t + h).
-        self.total_forces_from::<F>(false);
-        // accelerations: only the belt radial rows (cos, sin) feed an output (sensor a_r)
-        for b in &self.blocks {
-            let s = 2 * b.d;
-            let rows = if b.n == 0 { 1 } else { 2 };
-            for &i in &b.ix[..rows] {
-                self.acc[b.xo + b.d + i] =
-                    b.cont
-                        .rhs_row(b.d + i, &self.x[b.xo..b.xo + s], &self.f[b.fo..b.fo + b.d]);
-            }
-        }
+    fn update_hub_outputs(&mut self) {
         let inp = self.inputs;
         let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
         let hub = self.hub_springs();
         // the prescribed longitudinal offset used over the last step (relative to the frame)
         let (wx, wz) = (self.wx, inp.hub_z_m);
-        let mut out = SlaveOutputs::default();
-        let mut energy = self.contact_energy;
-        for b in &self.blocks {
+        let out = &mut self.outputs;
+        for b in self.blocks.iter().take(2) {
             let nf = b.nr + b.nw;
-            let d = b.d;
-            let x = &self.x[b.xo..b.xo + 2 * d];
-            // full coordinate and velocity vectors (wheel-including)
-            let mut qf = [0.0f64; MAX_DIM];
-            let mut vf = [0.0f64; MAX_DIM];
-            qf[..d].copy_from_slice(&x[..d]);
-            vf[..d].copy_from_slice(&x[d..2 * d]);
-            if motion_in && b.n == 1 {
-                // rim = hub + the integrated offset e (compliant hub; with a rigid hub the wheel
-                // coordinates are not integrated, d = nr, and their slots are still 0)
-                qf[b.nr] += wx;
-                qf[b.nr + 1] += wz;
-                vf[b.nr + 1] += inp.hub_vz_mps;
-            }
-            // energy ½vᵀMv + ½qᵀK̃q over the wheel-including block (wheel KE when its
-            // coordinates are integrated: free wheel or compliant hub)
-            // as row sums y = Σ_i q_i K̃[i,:] (vectorises, no per-row reduction), then q·y
-            let (mut yk, mut ym) = ([0.0f64; MAX_DIM], [0.0f64; MAX_DIM]);
-            for i in 0..nf {
-                let (qi, row) = (qf[i], &b.kf[i * nf..(i + 1) * nf]);
-                for (y, kij) in yk[..nf].iter_mut().zip(row) {
-                    *y += qi * kij;
-                }
-            }
-            for i in 0..d {
-                let (vi, row) = (vf[i], &b.mf[i * nf..(i + 1) * nf]);
-                for (y, mij) in ym[..nf].iter_mut().zip(row) {
-                    *y += vi * mij;
-                }
-            }
-            energy += 0.5 * (dot4(&qf[..nf], &yk[..nf]) + dot4(&vf[..nf], &ym[..nf]));
+            let (qf, vf) = Self::full_coords(b, &self.x, motion_in, wx, wz, inp.hub_vz_mps);
             let wrow = |row: usize| -> f64 {
                 let mut v = 0.0;
                 for j in 0..nf {
@@ -1672,15 +1699,11 @@ impl TireSlave {
                 // compliant hub: the hub feels its springs, stretched by rim − hub (the rim
                 // rotation γ is about −Y, the hub's is held at 0 by the prescribed spin)
                 if b.n == 1 {
-                    let (ex, ez) = (qf[b.nr] - wx, qf[b.nr + 1] - wz);
-                    out.fx_hub_n = k_hub * ex;
-                    out.fz_hub_n = k_hub * ez;
-                    energy += 0.5 * k_hub * (ex * ex + ez * ez);
+                    out.fx_hub_n = k_hub * (qf[b.nr] - wx);
+                    out.fz_hub_n = k_hub * (qf[b.nr + 1] - wz);
                 }
                 if b.n == 0 {
-                    let g = qf[b.nr];
-                    out.my_hub_nm = -k_rot * g;
-                    energy += 0.5 * k_rot * g * g;
+                    out.my_hub_nm = -k_rot * qf[b.nr];
                 }
             } else {
                 if b.n == 1 {
@@ -1693,7 +1716,6 @@ impl TireSlave {
                 }
             }
         }
-        out.total_energy_j = energy;
         // hub kinematics
         if motion_in {
             out.hub_x_m = inp.hub_x_m;
@@ -1718,6 +1740,104 @@ impl TireSlave {
             out.hub_vx_mps = inp.hub_vx_mps + x[b.d + w];
             out.hub_vz_mps = x[b.d + w + 1];
         }
+        let mut h0 = inp.road_height_m;
+        if let Road::Profile(prof) = &self.cfg.road {
+            h0 += prof.height(self.x0 + self.travel);
+        }
+        out.deflection_m = h0 - out.hub_z_m;
+        self.out_inputs = inp;
+        self.detail_stale = true;
+    }
+
+    /// Full coordinate and velocity vectors of block `b` (wheel-including; the wheel slots hold
+    /// rim = hub + the integrated offset e with a compliant hub in motion-in mode, the
+    /// prescribed hub with a rigid one, 0 where the wheel is not in the block).
+    #[inline(always)]
+    fn full_coords(
+        b: &Block,
+        x: &[f64],
+        motion_in: bool,
+        wx: f64,
+        wz: f64,
+        vz: f64,
+    ) -> ([f64; MAX_DIM], [f64; MAX_DIM]) {
+        let d = b.d;
+        let x = &x[b.xo..b.xo + 2 * d];
+        let mut qf = [0.0f64; MAX_DIM];
+        let mut vf = [0.0f64; MAX_DIM];
+        qf[..d].copy_from_slice(&x[..d]);
+        vf[..d].copy_from_slice(&x[d..2 * d]);
+        if motion_in && b.n == 1 {
+            // with a rigid hub the wheel coordinates are not integrated (d = nr) and their
+            // slots are still 0
+            qf[b.nr] += wx;
+            qf[b.nr + 1] += wz;
+            vf[b.nr + 1] += vz;
+        }
+        (qf, vf)
+    }
+
+    /// The rest of the outputs (sensors, contact patch, energy) at the current state, with the
+    /// inputs that state was reached with (a caller may already have set the next step's).
+    /// Evaluated on demand ([`TireSlave::outputs`]): it costs about one contact evaluation.
+    #[inline(always)]
+    fn update_detail_outputs<const F: bool>(&mut self) {
+        let next_inputs = self.inputs;
+        self.inputs = self.out_inputs;
+        // Contact at the current state (consistent with the state at t + h).
+        self.total_forces_from::<F>(false);
+        // accelerations: only the belt radial rows (cos, sin) feed an output (sensor a_r)
+        for b in &self.blocks {
+            let s = 2 * b.d;
+            let rows = if b.n == 0 { 1 } else { 2 };
+            for &i in &b.ix[..rows] {
+                self.acc[b.xo + b.d + i] =
+                    b.cont
+                        .rhs_row(b.d + i, &self.x[b.xo..b.xo + s], &self.f[b.fo..b.fo + b.d]);
+            }
+        }
+        let inp = self.inputs;
+        let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
+        let hub = self.hub_springs();
+        let (wx, wz) = (self.wx, inp.hub_z_m);
+        let mut out = self.outputs;
+        // (no patch: both 0)
+        out.contact_length_m = 0.0;
+        out.contact_center_m = 0.0;
+        let mut energy = self.contact_energy;
+        for b in &self.blocks {
+            let nf = b.nr + b.nw;
+            let d = b.d;
+            let (qf, vf) = Self::full_coords(b, &self.x, motion_in, wx, wz, inp.hub_vz_mps);
+            // energy ½vᵀMv + ½qᵀK̃q over the wheel-including block (wheel KE when its
+            // coordinates are integrated: free wheel or compliant hub)
+            // as row sums y = Σ_i q_i K̃[i,:] (vectorises, no per-row reduction), then q·y
+            let (mut yk, mut ym) = ([0.0f64; MAX_DIM], [0.0f64; MAX_DIM]);
+            for i in 0..nf {
+                let (qi, row) = (qf[i], &b.kf[i * nf..(i + 1) * nf]);
+                for (y, kij) in yk[..nf].iter_mut().zip(row) {
+                    *y += qi * kij;
+                }
+            }
+            for i in 0..d {
+                let (vi, row) = (vf[i], &b.mf[i * nf..(i + 1) * nf]);
+                for (y, mij) in ym[..nf].iter_mut().zip(row) {
+                    *y += vi * mij;
+                }
+            }
+            energy += 0.5 * (dot4(&qf[..nf], &yk[..nf]) + dot4(&vf[..nf], &ym[..nf]));
+            if let Some((k_hub, k_rot)) = hub {
+                if b.n == 1 {
+                    let (ex, ez) = (qf[b.nr] - wx, qf[b.nr + 1] - wz);
+                    energy += 0.5 * k_hub * (ex * ex + ez * ez);
+                }
+                if b.n == 0 {
+                    let g = qf[b.nr];
+                    energy += 0.5 * k_rot * g * g;
+                }
+            }
+        }
+        out.total_energy_j = energy;
         // sensors
         self.gather();
         for b in &self.blocks {
@@ -1800,12 +1920,9 @@ impl TireSlave {
         if sw > 0.0 {
             out.contact_center_m = sx / sw;
         }
-        let mut h0 = inp.road_height_m;
-        if let Road::Profile(prof) = &self.cfg.road {
-            h0 += prof.height(self.x0 + self.travel);
-        }
-        out.deflection_m = h0 - out.hub_z_m;
         self.outputs = out;
+        self.inputs = next_inputs;
+        self.detail_stale = false;
     }
 
     /// Append the versioned state (time, travel, inputs, state vector and its modal

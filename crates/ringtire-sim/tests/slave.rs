@@ -201,7 +201,7 @@ fn serialize_roundtrip_and_rejections() {
         r.do_step(t, 1e-3).unwrap();
         assert_eq!(out_vec(s.outputs()), out_vec(r.outputs()));
     }
-    let fresh = TireSlave::new(cfg(8)).unwrap();
+    let mut fresh = TireSlave::new(cfg(8)).unwrap();
     let mut target = fresh.clone();
     assert!(
         target.deserialize_state(&buf[..buf.len() - 3]).is_err(),
@@ -304,7 +304,7 @@ fn no_tension_lift_off_and_recovery() {
                 z: f64,
                 n: usize,
                 t: &mut f64,
-                check: &mut dyn FnMut(&TireSlave)| {
+                check: &mut dyn FnMut(&mut TireSlave)| {
         for _ in 0..n {
             s.inputs_mut().hub_z_m = z;
             s.inputs_mut().road_height_m = road;
@@ -666,4 +666,63 @@ fn check_close(a: &[Vec<f64>], b: &[Vec<f64>]) {
             );
         }
     }
+}
+
+/// The deferred outputs: reading them or not does not change the run (bit-identical states and
+/// hub outputs, since the output evaluation touches no state the steps read), a deferred read
+/// equals an eager one, the hub part is the same fields of the full outputs, and inputs set for
+/// the next step before the read do not leak into the outputs of this one.
+#[test]
+fn deferred_outputs_match_eager_ones_and_do_not_change_the_run() {
+    let mut c = cfg(8);
+    c.road = Road::Profile(
+        RoadProfile::new(
+            vec![-9.0, 1.0, 1.005, 1.02, 1.025, 9.0],
+            vec![0.0, 0.0, 0.01, 0.01, 0.0, 0.0],
+        )
+        .unwrap(),
+    );
+    let mut eager = TireSlave::new(c.clone()).unwrap();
+    let mut lazy = TireSlave::new(c).unwrap();
+    let (mut t, mut eager_out) = (0.0, Vec::new());
+    for k in 0..200 {
+        let z = -0.012 * ((k + 1) as f64 / 50.0).min(1.0);
+        for s in [&mut eager, &mut lazy] {
+            set_roll(s, t, V30, z);
+            s.inputs_mut().road_height_m = 0.0;
+            s.do_step(t, 1e-3).unwrap();
+        }
+        t = eager.time();
+        eager_out.push(*eager.outputs());
+        assert_eq!(eager.hub_outputs(), lazy.hub_outputs(), "step {k}");
+        assert_eq!(eager.state(), lazy.state(), "step {k}");
+        let h = eager.hub_outputs();
+        let o = eager.outputs();
+        assert_eq!(
+            [
+                h.fx_hub_n,
+                h.fz_hub_n,
+                h.my_hub_nm,
+                h.hub_x_m,
+                h.hub_z_m,
+                h.deflection_m
+            ],
+            [
+                o.fx_hub_n,
+                o.fz_hub_n,
+                o.my_hub_nm,
+                o.hub_x_m,
+                o.hub_z_m,
+                o.deflection_m
+            ]
+        );
+        if k % 37 == 5 {
+            // a deferred read after the next step's inputs are already set
+            set_roll(&mut lazy, t, 2.0 * V30, z - 0.01);
+            lazy.inputs_mut().road_height_m = 0.003;
+            assert_eq!(out_vec(lazy.outputs()), out_vec(&eager_out[k]), "step {k}");
+        }
+    }
+    assert!(eager_out.iter().any(|o| o.contact_length_m > 0.05));
+    assert_eq!(out_vec(lazy.outputs()), out_vec(eager_out.last().unwrap()));
 }

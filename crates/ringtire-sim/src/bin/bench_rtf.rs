@@ -2,11 +2,13 @@
 //!
 //! `cargo build --release -p ringtire-sim --bin bench_rtf && taskset -c 1 target/release/bench_rtf`
 //! (one thread, pinned). For N = 8, 16, 32, 64 (or the N given as arguments): rolling at
-//! 30 km/h, 15 mm deflection, contact active, 10 kHz internal rate, communication step 1 ms;
+//! 30 km/h, 15 mm deflection, contact active, 10 kHz internal rate, communication step 1 ms, the
+//! hub outputs (Fx, Fz, My, hub motion) read after every step as a vehicle master does;
 //! prints the best of 40 windows of 0.1 s simulated (and the median): wall time per simulated
 //! second, RTF, µs per internal step, the useful flops per internal step (see [`flops`]) and
 //! the achieved GFLOP/s, then the split into the marginal cost of one sub-step (10 ms
-//! communication steps) and the fixed cost of one communication step (outputs, x = V z). The
+//! communication steps) and the fixed cost of one communication step (hub outputs, x = V z), and
+//! the RTF when all outputs (sensors, patch, energy: evaluated on demand) are read every step. The
 //! first line gives the kernel compilation used and this core's measured FMA throughput in
 //! it. Then the RK4 reference (contact at every stage, step limited by ω_max·h ≤ 2.5, same
 //! kernels) on the same model and the exact-step speed-up over it.
@@ -46,7 +48,7 @@ fn roll(s: &mut TireSlave, t: f64, v: f64, z: f64) {
 /// evaluated stations (2 flops per coefficient each, + 3 per coefficient for the trig
 /// recurrence; vector compilations), ~60 for pressure, slip and tanh at the contact stations, and the projection of
 /// q_r, q_t.
-fn flops(s: &TireSlave, n: usize, evaluated: f64) -> (f64, usize) {
+fn flops(s: &mut TireSlave, n: usize, evaluated: f64) -> (f64, usize) {
     let mut f = 0.0;
     for b in 0..=n {
         let (_, d) = s.block_layout(b).unwrap_or((0, 0));
@@ -113,6 +115,8 @@ fn main() {
             for _ in 0..win {
                 roll(&mut s, t, v, -0.015);
                 s.do_step(t, 1e-3).expect("step");
+                // what a vehicle master reads every communication step
+                std::hint::black_box(s.hub_outputs());
                 t = s.time();
             }
             times.push(t0.elapsed().as_secs_f64() * 1000.0 / win as f64);
@@ -120,10 +124,10 @@ fn main() {
         times.sort_by(f64::total_cmp);
         let best = times[0];
         let median = times[reps / 2];
-        // stations evaluated per internal sub-step (the output evaluation, all P stations once
-        // per communication step, is spread over its sub-steps)
+        // stations evaluated per internal sub-step (hot path only: the deferred outputs, which
+        // evaluate all P stations, are not read in this loop)
         let evaluated = (s.station_evaluations() - e0) as f64 / ((reps * win) as f64 * steps_per);
-        let (fl, pc) = flops(&s, n, evaluated);
+        let (fl, pc) = flops(&mut s, n, evaluated);
         let us = best / (1000.0 * steps_per) * 1e6;
         println!(
             "{n:<3} {:<7} {:<19.2} {:<7.1} {:<8.3} {:<14.0} {:<8.2} {pc:<16} {evaluated:<6.1} of {} (modal blocks {}/{}; median window {:.3} us/step)",
@@ -153,10 +157,27 @@ fn main() {
             long.push(t0.elapsed().as_secs_f64() * 1000.0 / win as f64);
         }
         long.sort_by(f64::total_cmp);
+        // the same 1 ms loop reading all outputs (sensors, patch, energy) every step
+        let mut all = Vec::with_capacity(reps);
+        let mut a = s.clone();
+        let mut ta = a.time();
+        for _ in 0..reps {
+            let t0 = Instant::now();
+            for _ in 0..win {
+                roll(&mut a, ta, v, -0.015);
+                a.do_step(ta, 1e-3).expect("step");
+                std::hint::black_box(a.outputs());
+                ta = a.time();
+            }
+            all.push(t0.elapsed().as_secs_f64() * 1000.0 / win as f64);
+        }
+        all.sort_by(f64::total_cmp);
         let sub_us = long[0] / (1000.0 * steps_per) * 1e6;
         let comm_us = (best - long[0]) / 0.9 * 1e3;
         println!(
-            "    split: {sub_us:.3} us per sub-step (10 ms communication steps) + {comm_us:.2} us per 1 ms communication step"
+            "    split: {sub_us:.3} us per sub-step (10 ms communication steps) + {comm_us:.2} us per 1 ms communication step; reading all outputs (sensors, patch, energy) every step instead: RTF {:.1}, +{:.2} us per communication step",
+            1.0 / all[0],
+            (all[0] - best) * 1e3
         );
         if n == 16 && rk4 {
             base16 = Some((best, s.clone()));
