@@ -299,7 +299,6 @@ fn config_real<P>(s: &Setup<P>, f: ConfigField) -> f64 {
     }
 }
 
-#[inline]
 /// A hub output (always current after a step); every other output binding needs the complete
 /// outputs. Non-output bindings count as hub (they need nothing from the engine's outputs).
 fn is_hub_output(b: Binding) -> bool {
@@ -313,6 +312,7 @@ fn is_hub_output(b: Binding) -> bool {
     }
 }
 
+#[inline]
 fn output_value(o: &Outputs, b: Binding) -> f64 {
     match b {
         Binding::Output(f) => match f {

@@ -104,8 +104,14 @@ impl Engine for SimEngine {
         Ok(SimEngine { slave })
     }
     fn step(&mut self, u: &Inputs, t: f64, h: f64) -> Result<(), EngineError> {
+        // a rejected step keeps the inputs of the state (a later FMU state save must not carry
+        // the rejected ones)
+        let prev = *self.slave.inputs();
         *self.slave.inputs_mut() = slave_inputs(u);
-        self.slave.do_step(t, h).map_err(|e| e.to_string())
+        self.slave.do_step(t, h).map_err(|e| {
+            *self.slave.inputs_mut() = prev;
+            e.to_string()
+        })
     }
     fn hub_outputs(&self) -> HubOutputs {
         let h = self.slave.hub_outputs();

@@ -563,44 +563,101 @@ fn writing_back_all_start_values_changes_nothing() {
 }
 
 /// The sensors, patch and energy are fetched from the engine only when read: an instance that
-/// reads just `Fz_hub` every step and everything at a few points (also right after restoring
-/// an FMU state taken while they were unread) reports exactly what an instance reading
-/// everything every step reports, and its run is the same.
+/// reads only the eight hub outputs every step (in a call of their own) and everything at a few
+/// points, also right after restoring an FMU state taken while they were unread and after
+/// deserialising that state into another instance, reports exactly what an instance reading
+/// everything every step reports. Rolling, so every hub output moves.
 #[test]
 fn outputs_read_late_equal_outputs_read_every_step() {
     let res = resource_dir("late");
     let (every, late) = (Fmu::new("every", &res), Fmu::new("late", &res));
     let outs = output_vrs();
-    let fz = vr("Fz_hub");
-    let h = 1e-3;
+    let hub_names = [
+        "Fx_hub",
+        "Fz_hub",
+        "My_hub",
+        "hub_x_out",
+        "hub_z_out",
+        "hub_vx_out",
+        "hub_vz_out",
+        "deflection",
+    ];
+    let hub: Vec<u32> = hub_names.iter().map(|n| vr(n)).collect();
+    let pos: Vec<usize> = hub
+        .iter()
+        .map(|v| outs.iter().position(|o| o == v).unwrap())
+        .collect();
+    let (h, v) = (1e-3, 8.0);
     let mut snap: fmi2FMUstate = std::ptr::null_mut();
     let mut at_snap = Vec::new();
     for f in [&every, &late] {
         f.init(0.0, None);
-        loaded(f);
     }
-    for k in 0..40 {
+    let mut seen = vec![std::collections::BTreeSet::new(); hub.len()];
+    for k in 0..60 {
         let t = k as f64 * h;
-        assert_eq!(every.step(t, h), fmi2OK);
-        assert_eq!(late.step(t, h), fmi2OK);
+        for f in [&every, &late] {
+            assert_eq!(f.set("hub_x", v * t), fmi2OK);
+            assert_eq!(f.set("hub_vx", v), fmi2OK);
+            assert_eq!(f.set("wheel_omega", v / 0.6), fmi2OK);
+            assert_eq!(
+                f.set("hub_z", -0.02 * ((k + 1) as f64 / 30.0).min(1.0)),
+                fmi2OK
+            );
+            assert_eq!(
+                f.set("hub_vz", if k < 30 { -0.02 / 30e-3 } else { 0.0 }),
+                fmi2OK
+            );
+            assert_eq!(f.step(t, h), fmi2OK);
+        }
         let all = every.get_many(&outs);
-        assert_eq!(
-            late.get("Fz_hub"),
-            all[outs.iter().position(|&v| v == fz).unwrap()]
-        );
-        if k == 20 {
+        let hub_now = late.get_many(&hub);
+        for (j, (&p, x)) in pos.iter().zip(&hub_now).enumerate() {
+            assert_eq!(*x, all[p], "{} at step {k}", hub_names[j]);
+            seen[j].insert(x.to_bits());
+        }
+        if k == 40 {
             assert_eq!(unsafe { fmi2GetFMUstate(late.c, &mut snap) }, fmi2OK);
             at_snap = all.clone();
         }
-        if k % 13 == 7 || k == 39 {
+        if k % 13 == 7 || k == 59 {
             assert_eq!(late.get_many(&outs), all, "step {k}");
         }
     }
+    for (j, s) in seen.iter().enumerate() {
+        // hub_vx_out is the constant input speed; every other one moves while rolling in
+        assert!(
+            s.len() > 1 || hub_names[j] == "hub_vx_out",
+            "{} never changed",
+            hub_names[j]
+        );
+    }
     assert_eq!(unsafe { fmi2SetFMUstate(late.c, snap) }, fmi2OK);
-    assert_eq!(late.get_many(&outs), at_snap);
+    assert_eq!(late.get_many(&outs), at_snap, "after fmi2SetFMUstate");
+    // serialised and loaded into the other instance: the same outputs before any step
+    let mut n = 0usize;
+    assert_eq!(
+        unsafe { fmi2SerializedFMUstateSize(late.c, snap, &mut n) },
+        fmi2OK
+    );
+    let mut buf = vec![0i8; n];
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(late.c, snap, buf.as_mut_ptr(), n) },
+        fmi2OK
+    );
+    let mut s2: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(every.c, buf.as_ptr(), n, &mut s2) },
+        fmi2OK
+    );
+    assert_eq!(unsafe { fmi2SetFMUstate(every.c, s2) }, fmi2OK);
+    assert_eq!(every.get_many(&outs), at_snap, "after deserialisation");
     assert!(
         at_snap.iter().filter(|v| **v != 0.0).count() > 50,
         "outputs must respond"
     );
-    unsafe { assert_eq!(fmi2FreeFMUstate(late.c, &mut snap), fmi2OK) };
+    unsafe {
+        assert_eq!(fmi2FreeFMUstate(late.c, &mut snap), fmi2OK);
+        assert_eq!(fmi2FreeFMUstate(every.c, &mut s2), fmi2OK);
+    }
 }

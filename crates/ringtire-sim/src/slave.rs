@@ -825,7 +825,7 @@ impl TireSlave {
     /// Hub springs `(k_hub N/m, k_hub_rot N·m/rad)` of the `hub_compliance` extension, when the
     /// coupling is motion in (the rim hangs on them from the prescribed hub); `None` otherwise.
     /// In force-in mode the hub is a massless point: the applied loads pass straight to the rim
-    /// and the springs only offset the reported hub position (see `update_outputs`).
+    /// and the springs only offset the reported hub position (see `update_hub_outputs`).
     fn hub_springs(&self) -> Option<(f64, f64)> {
         match (
             &self.cfg.params.extensions.hub_compliance,
@@ -991,6 +991,7 @@ impl TireSlave {
             // Parameters were validated at construction; the rebuild cannot fail then.
             let _ = self.rebuild(p0, 0.0);
         }
+        self.const_forces_at_wx();
         self.refresh();
     }
 
@@ -1132,6 +1133,10 @@ impl TireSlave {
     /// Run the steps in compilation `k`, or the best one below it that this CPU supports;
     /// returns the one used. Default: [`Kernels::available`]. For tests and benchmarks.
     pub fn set_kernels(&mut self, k: Kernels) -> Kernels {
+        // deferred outputs belong to the compilation the step ran in
+        if self.detail_stale {
+            self.refresh_detail();
+        }
         self.kernels = k.min(Kernels::available());
         self.kernels
     }
@@ -1186,13 +1191,19 @@ impl TireSlave {
     /// Generalised forces constant over the communication step: belt load and (motion-in) the
     /// wheel springs/dampers acting on the ring from the prescribed hub motion.
     fn const_forces(&mut self) {
+        self.wx = self.inputs.hub_x_m - self.x0 - self.travel;
+        self.const_forces_at_wx();
+    }
+
+    /// `fconst` from the inputs and the recorded hub offset `wx` (also after a restore or a
+    /// reset, where the deferred belt accelerations need the loads of the state's step).
+    fn const_forces_at_wx(&mut self) {
         self.fconst.iter_mut().for_each(|v| *v = 0.0);
         let i = self.inputs;
         let hw = self.cfg.belt_load_half_width_rad;
         let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
         let hub = self.hub_springs();
-        let (wx, wz) = (i.hub_x_m - self.x0 - self.travel, i.hub_z_m);
-        self.wx = wx;
+        let (wx, wz) = (self.wx, i.hub_z_m);
         for b in &self.blocks {
             let fo = b.fo;
             let n = b.n as f64;
@@ -2071,6 +2082,7 @@ impl TireSlave {
         self.x.copy_from_slice(&v[HDR..HDR + nx]);
         self.z.copy_from_slice(&v[HDR + nx..]);
         self.z_valid = true;
+        self.const_forces_at_wx();
         self.refresh();
         Ok(())
     }

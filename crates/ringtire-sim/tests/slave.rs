@@ -668,61 +668,130 @@ fn check_close(a: &[Vec<f64>], b: &[Vec<f64>]) {
     }
 }
 
-/// The deferred outputs: reading them or not does not change the run (bit-identical states and
-/// hub outputs, since the output evaluation touches no state the steps read), a deferred read
-/// equals an eager one, the hub part is the same fields of the full outputs, and inputs set for
-/// the next step before the read do not leak into the outputs of this one.
+fn all_outputs(o: &SlaveOutputs) -> Vec<f64> {
+    let mut v = out_vec(o);
+    v.extend([
+        o.hub_x_m,
+        o.hub_z_m,
+        o.hub_vx_mps,
+        o.hub_vz_mps,
+        o.deflection_m,
+    ]);
+    v
+}
+
+/// The deferred outputs (sensors, patch, energy): reading them or not does not change the run
+/// (bit-identical states, since their evaluation touches no state the steps read), and a late
+/// read, after the next step's inputs are already set, equals a read right after the step; the
+/// hub part equals the same fields of the full outputs. Over flat and profile roads, rigid and
+/// compliant hubs and force-in coupling, with whole 1 ms steps, steps with an odd remainder
+/// sub-step and RK4 reference steps, while road height, slope and pressure (a rebuild) change.
 #[test]
 fn deferred_outputs_match_eager_ones_and_do_not_change_the_run() {
-    let mut c = cfg(8);
-    c.road = Road::Profile(
-        RoadProfile::new(
-            vec![-9.0, 1.0, 1.005, 1.02, 1.025, 9.0],
-            vec![0.0, 0.0, 0.01, 0.01, 0.0, 0.0],
-        )
-        .unwrap(),
-    );
-    let mut eager = TireSlave::new(c.clone()).unwrap();
-    let mut lazy = TireSlave::new(c).unwrap();
-    let (mut t, mut eager_out) = (0.0, Vec::new());
-    for k in 0..200 {
-        let z = -0.012 * ((k + 1) as f64 / 50.0).min(1.0);
-        for s in [&mut eager, &mut lazy] {
-            set_roll(s, t, V30, z);
-            s.inputs_mut().road_height_m = 0.0;
-            s.do_step(t, 1e-3).unwrap();
-        }
-        t = eager.time();
-        eager_out.push(*eager.outputs());
-        assert_eq!(eager.hub_outputs(), lazy.hub_outputs(), "step {k}");
-        assert_eq!(eager.state(), lazy.state(), "step {k}");
-        let h = eager.hub_outputs();
-        let o = eager.outputs();
-        assert_eq!(
-            [
-                h.fx_hub_n,
-                h.fz_hub_n,
-                h.my_hub_nm,
-                h.hub_x_m,
-                h.hub_z_m,
-                h.deflection_m
-            ],
-            [
-                o.fx_hub_n,
-                o.fz_hub_n,
-                o.my_hub_nm,
-                o.hub_x_m,
-                o.hub_z_m,
-                o.deflection_m
-            ]
-        );
-        if k % 37 == 5 {
-            // a deferred read after the next step's inputs are already set
-            set_roll(&mut lazy, t, 2.0 * V30, z - 0.01);
-            lazy.inputs_mut().road_height_m = 0.003;
-            assert_eq!(out_vec(lazy.outputs()), out_vec(&eager_out[k]), "step {k}");
+    let cleat = Road::Profile(RoadProfile::cleat(0.6, 0.02, 0.01).unwrap());
+    for road in [Road::Flat, cleat] {
+        for coupling in ["rigid", "compliant", "force_in"] {
+            let mut c = cfg(6);
+            c.road = road.clone();
+            match coupling {
+                "compliant" => {
+                    c.params.set_symbol("k_hub", 2e6).unwrap();
+                    c.params.set_symbol("k_hub_rot", 1e6).unwrap();
+                }
+                "force_in" => c.coupling = HubCoupling::ForceIn,
+                _ => {}
+            }
+            for (h, rk4) in [(1e-3, false), (1.37e-3, false), (1e-3, true)] {
+                let case = format!("{road:?} {coupling} h = {h} rk4 = {rk4}");
+                let mut eager = TireSlave::new(c.clone()).unwrap();
+                let mut lazy = eager.clone();
+                let nsub = ((h * eager.omega_max() / 2.5).ceil() as usize).max(1);
+                let (mut t, mut touched) = (0.0, false);
+                for k in 0..if rk4 { 40 } else { 120 } {
+                    let z = -0.012 * ((k + 1) as f64 / 20.0).min(1.0);
+                    for s in [&mut eager, &mut lazy] {
+                        set_roll(s, t, V30, z);
+                        let i = s.inputs_mut();
+                        i.hub_fz_n = -3000.0;
+                        i.belt_load_radial_n = 50.0;
+                        i.road_height_m = if k > 60 { 0.002 } else { 0.0 };
+                        i.road_slope_rad = if k > 90 { 0.01 } else { 0.0 };
+                        i.inflation_pressure_pa = if k > 70 { 0.75e6 } else { 0.8e6 };
+                        if rk4 {
+                            s.do_step_reference(t, h, nsub).unwrap();
+                        } else {
+                            s.do_step(t, h).unwrap();
+                        }
+                    }
+                    t = eager.time();
+                    assert_eq!(eager.state(), lazy.state(), "{case}, step {k}");
+                    let (h_out, full) = (eager.hub_outputs(), *eager.outputs());
+                    touched |= full.contact_length_m > 0.05;
+                    assert_eq!(
+                        [
+                            h_out.fx_hub_n,
+                            h_out.fz_hub_n,
+                            h_out.my_hub_nm,
+                            h_out.hub_x_m
+                        ],
+                        [full.fx_hub_n, full.fz_hub_n, full.my_hub_nm, full.hub_x_m]
+                    );
+                    assert_eq!(
+                        [
+                            h_out.hub_z_m,
+                            h_out.hub_vx_mps,
+                            h_out.hub_vz_mps,
+                            h_out.deflection_m
+                        ],
+                        [
+                            full.hub_z_m,
+                            full.hub_vx_mps,
+                            full.hub_vz_mps,
+                            full.deflection_m
+                        ]
+                    );
+                    if k % 7 == 3 {
+                        let press = eager.station_pressures().to_vec();
+                        set_roll(&mut lazy, t, 2.0 * V30, z - 0.01);
+                        let i = lazy.inputs_mut();
+                        i.road_height_m = 0.004;
+                        i.road_slope_rad = 0.05;
+                        i.inflation_pressure_pa = 0.5e6;
+                        assert_eq!(
+                            all_outputs(lazy.outputs()),
+                            all_outputs(&full),
+                            "{case}, step {k}"
+                        );
+                        assert_eq!(lazy.station_pressures(), &press[..], "{case}, step {k}");
+                    }
+                }
+                assert!(touched, "{case}: the tyre never touched the road");
+            }
         }
     }
-    assert!(eager_out.iter().any(|o| o.contact_length_m > 0.05));
-    assert_eq!(out_vec(lazy.outputs()), out_vec(eager_out.last().unwrap()));
+}
+
+/// A restored state (into a fresh slave) reports exactly the outputs of the state it was
+/// saved from, before any further step, including the belt accelerations that depend on the
+/// step's loads; a reset slave reports what a new one does.
+#[test]
+fn restored_and_reset_states_report_their_own_outputs() {
+    let mut s = TireSlave::new(cfg(8)).unwrap();
+    let mut t = 0.0;
+    for k in 0..40 {
+        set_roll(&mut s, t, V30, -0.012 * ((k + 1) as f64 / 20.0).min(1.0));
+        s.inputs_mut().belt_load_radial_n = 200.0;
+        s.do_step(t, 1e-3).unwrap();
+        t = s.time();
+    }
+    let mut buf = Vec::new();
+    s.serialize_state(&mut buf);
+    let saved = all_outputs(s.outputs());
+    let mut r = TireSlave::new(cfg(8)).unwrap();
+    r.deserialize_state(&buf).unwrap();
+    assert_eq!(all_outputs(r.outputs()), saved);
+    s.reset();
+    let mut fresh = TireSlave::new(cfg(8)).unwrap();
+    assert_eq!(all_outputs(s.outputs()), all_outputs(fresh.outputs()));
+    assert!(saved.iter().filter(|v| **v != 0.0).count() > 50);
 }

@@ -143,7 +143,7 @@ fn main() {
             median / (1000.0 * steps_per) * 1e6
         );
         // split: marginal cost of one internal sub-step (communication step 10 ms) and the
-        // fixed cost of one communication step (outputs at all stations, x = V z, inputs)
+        // fixed cost of one communication step (hub outputs, x = V z, inputs)
         let mut long = Vec::with_capacity(reps);
         let mut c = s.clone();
         let mut tc = c.time();
