@@ -292,6 +292,9 @@ pub struct TireSlave {
     zn: Vec<f64>,
     /// z belongs to the current x and matrices
     z_valid: bool,
+    /// x of the blocks n ≥ 2 is behind z (z is the truth): a step refreshes only the blocks the
+    /// hub outputs read (n = 0, 1); [`TireSlave::ensure_physical`] does the rest on demand
+    x_stale: bool,
     f: Vec<f64>,
     fconst: Vec<f64>,
     /// travelled distance s (m) and the latched initial hub x (m)
@@ -647,6 +650,7 @@ impl TireSlave {
             z: vec![0.0; xo],
             zn: vec![0.0; xo],
             z_valid: false,
+            x_stale: false,
             f: vec![0.0; fo],
             fconst: vec![0.0; fo],
             travel: 0.0,
@@ -726,6 +730,8 @@ impl TireSlave {
 
     /// (Re)build all block matrices for pressure `p` (Pa) and model spin `om` (rad/s).
     fn rebuild(&mut self, p: f64, om: f64) -> Result<(), SimError> {
+        // x is the state that carries over to the new matrices (z is re-derived from it)
+        self.ensure_physical();
         let params = &self.cfg.params;
         if params.extensions.nonuniformity.is_some() && om != 0.0 {
             // The point mass turns with the wheel: the fixed-frame matrices would be time-varying
@@ -903,7 +909,8 @@ impl TireSlave {
     }
 
     /// The raw state vector: per harmonic n = 0..=N, `[q; q̇]` of the block (fixed frame).
-    pub fn state(&self) -> &[f64] {
+    pub fn state(&mut self) -> &[f64] {
+        self.ensure_physical();
         &self.x
     }
 
@@ -914,6 +921,7 @@ impl TireSlave {
         if self.detail_stale {
             self.refresh_detail();
         }
+        self.ensure_physical();
         self.z_valid = false;
         &mut self.x
     }
@@ -977,6 +985,7 @@ impl TireSlave {
     pub fn reset(&mut self) {
         self.x.iter_mut().for_each(|v| *v = 0.0);
         self.z_valid = false;
+        self.x_stale = false;
         self.time = 0.0;
         self.travel = 0.0;
         self.x0 = 0.0;
@@ -1074,7 +1083,7 @@ impl TireSlave {
     /// Advance from `t_s` (must equal [`TireSlave::time`] within 1e-9 relative) by `h_s` > 0.
     /// No allocation unless the pressure or spin input moved beyond its tolerance.
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<(), SimError> {
-        // SAFETY (all three `unsafe` dispatches of this type): `kernels` never exceeds
+        // SAFETY (every `unsafe` dispatch of this type: step, reference step, deferred outputs, x = V z): `kernels` never exceeds
         // `Kernels::available()`, so the CPU has the features the called function enables.
         #[cfg(target_arch = "x86_64")]
         match self.kernels {
@@ -1182,7 +1191,10 @@ impl TireSlave {
             self.z_valid = false;
             self.ensure_modal();
         }
-        self.sync_physical::<F>();
+        // x = V z only where the hub outputs read it; the rest on demand
+        let hub_blocks = self.blocks.len().min(2);
+        self.sync_physical_blocks::<F>(0..hub_blocks);
+        self.x_stale = hub_blocks < self.blocks.len();
         self.time = t_s + h_s;
         self.update_hub_outputs();
         Ok(())
@@ -1575,6 +1587,9 @@ impl TireSlave {
             });
         }
         self.begin_step(t_s)?;
+        if self.x_stale {
+            self.sync_physical::<F>();
+        }
         let h = h_s / n_sub as f64;
         let nx = self.x.len();
         let v = self.inputs.hub_vx_mps;
@@ -1636,13 +1651,71 @@ impl TireSlave {
     /// x = V z for every block.
     #[inline(always)]
     fn sync_physical<const F: bool>(&mut self) {
-        for b in &self.blocks {
-            let r = b.xo..b.xo + 2 * b.d;
-            match &b.modal {
-                Some(m) => m.to_physical_k::<F>(&self.z[r.clone()], &mut self.x[r]),
-                None => self.x[r.clone()].copy_from_slice(&self.z[r]),
-            }
+        self.sync_physical_blocks::<F>(0..self.blocks.len());
+        self.x_stale = false;
+    }
+
+    /// x = V z for the blocks with these indices (n).
+    #[inline(always)]
+    fn sync_physical_blocks<const F: bool>(&mut self, which: std::ops::Range<usize>) {
+        blocks_to_physical::<F>(&self.blocks[which], &self.z, &mut self.x);
+    }
+
+    /// Bring x up to z where a step left it behind, in the steps' compilation (so the result is
+    /// the one an eager x = V z would have given, bit for bit).
+    fn ensure_physical(&mut self) {
+        if !self.x_stale {
+            return;
         }
+        // SAFETY: as in `do_step`.
+        #[cfg(target_arch = "x86_64")]
+        match self.kernels {
+            Kernels::Avx512 => return unsafe { self.sync_physical_avx512() },
+            Kernels::Avx2Fma => return unsafe { self.sync_physical_avx2() },
+            Kernels::Baseline => {}
+        }
+        self.sync_physical::<false>();
+    }
+
+    /// x = V z of every block into `x`, in the steps' compilation (for `&self` users).
+    fn physical_into(&self, x: &mut [f64]) {
+        // SAFETY: as in `do_step`.
+        #[cfg(target_arch = "x86_64")]
+        match self.kernels {
+            Kernels::Avx512 => return unsafe { self.physical_into_avx512(x) },
+            Kernels::Avx2Fma => return unsafe { self.physical_into_avx2(x) },
+            Kernels::Baseline => {}
+        }
+        self.physical_into_k::<false>(x);
+    }
+
+    #[inline(always)]
+    fn physical_into_k<const F: bool>(&self, x: &mut [f64]) {
+        blocks_to_physical::<F>(&self.blocks, &self.z, x);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn physical_into_avx512(&self, x: &mut [f64]) {
+        self.physical_into_k::<true>(x);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn physical_into_avx2(&self, x: &mut [f64]) {
+        self.physical_into_k::<true>(x);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn sync_physical_avx512(&mut self) {
+        self.sync_physical::<true>();
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn sync_physical_avx2(&mut self) {
+        self.sync_physical::<true>();
     }
 
     /// One exact sub-step of `h_int` in modal coordinates (contact gathered from z).
@@ -1793,6 +1866,9 @@ impl TireSlave {
     /// Evaluated on demand ([`TireSlave::outputs`]): it costs about one contact evaluation.
     #[inline(always)]
     fn update_detail_outputs<const F: bool>(&mut self) {
+        if self.x_stale {
+            self.sync_physical::<F>();
+        }
         let next_inputs = self.inputs;
         self.inputs = self.out_inputs;
         // Contact at the current state (consistent with the state at t + h).
@@ -1970,7 +2046,14 @@ impl TireSlave {
             i.road_slope_rad,
             i.inflation_pressure_pa,
         ]);
-        payload.extend_from_slice(&self.x);
+        if self.x_stale {
+            // what `ensure_physical` would give (same compilation), without mutating self
+            let mut x = self.x.clone();
+            self.physical_into(&mut x);
+            payload.extend_from_slice(&x);
+        } else {
+            payload.extend_from_slice(&self.x);
+        }
         if self.z_valid {
             payload.extend_from_slice(&self.z);
         } else {
@@ -2082,9 +2165,22 @@ impl TireSlave {
         self.x.copy_from_slice(&v[HDR..HDR + nx]);
         self.z.copy_from_slice(&v[HDR + nx..]);
         self.z_valid = true;
+        self.x_stale = false;
         self.const_forces_at_wx();
         self.refresh();
         Ok(())
+    }
+}
+
+/// x = V z (dense blocks: x = z) for `blocks`, at their offsets in the full vectors.
+#[inline(always)]
+fn blocks_to_physical<const F: bool>(blocks: &[Block], z: &[f64], x: &mut [f64]) {
+    for b in blocks {
+        let r = b.xo..b.xo + 2 * b.d;
+        match &b.modal {
+            Some(m) => m.to_physical_k::<F>(&z[r.clone()], &mut x[r]),
+            None => x[r.clone()].copy_from_slice(&z[r]),
+        }
     }
 }
 

@@ -795,3 +795,36 @@ fn restored_and_reset_states_report_their_own_outputs() {
     assert_eq!(all_outputs(s.outputs()), all_outputs(fresh.outputs()));
     assert!(saved.iter().filter(|v| **v != 0.0).count() > 50);
 }
+
+/// x = V z is refreshed by a step only for the blocks the hub outputs read; the rest follows on
+/// demand. A run that reads the state after every step (the old eager refresh) and one that
+/// never does, through pressure and spin changes (rebuilds, which must start from the current
+/// x), a remainder sub-step and a reference step, end in bit-identical states, serialised
+/// states and outputs.
+#[test]
+fn state_on_demand_equals_state_refreshed_every_step() {
+    let mut eager = TireSlave::new(cfg(8)).unwrap();
+    let mut lazy = eager.clone();
+    let mut t = 0.0;
+    for k in 0..90 {
+        let v = if k < 50 { V30 } else { 0.5 * V30 };
+        let h = if k == 60 { 1.37e-3 } else { 1e-3 };
+        for s in [&mut eager, &mut lazy] {
+            set_roll(s, t, v, -0.012 * ((k + 1) as f64 / 20.0).min(1.0));
+            s.inputs_mut().inflation_pressure_pa = if k > 30 { 0.7e6 } else { 0.8e6 };
+            if k == 70 {
+                s.do_step_reference(t, h, 400).unwrap();
+            } else {
+                s.do_step(t, h).unwrap();
+            }
+        }
+        t = eager.time();
+        let _ = eager.state();
+    }
+    assert_eq!(eager.state(), lazy.state());
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    eager.serialize_state(&mut a);
+    lazy.serialize_state(&mut b);
+    assert_eq!(a, b);
+    assert_eq!(all_outputs(eager.outputs()), all_outputs(lazy.outputs()));
+}
