@@ -1083,8 +1083,9 @@ impl TireSlave {
     /// Advance from `t_s` (must equal [`TireSlave::time`] within 1e-9 relative) by `h_s` > 0.
     /// No allocation unless the pressure or spin input moved beyond its tolerance.
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<(), SimError> {
-        // SAFETY (every `unsafe` dispatch of this type: step, reference step, deferred outputs, x = V z): `kernels` never exceeds
-        // `Kernels::available()`, so the CPU has the features the called function enables.
+        // SAFETY (every `unsafe` dispatch of this type: step, reference step, deferred outputs,
+        // x = V z): `kernels` never exceeds `Kernels::available()`, so the CPU has the features
+        // the called function enables.
         #[cfg(target_arch = "x86_64")]
         match self.kernels {
             Kernels::Avx512 => return unsafe { self.do_step_avx512(t_s, h_s) },
