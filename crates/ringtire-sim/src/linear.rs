@@ -647,3 +647,103 @@ impl ModalBlock {
         &self.v[i * self.s..(i + 1) * self.s]
     }
 }
+
+/// Lanes of a block group: eight modal blocks side by side, one per vector lane.
+pub(crate) const GL: usize = crate::kern::LANES;
+/// State dimension of a grouped block (8 coordinates: belt and sidewall u_r, u_θ, cos and sin).
+pub(crate) const GS: usize = 16;
+/// Input columns of a grouped block (the belt loads act on coordinates 0..4).
+pub(crate) const GC: usize = 4;
+/// Gather rows of a grouped block: belt u_r, u_θ (cos, sin), then their rates.
+pub(crate) const GR: usize = 8;
+/// Table entries of one group, each a `[j·8 + lane]` array over the states j: the E diagonals
+/// ea, eb (GS × 8 each), the V⁻¹Γ0 columns (GC × GS × 8), the gather rows of V (GR × GS × 8).
+pub(crate) const GTAB: usize = (2 + GC + GR) * GS * GL;
+
+/// Exact zero-order-hold sub-step `z ← E z + V⁻¹Γ0 f` of eight modal blocks held lane-wise
+/// (`z[j·8 + l]`: state j of lane l's block), `fc[c]` the load on coordinate c (c < [`GC`]).
+/// Lanes are blocks: no broadcasts, no per-block dispatch. Same operation order per block as
+/// [`ModalBlock::step_k`] (bit-identical results).
+#[inline(always)]
+pub(crate) fn group_step<const F: bool>(
+    tab: &[f64],
+    f0: &[f64; GL],
+    f1: &[f64; GL],
+    f2: &[f64; GL],
+    f3: &[f64; GL],
+    z: &mut [f64],
+) {
+    use crate::kern::mla;
+    const P: usize = 2 * GL;
+    let n = GS * GL;
+    let (ea, eb, g) = (&tab[..n], &tab[n..2 * n], &tab[2 * n..(2 + GC) * n]);
+    let (g0, g1, g2, g3) = (&g[..n], &g[n..2 * n], &g[2 * n..3 * n], &g[3 * n..4 * n]);
+    // one 2×2 pair (states 2p, 2p + 1) per pass
+    for ((((((zp, ea), eb), g0), g1), g2), g3) in z[..n]
+        .chunks_exact_mut(P)
+        .zip(ea.chunks_exact(P))
+        .zip(eb.chunks_exact(P))
+        .zip(g0.chunks_exact(P))
+        .zip(g1.chunks_exact(P))
+        .zip(g2.chunks_exact(P))
+        .zip(g3.chunks_exact(P))
+    {
+        let (mut oa, mut ob) = ([0.0; GL], [0.0; GL]);
+        for i in 0..GL {
+            let (a, b) = (zp[i], zp[GL + i]);
+            let (k, m) = (i, GL + i);
+            let (mut x, mut y) = (mla::<F>(ea[k], a, eb[k] * b), mla::<F>(ea[m], b, eb[m] * a));
+            // odd columns into a second sum, as in `step_n`
+            x = mla::<F>(g0[k], f0[i], x);
+            y = mla::<F>(g0[m], f0[i], y);
+            let (mut x2, mut y2) = (mla::<F>(g1[k], f1[i], 0.0), mla::<F>(g1[m], f1[i], 0.0));
+            x = mla::<F>(g2[k], f2[i], x);
+            y = mla::<F>(g2[m], f2[i], y);
+            x2 = mla::<F>(g3[k], f3[i], x2);
+            y2 = mla::<F>(g3[m], f3[i], y2);
+            oa[i] = x + x2;
+            ob[i] = y + y2;
+        }
+        zp[..GL].copy_from_slice(&oa);
+        zp[GL..].copy_from_slice(&ob);
+    }
+}
+
+/// The [`GR`] gather rows of eight lane-wise blocks: `out[r·8 + l] = Σ_j V_r[j] z_j` (even and
+/// odd j in two sums, as [`crate::kern::gather8`]: bit-identical to it).
+#[inline(always)]
+pub(crate) fn group_gather<const F: bool>(tab: &[f64], z: &[f64], out: &mut [f64; GR * GL]) {
+    use crate::kern::mla;
+    const P: usize = 2 * GL;
+    let n = GS * GL;
+    let rows = &tab[(2 + GC) * n..(2 + GC + GR) * n];
+    // two rows per pass: four partial sums in registers, z re-read per pass (L1)
+    for (rr, o) in rows.chunks_exact(2 * n).zip(out.chunks_exact_mut(2 * GL)) {
+        let (r0, r1) = rr.split_at(n);
+        let (mut a0, mut b0, mut a1, mut b1) = ([0.0; GL], [0.0; GL], [0.0; GL], [0.0; GL]);
+        for ((zp, c0), c1) in z[..n]
+            .chunks_exact(P)
+            .zip(r0.chunks_exact(P))
+            .zip(r1.chunks_exact(P))
+        {
+            for i in 0..GL {
+                a0[i] = mla::<F>(c0[i], zp[i], a0[i]);
+                b0[i] = mla::<F>(c0[GL + i], zp[GL + i], b0[i]);
+                a1[i] = mla::<F>(c1[i], zp[i], a1[i]);
+                b1[i] = mla::<F>(c1[GL + i], zp[GL + i], b1[i]);
+            }
+        }
+        for i in 0..GL {
+            o[i] = a0[i] + b0[i];
+            o[GL + i] = a1[i] + b1[i];
+        }
+    }
+}
+
+impl ModalBlock {
+    /// The E diagonals ea, eb (s long) and the V⁻¹Γ0 columns (`ncol` columns of s), for the
+    /// lane-wise group tables.
+    pub(crate) fn step_tables(&self) -> (&[f64], &[f64], &[f64]) {
+        (self.ea.get(), self.eb.get(), self.g0t.get())
+    }
+}

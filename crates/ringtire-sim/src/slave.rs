@@ -52,7 +52,7 @@ use crate::error::SimError;
 use crate::expm::ExpmScratch;
 use crate::kern;
 use crate::kern::Aligned;
-use crate::linear::{ContinuousBlock, DiscreteBlock, ModalBlock, dot4};
+use crate::linear::{self, ContinuousBlock, DiscreteBlock, GC, GL, GR, GS, GTAB, ModalBlock, dot4};
 use crate::model;
 use ringtire::params::TireParams;
 use std::f64::consts::PI;
@@ -245,6 +245,57 @@ struct Block {
     mf: Vec<f64>,
 }
 
+/// The harmonics n ≥ 2 as lane-wise groups of eight for the hot-path sub-step (one block per
+/// vector lane, see [`linear::group_step`]): built by `rebuild` when all of them are modal with
+/// 8 coordinates and the belt loads on coordinates 0..4 (else `nb = 0`, every block alone).
+#[derive(Clone, Debug)]
+struct Groups {
+    /// blocks b0..b0 + nb are grouped; group g holds blocks b0 + 8g + lane
+    b0: usize,
+    nb: usize,
+    /// [`GTAB`] table entries per group
+    tab: Aligned,
+    /// modal coordinates of the grouped blocks, per group `[j·8 + lane]` (padding lanes 0);
+    /// they are the live copy: `TireSlave::z` mirrors them after `sync_physical`
+    z: Aligned,
+    /// the communication step's constant loads on the belt coordinates, per group
+    /// `[c·8 + lane]`, c = u_r cos, sin, u_θ cos, sin (the table's input columns, same order)
+    fc: Vec<f64>,
+}
+
+impl Groups {
+    fn count(&self) -> usize {
+        self.nb.div_ceil(GL)
+    }
+
+    /// (group, lane) of block `bi` if it is grouped.
+    #[inline(always)]
+    fn lane(&self, bi: usize) -> Option<(usize, usize)> {
+        (bi >= self.b0 && bi < self.b0 + self.nb)
+            .then(|| ((bi - self.b0) / GL, (bi - self.b0) % GL))
+    }
+
+    /// Modal coordinates of grouped block `bi` into `out` (GS long).
+    fn get_z(&self, bi: usize, out: &mut [f64]) {
+        if let Some((g, l)) = self.lane(bi) {
+            let z = &self.z.get()[g * GS * GL..(g + 1) * GS * GL];
+            for (j, o) in out[..GS].iter_mut().enumerate() {
+                *o = z[j * GL + l];
+            }
+        }
+    }
+
+    /// Set the modal coordinates of grouped block `bi` from `v` (GS long).
+    fn set_z(&mut self, bi: usize, v: &[f64]) {
+        if let Some((g, l)) = self.lane(bi) {
+            let z = &mut self.z.get_mut()[g * GS * GL..(g + 1) * GS * GL];
+            for (j, x) in v[..GS].iter().enumerate() {
+                z[j * GL + l] = *x;
+            }
+        }
+    }
+}
+
 /// Co-simulation slave. `Clone` is the complete state snapshot (FMU get/set state).
 #[derive(Clone, Debug)]
 pub struct TireSlave {
@@ -266,6 +317,8 @@ pub struct TireSlave {
     zn: Vec<f64>,
     /// z belongs to the current x and matrices
     z_valid: bool,
+    /// harmonics n ≥ 2 in lane-wise groups (hot path)
+    grp: Groups,
     f: Vec<f64>,
     fconst: Vec<f64>,
     /// travelled distance s (m) and the latched initial hub x (m)
@@ -619,6 +672,16 @@ impl TireSlave {
             z: vec![0.0; xo],
             zn: vec![0.0; xo],
             z_valid: false,
+            grp: {
+                let ng = nh.saturating_sub(1).div_ceil(GL);
+                Groups {
+                    b0: 2,
+                    nb: 0,
+                    tab: Aligned::zeros(ng * GTAB),
+                    z: Aligned::zeros(ng * GS * GL),
+                    fc: vec![0.0; ng * GC * GL],
+                }
+            },
             f: vec![0.0; fo],
             fconst: vec![0.0; fo],
             travel: 0.0,
@@ -786,12 +849,51 @@ impl TireSlave {
                 }
             }
         }
+        self.build_groups();
         self.z_valid = false;
         self.omega_max = wmax;
         self.p_cur = p;
         self.om_cur = om;
         self.odd_h = f64::NAN;
         Ok(())
+    }
+
+    /// Lane-wise group tables from the blocks n ≥ 2 (or no groups, see [`Groups`]).
+    fn build_groups(&mut self) {
+        let g = &mut self.grp;
+        let rest = self.blocks.get(g.b0..).unwrap_or(&[]);
+        let ix0 = rest.first().map(|b| b.ix);
+        let ok = !rest.is_empty()
+            && rest.iter().all(|b| {
+                b.modal.is_some()
+                    && 2 * b.d == GS
+                    && b.ncol == GC
+                    && Some(&b.ix[..GC]) == ix0.as_ref().map(|ix| &ix[..GC])
+            });
+        g.nb = if ok { rest.len() } else { 0 };
+        if !ok {
+            return;
+        }
+        let n = GS * GL;
+        let tab = g.tab.get_mut();
+        tab.fill(0.0);
+        for (k, b) in rest.iter().enumerate() {
+            let (t, l) = (&mut tab[(k / GL) * GTAB..(k / GL + 1) * GTAB], k % GL);
+            let Some(m) = &b.modal else { continue };
+            let (ea, eb, g0t) = m.step_tables();
+            let gv8 = b.gv8.get();
+            for j in 0..GS {
+                t[j * GL + l] = ea[j];
+                t[n + j * GL + l] = eb[j];
+                // input column c: the belt load slot c (coordinate ix[c])
+                for c in 0..GC {
+                    t[(2 + c) * n + j * GL + l] = g0t[b.ix[c] * GS + j];
+                }
+                for r in 0..GR {
+                    t[(2 + GC + r) * n + j * GL + l] = gv8[j * 8 + r];
+                }
+            }
+        }
     }
 
     /// Hub springs `(k_hub N/m, k_hub_rot N·m/rad)` of the `hub_compliance` extension, when the
@@ -1171,13 +1273,55 @@ impl TireSlave {
                 }
             }
         }
+        let g = &mut self.grp;
+        for (k, b) in self.blocks[g.b0..g.b0 + g.nb].iter().enumerate() {
+            let fc = &mut g.fc[(k / GL) * GC * GL..];
+            for c in 0..GC {
+                fc[c * GL + k % GL] = self.fconst[b.fo + b.ix[c]];
+            }
+        }
     }
 
     /// As [`Self::gather`], from the modal coordinates: the 8 belt rows of V times z, one
     /// pass per block.
     #[inline(always)]
     fn gather_modal<const F: bool>(&mut self) {
-        for b in &self.blocks {
+        let (b0, nb) = (self.grp.b0, self.grp.nb);
+        for g in 0..self.grp.count() {
+            let mut out = [0.0; GR * GL];
+            linear::group_gather::<F>(
+                &self.grp.tab.get()[g * GTAB..(g + 1) * GTAB],
+                &self.grp.z.get()[g * GS * GL..(g + 1) * GS * GL],
+                &mut out,
+            );
+            // rows (cos, sin) of each quantity interleave into the coefficient vector
+            let first = b0 + g * GL;
+            let nl = GL.min(b0 + nb - first);
+            let k0 = 2 * first - 1;
+            for (q, a) in [
+                &mut self.a_ur,
+                &mut self.a_ut,
+                &mut self.a_vr,
+                &mut self.a_vt,
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let (rc, rs) = (
+                    &out[2 * q * GL..(2 * q + 1) * GL],
+                    &out[(2 * q + 1) * GL..(2 * q + 2) * GL],
+                );
+                let mut t = [0.0; 2 * GL];
+                for l in 0..GL {
+                    t[2 * l] = rc[l];
+                    t[2 * l + 1] = rs[l];
+                }
+                a[k0..k0 + 2 * nl].copy_from_slice(&t[..2 * nl]);
+            }
+        }
+        let n = self.blocks.len();
+        let (before, after) = (&self.blocks[..b0.min(n)], &self.blocks[(b0 + nb).min(n)..]);
+        for b in before.iter().chain(after) {
             let s = 2 * b.d;
             let gv = kern::gather8::<F>(b.gv8.get(), &self.z[b.xo..b.xo + s]);
             let g = |i: usize| gv[i];
@@ -1436,9 +1580,14 @@ impl TireSlave {
     #[inline(always)]
     fn total_forces_from<const F: bool>(&mut self, modal: bool) {
         self.contact_forces::<F>(modal);
-        self.f.copy_from_slice(&self.fconst);
-        for b in &self.blocks {
+        // the grouped blocks take fconst + q in `substep_modal`: f only for the others there
+        let (b0, e) = (self.grp.b0, self.grp.b0 + self.grp.nb);
+        for (bi, b) in self.blocks.iter().enumerate() {
+            if modal && bi >= b0 && bi < e {
+                continue;
+            }
             let fo = b.fo;
+            self.f[fo..fo + b.d].copy_from_slice(&self.fconst[fo..fo + b.d]);
             let ix = &b.ix;
             if b.n == 0 {
                 self.f[fo + ix[0]] += self.q_r[0];
@@ -1553,12 +1702,25 @@ impl TireSlave {
                 None => self.z[r.clone()].copy_from_slice(&self.x[r]),
             }
         }
+        self.load_group_z();
         self.z_valid = true;
     }
 
-    /// x = V z for every block.
+    /// The grouped blocks' modal coordinates from their slices of `z`.
+    fn load_group_z(&mut self) {
+        let (b0, nb) = (self.grp.b0, self.grp.nb);
+        for (bi, b) in self.blocks.iter().enumerate().skip(b0).take(nb) {
+            self.grp.set_z(bi, &self.z[b.xo..b.xo + GS]);
+        }
+    }
+
+    /// x = V z for every block (and `z` mirrors the grouped blocks' live copy).
     #[inline(always)]
     fn sync_physical<const F: bool>(&mut self) {
+        let (b0, nb) = (self.grp.b0, self.grp.nb);
+        for (bi, b) in self.blocks.iter().enumerate().skip(b0).take(nb) {
+            self.grp.get_z(bi, &mut self.z[b.xo..b.xo + GS]);
+        }
         for b in &self.blocks {
             let r = b.xo..b.xo + 2 * b.d;
             match &b.modal {
@@ -1572,7 +1734,37 @@ impl TireSlave {
     #[inline(always)]
     fn substep_modal<const F: bool>(&mut self, h: f64) {
         self.total_forces_from::<F>(true);
-        for b in &self.blocks {
+        let (b0, nb) = (self.grp.b0, self.grp.nb);
+        for g in 0..self.grp.count() {
+            // this group's belt loads by lane (the coefficient vectors interleave cos, sin)
+            let first = b0 + g * GL;
+            let nl = GL.min(b0 + nb - first);
+            let k0 = 2 * first - 1;
+            let (mut tr, mut tq) = ([0.0; 2 * GL], [0.0; 2 * GL]);
+            tr[..2 * nl].copy_from_slice(&self.q_r[k0..k0 + 2 * nl]);
+            tq[..2 * nl].copy_from_slice(&self.q_t[k0..k0 + 2 * nl]);
+            let fc = &self.grp.fc[g * GC * GL..(g + 1) * GC * GL];
+            let (mut f0, mut f1, mut f2, mut f3) = ([0.0; GL], [0.0; GL], [0.0; GL], [0.0; GL]);
+            for l in 0..GL {
+                f0[l] = fc[l] + tr[2 * l];
+                f1[l] = fc[GL + l] + tr[2 * l + 1];
+                f2[l] = fc[2 * GL + l] + tq[2 * l];
+                f3[l] = fc[3 * GL + l] + tq[2 * l + 1];
+            }
+            linear::group_step::<F>(
+                &self.grp.tab.get()[g * GTAB..(g + 1) * GTAB],
+                &f0,
+                &f1,
+                &f2,
+                &f3,
+                &mut self.grp.z.get_mut()[g * GS * GL..(g + 1) * GS * GL],
+            );
+        }
+        let (b0, e) = (b0, b0 + nb);
+        for (bi, b) in self.blocks.iter().enumerate() {
+            if bi >= b0 && bi < e {
+                continue;
+            }
             let s = 2 * b.d;
             let r = b.xo..b.xo + s;
             let f = &self.f[b.fo..b.fo + b.d];
@@ -1844,7 +2036,13 @@ impl TireSlave {
         ]);
         payload.extend_from_slice(&self.x);
         if self.z_valid {
-            payload.extend_from_slice(&self.z);
+            // the grouped blocks' live copy (the mirror in `z` may lag)
+            let mut z = self.z.clone();
+            let (b0, nb) = (self.grp.b0, self.grp.nb);
+            for (bi, b) in self.blocks.iter().enumerate().skip(b0).take(nb) {
+                self.grp.get_z(bi, &mut z[b.xo..b.xo + GS]);
+            }
+            payload.extend_from_slice(&z);
         } else {
             let mut z = vec![0.0; self.x.len()];
             for b in &self.blocks {
@@ -1953,6 +2151,7 @@ impl TireSlave {
         let nx = self.x.len();
         self.x.copy_from_slice(&v[HDR..HDR + nx]);
         self.z.copy_from_slice(&v[HDR + nx..]);
+        self.load_group_z();
         self.z_valid = true;
         self.refresh();
         Ok(())
