@@ -654,40 +654,50 @@ pub(crate) const GL: usize = crate::kern::LANES;
 pub(crate) const GS: usize = 16;
 /// Input columns of a grouped block (the belt loads act on coordinates 0..4).
 pub(crate) const GC: usize = 4;
-/// Gather rows of a grouped block: belt u_r, u_θ (cos, sin), then their rates.
-pub(crate) const GR: usize = 8;
+/// Gather rows of a grouped block (cos, sin each): belt u_r, u̇_r and w = u̇_θ + Ω ∂u_θ/∂φ
+/// (the slip's tangential rate; its rows depend on Ω and are rebuilt when the spin changes).
+pub(crate) const GR: usize = 6;
 /// Table entries of one group, each a `[j·8 + lane]` array over the states j: the E diagonals
 /// ea, eb (GS × 8 each), the V⁻¹Γ0 columns (GC × GS × 8), the gather rows of V (GR × GS × 8).
 pub(crate) const GTAB: usize = (2 + GC + GR) * GS * GL;
 
-/// Exact zero-order-hold sub-step `z ← E z + V⁻¹Γ0 f` of eight modal blocks held lane-wise
-/// (`z[j·8 + l]`: state j of lane l's block), `fc[c]` the load on coordinate c (c < [`GC`]).
-/// Lanes are blocks: no broadcasts, no per-block dispatch. Same operation order per block as
-/// [`ModalBlock::step_k`] (bit-identical results).
+/// Exact zero-order-hold sub-step `z ← E z + V⁻¹Γ0 f + c` of eight modal blocks held lane-wise
+/// (`z[j·8 + l]`: state j of lane l's block), `f[i]` the load on the table's input column i, `c`
+/// (`[j·8 + lane]`) the response to the block's other, constant inputs. Lanes are blocks: no
+/// broadcasts, no per-block dispatch. With c = 0 the operation order per block is that of
+/// [`ModalBlock::step_k`] (bit-identical results). When `G`, also the gather of the new state
+/// (as [`group_gather`], bit-identical to it) into `out`, while each state pair is in registers.
 #[inline(always)]
-pub(crate) fn group_step<const F: bool>(
+pub(crate) fn group_step<const F: bool, const G: bool>(
     tab: &[f64],
-    f0: &[f64; GL],
-    f1: &[f64; GL],
-    f2: &[f64; GL],
-    f3: &[f64; GL],
+    f: [&[f64; GL]; GC],
+    c: &[f64],
     z: &mut [f64],
+    out: &mut [f64; GR * GL],
 ) {
     use crate::kern::mla;
     const P: usize = 2 * GL;
     let n = GS * GL;
     let (ea, eb, g) = (&tab[..n], &tab[n..2 * n], &tab[2 * n..(2 + GC) * n]);
     let (g0, g1, g2, g3) = (&g[..n], &g[n..2 * n], &g[2 * n..3 * n], &g[3 * n..4 * n]);
+    let rows = &tab[(2 + GC) * n..(2 + GC + GR) * n];
+    let (r0, r1, r2) = (&rows[..n], &rows[n..2 * n], &rows[2 * n..3 * n]);
+    let (r3, r4, r5) = (
+        &rows[3 * n..4 * n],
+        &rows[4 * n..5 * n],
+        &rows[5 * n..6 * n],
+    );
+    let [f0, f1, f2, f3] = f;
+    // gather partial sums: row r, even (a) and odd (b) states
+    let (mut a0, mut a1, mut a2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+    let (mut a3, mut a4, mut a5) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+    let (mut b0, mut b1, mut b2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+    let (mut b3, mut b4, mut b5) = ([0.0; GL], [0.0; GL], [0.0; GL]);
     // one 2×2 pair (states 2p, 2p + 1) per pass
-    for ((((((zp, ea), eb), g0), g1), g2), g3) in z[..n]
-        .chunks_exact_mut(P)
-        .zip(ea.chunks_exact(P))
-        .zip(eb.chunks_exact(P))
-        .zip(g0.chunks_exact(P))
-        .zip(g1.chunks_exact(P))
-        .zip(g2.chunks_exact(P))
-        .zip(g3.chunks_exact(P))
-    {
+    for (p, zp) in z[..n].chunks_exact_mut(P).enumerate() {
+        let o = p * P;
+        let (cp, ea, eb) = (&c[o..o + P], &ea[o..o + P], &eb[o..o + P]);
+        let (g0, g1, g2, g3) = (&g0[o..o + P], &g1[o..o + P], &g2[o..o + P], &g3[o..o + P]);
         let (mut oa, mut ob) = ([0.0; GL], [0.0; GL]);
         for i in 0..GL {
             let (a, b) = (zp[i], zp[GL + i]);
@@ -696,7 +706,7 @@ pub(crate) fn group_step<const F: bool>(
             // odd columns into a second sum, as in `step_n`
             x = mla::<F>(g0[k], f0[i], x);
             y = mla::<F>(g0[m], f0[i], y);
-            let (mut x2, mut y2) = (mla::<F>(g1[k], f1[i], 0.0), mla::<F>(g1[m], f1[i], 0.0));
+            let (mut x2, mut y2) = (mla::<F>(g1[k], f1[i], cp[k]), mla::<F>(g1[m], f1[i], cp[m]));
             x = mla::<F>(g2[k], f2[i], x);
             y = mla::<F>(g2[m], f2[i], y);
             x2 = mla::<F>(g3[k], f3[i], x2);
@@ -706,6 +716,35 @@ pub(crate) fn group_step<const F: bool>(
         }
         zp[..GL].copy_from_slice(&oa);
         zp[GL..].copy_from_slice(&ob);
+        if G {
+            let (q0, q1, q2) = (&r0[o..o + P], &r1[o..o + P], &r2[o..o + P]);
+            let (q3, q4, q5) = (&r3[o..o + P], &r4[o..o + P], &r5[o..o + P]);
+            for i in 0..GL {
+                let (x, y) = (oa[i], ob[i]);
+                a0[i] = mla::<F>(q0[i], x, a0[i]);
+                b0[i] = mla::<F>(q0[GL + i], y, b0[i]);
+                a1[i] = mla::<F>(q1[i], x, a1[i]);
+                b1[i] = mla::<F>(q1[GL + i], y, b1[i]);
+                a2[i] = mla::<F>(q2[i], x, a2[i]);
+                b2[i] = mla::<F>(q2[GL + i], y, b2[i]);
+                a3[i] = mla::<F>(q3[i], x, a3[i]);
+                b3[i] = mla::<F>(q3[GL + i], y, b3[i]);
+                a4[i] = mla::<F>(q4[i], x, a4[i]);
+                b4[i] = mla::<F>(q4[GL + i], y, b4[i]);
+                a5[i] = mla::<F>(q5[i], x, a5[i]);
+                b5[i] = mla::<F>(q5[GL + i], y, b5[i]);
+            }
+        }
+    }
+    if G {
+        for i in 0..GL {
+            out[i] = a0[i] + b0[i];
+            out[GL + i] = a1[i] + b1[i];
+            out[2 * GL + i] = a2[i] + b2[i];
+            out[3 * GL + i] = a3[i] + b3[i];
+            out[4 * GL + i] = a4[i] + b4[i];
+            out[5 * GL + i] = a5[i] + b5[i];
+        }
     }
 }
 

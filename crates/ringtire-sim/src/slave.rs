@@ -245,9 +245,10 @@ struct Block {
     mf: Vec<f64>,
 }
 
-/// The harmonics n ≥ 2 as lane-wise groups of eight for the hot-path sub-step (one block per
-/// vector lane, see [`linear::group_step`]): built by `rebuild` when all of them are modal with
-/// 8 coordinates and the belt loads on coordinates 0..4 (else `nb = 0`, every block alone).
+/// The harmonics n ≥ 1 (or n ≥ 2) as lane-wise groups of eight for the hot-path sub-step (one
+/// block per vector lane, see [`linear::group_step`]): built by `rebuild` from the blocks n ≥ 2
+/// when all are modal with 8 coordinates, with n = 1 too when it is such a block (a rigidly held
+/// wheel without extension coordinates); else `nb = 0` and every block steps alone.
 #[derive(Clone, Debug)]
 struct Groups {
     /// blocks b0..b0 + nb are grouped; group g holds blocks b0 + 8g + lane
@@ -261,6 +262,15 @@ struct Groups {
     /// the communication step's constant loads on the belt coordinates, per group
     /// `[c·8 + lane]`, c = u_r cos, sin, u_θ cos, sin (the table's input columns, same order)
     fc: Vec<f64>,
+    /// V⁻¹Γ0 times the constant loads on the other input coordinates (n = 1: the hub springs on
+    /// the sidewall), per group `[j·8 + lane]`; 0 for n ≥ 2
+    cz: Vec<f64>,
+    /// Ω (rad/s, model spin) the w rows of the tables were built for (NaN: not built)
+    w_om: f64,
+    /// a_ur, a_vr, a_w of the grouped harmonics hold the gather of the current `z` (done by the
+    /// previous sub-step with the state in registers); cleared whenever z, the rows or those
+    /// vectors change otherwise
+    fresh: bool,
 }
 
 impl Groups {
@@ -673,13 +683,16 @@ impl TireSlave {
             zn: vec![0.0; xo],
             z_valid: false,
             grp: {
-                let ng = nh.saturating_sub(1).div_ceil(GL);
+                let ng = nh.div_ceil(GL);
                 Groups {
                     b0: 2,
                     nb: 0,
                     tab: Aligned::zeros(ng * GTAB),
                     z: Aligned::zeros(ng * GS * GL),
                     fc: vec![0.0; ng * GC * GL],
+                    cz: vec![0.0; ng * GS * GL],
+                    w_om: f64::NAN,
+                    fresh: false,
                 }
             },
             f: vec![0.0; fo],
@@ -861,19 +874,21 @@ impl TireSlave {
     /// Lane-wise group tables from the blocks n ≥ 2 (or no groups, see [`Groups`]).
     fn build_groups(&mut self) {
         let g = &mut self.grp;
-        let rest = self.blocks.get(g.b0..).unwrap_or(&[]);
-        let ix0 = rest.first().map(|b| b.ix);
-        let ok = !rest.is_empty()
-            && rest.iter().all(|b| {
-                b.modal.is_some()
-                    && 2 * b.d == GS
-                    && b.ncol == GC
-                    && Some(&b.ix[..GC]) == ix0.as_ref().map(|ix| &ix[..GC])
-            });
-        g.nb = if ok { rest.len() } else { 0 };
+        // a lane: any modal block of 16 states with at least the 4 belt input columns (loads on
+        // its other inputs are constant over a communication step: `cz`)
+        let lane_ok = |b: &Block| b.modal.is_some() && 2 * b.d == GS && b.ncol >= GC;
+        let nbk = self.blocks.len();
+        let ok = nbk > 2 && self.blocks[2..].iter().all(lane_ok);
+        g.b0 = if ok && lane_ok(&self.blocks[1]) { 1 } else { 2 };
+        g.nb = if ok { nbk - g.b0 } else { 0 };
+        g.cz.fill(0.0);
+        // w rows: built by `const_forces` from the spin input
+        g.w_om = f64::NAN;
+        g.fresh = false;
         if !ok {
             return;
         }
+        let rest = &self.blocks[g.b0..];
         let n = GS * GL;
         let tab = g.tab.get_mut();
         tab.fill(0.0);
@@ -889,8 +904,9 @@ impl TireSlave {
                 for c in 0..GC {
                     t[(2 + c) * n + j * GL + l] = g0t[b.ix[c] * GS + j];
                 }
-                for r in 0..GR {
-                    t[(2 + GC + r) * n + j * GL + l] = gv8[j * 8 + r];
+                // u_r and u̇_r rows (cos, sin); the w rows follow the spin
+                for (r, src) in [0, 1, 4, 5].into_iter().enumerate() {
+                    t[(2 + GC + r) * n + j * GL + l] = gv8[j * 8 + src];
                 }
             }
         }
@@ -1275,10 +1291,44 @@ impl TireSlave {
         }
         let g = &mut self.grp;
         for (k, b) in self.blocks[g.b0..g.b0 + g.nb].iter().enumerate() {
-            let fc = &mut g.fc[(k / GL) * GC * GL..];
+            let (gi, l) = (k / GL, k % GL);
+            let fc = &mut g.fc[gi * GC * GL..(gi + 1) * GC * GL];
             for c in 0..GC {
-                fc[c * GL + k % GL] = self.fconst[b.fo + b.ix[c]];
+                fc[c * GL + l] = self.fconst[b.fo + b.ix[c]];
             }
+            if b.ncol > GC
+                && let Some(m) = &b.modal
+            {
+                let g0t = m.step_tables().2;
+                let mut acc = [0.0; GS];
+                for col in (0..b.ncol).filter(|c| !b.ix[..GC].contains(c)) {
+                    let fj = self.fconst[b.fo + col];
+                    for (a, v) in acc.iter_mut().zip(&g0t[col * GS..(col + 1) * GS]) {
+                        *a += v * fj;
+                    }
+                }
+                let cz = &mut g.cz[gi * GS * GL..(gi + 1) * GS * GL];
+                for (j, a) in acc.iter().enumerate() {
+                    cz[j * GL + l] = *a;
+                }
+            }
+        }
+        // rows of w = u̇_θ + Ω ∂u_θ/∂φ for the spin input: (cos, sin) = (v_c + Ωn u_s, v_s − Ωn u_c)
+        let om = -i.wheel_omega_radps;
+        if om.to_bits() != g.w_om.to_bits() && g.nb > 0 {
+            let n = GS * GL;
+            let tab = g.tab.get_mut();
+            for (k, b) in self.blocks[g.b0..g.b0 + g.nb].iter().enumerate() {
+                let (t, l) = (&mut tab[(k / GL) * GTAB..(k / GL + 1) * GTAB], k % GL);
+                let (gv8, on) = (b.gv8.get(), om * b.n as f64);
+                for j in 0..GS {
+                    let v = &gv8[j * 8..j * 8 + 8];
+                    t[(2 + GC + 4) * n + j * GL + l] = v[6] + on * v[3];
+                    t[(2 + GC + 5) * n + j * GL + l] = v[7] - on * v[2];
+                }
+            }
+            g.w_om = om;
+            g.fresh = false;
         }
     }
 
@@ -1287,38 +1337,27 @@ impl TireSlave {
     #[inline(always)]
     fn gather_modal<const F: bool>(&mut self) {
         let (b0, nb) = (self.grp.b0, self.grp.nb);
-        for g in 0..self.grp.count() {
-            let mut out = [0.0; GR * GL];
-            linear::group_gather::<F>(
-                &self.grp.tab.get()[g * GTAB..(g + 1) * GTAB],
-                &self.grp.z.get()[g * GS * GL..(g + 1) * GS * GL],
-                &mut out,
-            );
-            // rows (cos, sin) of each quantity interleave into the coefficient vector
-            let first = b0 + g * GL;
-            let nl = GL.min(b0 + nb - first);
-            let k0 = 2 * first - 1;
-            for (q, a) in [
-                &mut self.a_ur,
-                &mut self.a_ut,
-                &mut self.a_vr,
-                &mut self.a_vt,
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                let (rc, rs) = (
-                    &out[2 * q * GL..(2 * q + 1) * GL],
-                    &out[(2 * q + 1) * GL..(2 * q + 2) * GL],
+        if !self.grp.fresh {
+            for g in 0..self.grp.count() {
+                let mut out = [0.0; GR * GL];
+                linear::group_gather::<F>(
+                    &self.grp.tab.get()[g * GTAB..(g + 1) * GTAB],
+                    &self.grp.z.get()[g * GS * GL..(g + 1) * GS * GL],
+                    &mut out,
                 );
-                let mut t = [0.0; 2 * GL];
-                for l in 0..GL {
-                    t[2 * l] = rc[l];
-                    t[2 * l + 1] = rs[l];
-                }
-                a[k0..k0 + 2 * nl].copy_from_slice(&t[..2 * nl]);
+                let first = b0 + g * GL;
+                let nl = GL.min(b0 + nb - first);
+                scatter_rows(
+                    &out,
+                    2 * first - 1,
+                    nl,
+                    &mut self.a_ur,
+                    &mut self.a_vr,
+                    &mut self.a_w,
+                );
             }
         }
+        let om = -self.inputs.wheel_omega_radps;
         let n = self.blocks.len();
         let (before, after) = (&self.blocks[..b0.min(n)], &self.blocks[(b0 + nb).min(n)..]);
         for b in before.iter().chain(after) {
@@ -1330,8 +1369,9 @@ impl TireSlave {
                 self.a_ut[0] = g(2);
                 self.a_vr[0] = g(4);
                 self.a_vt[0] = g(6);
+                self.a_w[0] = g(6);
             } else {
-                let k = 2 * b.n - 1;
+                let (k, nf) = (2 * b.n - 1, b.n as f64);
                 self.a_ur[k] = g(0);
                 self.a_ur[k + 1] = g(1);
                 self.a_ut[k] = g(2);
@@ -1340,6 +1380,9 @@ impl TireSlave {
                 self.a_vr[k + 1] = g(5);
                 self.a_vt[k] = g(6);
                 self.a_vt[k + 1] = g(7);
+                // as in `contact_forces` for the state x
+                self.a_w[k] = g(6) + om * nf * g(3);
+                self.a_w[k + 1] = g(7) - om * nf * g(2);
             }
         }
     }
@@ -1347,6 +1390,7 @@ impl TireSlave {
     /// Gather the belt coefficient vectors (ur, vr, ut, vt) from the state.
     #[inline]
     fn gather(&mut self) {
+        self.grp.fresh = false;
         for b in &self.blocks {
             let x = &self.x[b.xo..b.xo + 2 * b.d];
             let d = b.d;
@@ -1404,12 +1448,15 @@ impl TireSlave {
             1.0 / c.slip_regularisation_mps,
         );
         let base = self.x0 + self.travel;
-        // slip needs u̇_t + Ω ∂u_t/∂φ = Σ t_k (a_vt + Ω D a_ut)_k: one dot per station
-        self.a_w[0] = self.a_vt[0];
-        for n in 1..=self.cfg.harmonics {
-            let nf = n as f64;
-            self.a_w[2 * n - 1] = self.a_vt[2 * n - 1] + om * nf * self.a_ut[2 * n];
-            self.a_w[2 * n] = self.a_vt[2 * n] - om * nf * self.a_ut[2 * n - 1];
+        // slip needs u̇_t + Ω ∂u_t/∂φ = Σ t_k (a_vt + Ω D a_ut)_k: one dot per station (the
+        // modal gather filled a_w itself, from rows of V that include Ω D)
+        if !modal {
+            self.a_w[0] = self.a_vt[0];
+            for n in 1..=self.cfg.harmonics {
+                let nf = n as f64;
+                self.a_w[2 * n - 1] = self.a_vt[2 * n - 1] + om * nf * self.a_ut[2 * n];
+                self.a_w[2 * n] = self.a_vt[2 * n] - om * nf * self.a_ut[2 * n - 1];
+            }
         }
         // Skip test (hot path): |u_r(φ) now − u_r(φ) then| ≤ Σ_k |Δa_ur,k| since |trig| ≤ 1, so
         // a station whose bound R + u_r,then + drift + (R − h)/sinφ is ≤ 0 cannot touch and
@@ -1708,6 +1755,7 @@ impl TireSlave {
 
     /// The grouped blocks' modal coordinates from their slices of `z`.
     fn load_group_z(&mut self) {
+        self.grp.fresh = false;
         let (b0, nb) = (self.grp.b0, self.grp.nb);
         for (bi, b) in self.blocks.iter().enumerate().skip(b0).take(nb) {
             self.grp.set_z(bi, &self.z[b.xo..b.xo + GS]);
@@ -1735,14 +1783,20 @@ impl TireSlave {
     fn substep_modal<const F: bool>(&mut self, h: f64) {
         self.total_forces_from::<F>(true);
         let (b0, nb) = (self.grp.b0, self.grp.nb);
+        let gather = self.cfg.contact.enabled;
         for g in 0..self.grp.count() {
             // this group's belt loads by lane (the coefficient vectors interleave cos, sin)
             let first = b0 + g * GL;
             let nl = GL.min(b0 + nb - first);
             let k0 = 2 * first - 1;
             let (mut tr, mut tq) = ([0.0; 2 * GL], [0.0; 2 * GL]);
-            tr[..2 * nl].copy_from_slice(&self.q_r[k0..k0 + 2 * nl]);
-            tq[..2 * nl].copy_from_slice(&self.q_t[k0..k0 + 2 * nl]);
+            if nl == GL {
+                tr.copy_from_slice(&self.q_r[k0..k0 + 2 * GL]);
+                tq.copy_from_slice(&self.q_t[k0..k0 + 2 * GL]);
+            } else {
+                tr[..2 * nl].copy_from_slice(&self.q_r[k0..k0 + 2 * nl]);
+                tq[..2 * nl].copy_from_slice(&self.q_t[k0..k0 + 2 * nl]);
+            }
             let fc = &self.grp.fc[g * GC * GL..(g + 1) * GC * GL];
             let (mut f0, mut f1, mut f2, mut f3) = ([0.0; GL], [0.0; GL], [0.0; GL], [0.0; GL]);
             for l in 0..GL {
@@ -1751,15 +1805,21 @@ impl TireSlave {
                 f2[l] = fc[2 * GL + l] + tq[2 * l];
                 f3[l] = fc[3 * GL + l] + tq[2 * l + 1];
             }
-            linear::group_step::<F>(
+            let (tab, zg) = (
                 &self.grp.tab.get()[g * GTAB..(g + 1) * GTAB],
-                &f0,
-                &f1,
-                &f2,
-                &f3,
                 &mut self.grp.z.get_mut()[g * GS * GL..(g + 1) * GS * GL],
             );
+            let cz = &self.grp.cz[g * GS * GL..(g + 1) * GS * GL];
+            let mut out = [0.0; GR * GL];
+            if gather {
+                // the next sub-step's gather, with the new state in registers
+                linear::group_step::<F, true>(tab, [&f0, &f1, &f2, &f3], cz, zg, &mut out);
+                scatter_rows(&out, k0, nl, &mut self.a_ur, &mut self.a_vr, &mut self.a_w);
+            } else {
+                linear::group_step::<F, false>(tab, [&f0, &f1, &f2, &f3], cz, zg, &mut out);
+            }
         }
+        self.grp.fresh = gather;
         let (b0, e) = (b0, b0 + nb);
         for (bi, b) in self.blocks.iter().enumerate() {
             if bi >= b0 && bi < e {
@@ -2155,6 +2215,36 @@ impl TireSlave {
         self.z_valid = true;
         self.refresh();
         Ok(())
+    }
+}
+
+/// Interleave one group's gathered rows (`out[r·8 + lane]`, r = u_r, u̇_r, w by cos, sin) into
+/// the coefficient vectors from index `k0` (= 2n − 1 of its first harmonic), `nl` lanes.
+#[inline(always)]
+fn scatter_rows(
+    out: &[f64; GR * GL],
+    k0: usize,
+    nl: usize,
+    a_ur: &mut [f64],
+    a_vr: &mut [f64],
+    a_w: &mut [f64],
+) {
+    for (q, a) in [a_ur, a_vr, a_w].into_iter().enumerate() {
+        let (rc, rs) = (
+            &out[2 * q * GL..(2 * q + 1) * GL],
+            &out[(2 * q + 1) * GL..(2 * q + 2) * GL],
+        );
+        let mut t = [0.0; 2 * GL];
+        for l in 0..GL {
+            t[2 * l] = rc[l];
+            t[2 * l + 1] = rs[l];
+        }
+        // fixed length when the group is full (no library copy)
+        if nl == GL {
+            a[k0..k0 + 2 * GL].copy_from_slice(&t);
+        } else {
+            a[k0..k0 + 2 * nl].copy_from_slice(&t[..2 * nl]);
+        }
     }
 }
 
