@@ -1463,11 +1463,19 @@ impl TireSlave {
         // contributes exactly nothing; only it skips the projection. Off the hot path
         // (outputs, RK4) every station is evaluated (exact δ for the patch edges).
         if modal {
-            let mut dd = 0.0;
-            for (a, b) in self.a_ur[..kc].iter().zip(&self.a_ur_prev[..kc]) {
-                dd += (a - b).abs();
+            // 8 partial sums (no serial add chain), a_ur_prev updated in the same pass; the
+            // padding beyond kc is 0 in both
+            let mut acc = [0.0; kern::LANES];
+            for (a, b) in self.a_ur[..kp]
+                .chunks_exact(kern::LANES)
+                .zip(self.a_ur_prev[..kp].chunks_exact_mut(kern::LANES))
+            {
+                for i in 0..kern::LANES {
+                    acc[i] += (a[i] - b[i]).abs();
+                    b[i] = a[i];
+                }
             }
-            self.a_ur_prev.copy_from_slice(&self.a_ur);
+            let dd: f64 = acc.iter().sum();
             // + 1 nm for the round-off of the station dot products
             self.drift += dd + 1e-9;
         }
