@@ -1472,8 +1472,8 @@ impl TireSlave {
             {
                 for i in 0..kern::LANES {
                     acc[i] += (a[i] - b[i]).abs();
-                    b[i] = a[i];
                 }
+                b.copy_from_slice(a);
             }
             let dd: f64 = acc.iter().sum();
             // + 1 nm for the round-off of the station dot products
