@@ -661,17 +661,15 @@ pub(crate) const GR: usize = 6;
 /// ea, eb (GS × 8 each), the V⁻¹Γ0 columns (GC × GS × 8), the gather rows of V (GR × GS × 8).
 pub(crate) const GTAB: usize = (2 + GC + GR) * GS * GL;
 
-/// Exact zero-order-hold sub-step `z ← E z + V⁻¹Γ0 f + c` of eight modal blocks held lane-wise
-/// (`z[j·8 + l]`: state j of lane l's block), `f[i]` the load on the table's input column i, `c`
-/// (`[j·8 + lane]`) the response to the block's other, constant inputs. Lanes are blocks: no
-/// broadcasts, no per-block dispatch. With c = 0 the operation order per block is that of
-/// [`ModalBlock::step_k`] (bit-identical results). When `G`, also the gather of the new state
+/// Exact zero-order-hold sub-step `z ← E z + V⁻¹Γ0 f` of eight modal blocks held lane-wise
+/// (`z[j·8 + l]`: state j of lane l's block), `f[i]` the load on the table's input column i.
+/// Lanes are blocks: no broadcasts, no per-block dispatch. The operation order per block is that
+/// of [`ModalBlock::step_k`] (bit-identical results). When `G`, also the gather of the new state
 /// (as [`group_gather`], bit-identical to it) into `out`, while each state pair is in registers.
 #[inline(always)]
 pub(crate) fn group_step<const F: bool, const G: bool>(
     tab: &[f64],
     f: [&[f64; GL]; GC],
-    c: &[f64],
     z: &mut [f64],
     out: &mut [f64; GR * GL],
 ) {
@@ -696,7 +694,7 @@ pub(crate) fn group_step<const F: bool, const G: bool>(
     // one 2×2 pair (states 2p, 2p + 1) per pass
     for (p, zp) in z[..n].chunks_exact_mut(P).enumerate() {
         let o = p * P;
-        let (cp, ea, eb) = (&c[o..o + P], &ea[o..o + P], &eb[o..o + P]);
+        let (ea, eb) = (&ea[o..o + P], &eb[o..o + P]);
         let (g0, g1, g2, g3) = (&g0[o..o + P], &g1[o..o + P], &g2[o..o + P], &g3[o..o + P]);
         let (mut oa, mut ob) = ([0.0; GL], [0.0; GL]);
         for i in 0..GL {
@@ -706,7 +704,7 @@ pub(crate) fn group_step<const F: bool, const G: bool>(
             // odd columns into a second sum, as in `step_n`
             x = mla::<F>(g0[k], f0[i], x);
             y = mla::<F>(g0[m], f0[i], y);
-            let (mut x2, mut y2) = (mla::<F>(g1[k], f1[i], cp[k]), mla::<F>(g1[m], f1[i], cp[m]));
+            let (mut x2, mut y2) = (mla::<F>(g1[k], f1[i], 0.0), mla::<F>(g1[m], f1[i], 0.0));
             x = mla::<F>(g2[k], f2[i], x);
             y = mla::<F>(g2[m], f2[i], y);
             x2 = mla::<F>(g3[k], f3[i], x2);

@@ -245,10 +245,10 @@ struct Block {
     mf: Vec<f64>,
 }
 
-/// The harmonics n ≥ 1 (or n ≥ 2) as lane-wise groups of eight for the hot-path sub-step (one
-/// block per vector lane, see [`linear::group_step`]): built by `rebuild` from the blocks n ≥ 2
-/// when all are modal with 8 coordinates, with n = 1 too when it is such a block (a rigidly held
-/// wheel without extension coordinates); else `nb = 0` and every block steps alone.
+/// The harmonics n ≥ 2 as lane-wise groups of eight for the hot-path sub-step (one block per
+/// vector lane, see [`linear::group_step`]): built by `rebuild` when all of them are modal with
+/// 8 coordinates and only the 4 belt-load inputs (else `nb = 0`, every block steps alone). n = 1
+/// stays alone: it has more inputs (hub springs), whose sum order a lane would change.
 #[derive(Clone, Debug)]
 struct Groups {
     /// blocks b0..b0 + nb are grouped; group g holds blocks b0 + 8g + lane
@@ -262,9 +262,6 @@ struct Groups {
     /// the communication step's constant loads on the belt coordinates, per group
     /// `[c·8 + lane]`, c = u_r cos, sin, u_θ cos, sin (the table's input columns, same order)
     fc: Vec<f64>,
-    /// V⁻¹Γ0 times the constant loads on the other input coordinates (n = 1: the hub springs on
-    /// the sidewall), per group `[j·8 + lane]`; 0 for n ≥ 2
-    cz: Vec<f64>,
     /// Ω (rad/s, model spin) the w rows of the tables were built for (NaN: not built)
     w_om: f64,
     /// a_ur, a_vr, a_w of the grouped harmonics hold the gather of the current `z` (done by the
@@ -683,14 +680,13 @@ impl TireSlave {
             zn: vec![0.0; xo],
             z_valid: false,
             grp: {
-                let ng = nh.div_ceil(GL);
+                let ng = nh.saturating_sub(1).div_ceil(GL);
                 Groups {
                     b0: 2,
                     nb: 0,
                     tab: Aligned::zeros(ng * GTAB),
                     z: Aligned::zeros(ng * GS * GL),
                     fc: vec![0.0; ng * GC * GL],
-                    cz: vec![0.0; ng * GS * GL],
                     w_om: f64::NAN,
                     fresh: false,
                 }
@@ -874,14 +870,12 @@ impl TireSlave {
     /// Lane-wise group tables from the blocks n ≥ 2 (or no groups, see [`Groups`]).
     fn build_groups(&mut self) {
         let g = &mut self.grp;
-        // a lane: any modal block of 16 states with at least the 4 belt input columns (loads on
-        // its other inputs are constant over a communication step: `cz`)
-        let lane_ok = |b: &Block| b.modal.is_some() && 2 * b.d == GS && b.ncol >= GC;
+        // a lane: a modal block of 16 states whose only inputs are the 4 belt loads
+        let lane_ok = |b: &Block| b.modal.is_some() && 2 * b.d == GS && b.ncol == GC;
         let nbk = self.blocks.len();
         let ok = nbk > 2 && self.blocks[2..].iter().all(lane_ok);
-        g.b0 = if ok && lane_ok(&self.blocks[1]) { 1 } else { 2 };
+        g.b0 = 2;
         g.nb = if ok { nbk - g.b0 } else { 0 };
-        g.cz.fill(0.0);
         // w rows: built by `const_forces` from the spin input
         g.w_om = f64::NAN;
         g.fresh = false;
@@ -1295,22 +1289,6 @@ impl TireSlave {
             let fc = &mut g.fc[gi * GC * GL..(gi + 1) * GC * GL];
             for c in 0..GC {
                 fc[c * GL + l] = self.fconst[b.fo + b.ix[c]];
-            }
-            if b.ncol > GC
-                && let Some(m) = &b.modal
-            {
-                let g0t = m.step_tables().2;
-                let mut acc = [0.0; GS];
-                for col in (0..b.ncol).filter(|c| !b.ix[..GC].contains(c)) {
-                    let fj = self.fconst[b.fo + col];
-                    for (a, v) in acc.iter_mut().zip(&g0t[col * GS..(col + 1) * GS]) {
-                        *a += v * fj;
-                    }
-                }
-                let cz = &mut g.cz[gi * GS * GL..(gi + 1) * GS * GL];
-                for (j, a) in acc.iter().enumerate() {
-                    cz[j * GL + l] = *a;
-                }
             }
         }
         // rows of w = u̇_θ + Ω ∂u_θ/∂φ for the spin input: (cos, sin) = (v_c + Ωn u_s, v_s − Ωn u_c)
@@ -1817,14 +1795,13 @@ impl TireSlave {
                 &self.grp.tab.get()[g * GTAB..(g + 1) * GTAB],
                 &mut self.grp.z.get_mut()[g * GS * GL..(g + 1) * GS * GL],
             );
-            let cz = &self.grp.cz[g * GS * GL..(g + 1) * GS * GL];
             let mut out = [0.0; GR * GL];
             if gather {
                 // the next sub-step's gather, with the new state in registers
-                linear::group_step::<F, true>(tab, [&f0, &f1, &f2, &f3], cz, zg, &mut out);
+                linear::group_step::<F, true>(tab, [&f0, &f1, &f2, &f3], zg, &mut out);
                 scatter_rows(&out, k0, nl, &mut self.a_ur, &mut self.a_vr, &mut self.a_w);
             } else {
-                linear::group_step::<F, false>(tab, [&f0, &f1, &f2, &f3], cz, zg, &mut out);
+                linear::group_step::<F, false>(tab, [&f0, &f1, &f2, &f3], zg, &mut out);
             }
         }
         self.grp.fresh = gather;
