@@ -660,32 +660,40 @@ pub(crate) const GR: usize = 6;
 /// Table entries of one group, each a `[j·8 + lane]` array over the states j: the E diagonals
 /// ea, eb (GS × 8 each), the V⁻¹Γ0 columns (GC × GS × 8), the gather rows of V (GR × GS × 8).
 pub(crate) const GTAB: usize = (2 + GC + GR) * GS * GL;
+/// Input columns of the wide group (the one holding n = 1: hub loads on all 8 coordinates).
+pub(crate) const GW: usize = 8;
+/// Table entries of the wide group ([`GTAB`] with [`GW`] input columns).
+pub(crate) const GTAB_W: usize = (2 + GW + GR) * GS * GL;
 
 /// Exact zero-order-hold sub-step `z ← E z + V⁻¹Γ0 f` of eight modal blocks held lane-wise
-/// (`z[j·8 + l]`: state j of lane l's block), `f[i]` the load on the table's input column i.
-/// Lanes are blocks: no broadcasts, no per-block dispatch. The operation order per block is that
-/// of [`ModalBlock::step_k`] (bit-identical results). When `G`, also the gather of the new state
-/// (as [`group_gather`], bit-identical to it) into `out`, while each state pair is in registers.
+/// (`z[j·8 + l]`: state j of lane l's block), `f[i]` the load on the table's input column i
+/// ([`GC`] columns, [`GW`] when `W`: the wide group's table). Lanes are blocks: no broadcasts,
+/// no per-block dispatch. The operation order per block is that of [`ModalBlock::step_k`]
+/// (bit-identical results). When `G`, also the gather of the new state (as [`group_gather`],
+/// bit-identical to it) into `out`, while each state pair is in registers.
 #[inline(always)]
-pub(crate) fn group_step<const F: bool, const G: bool>(
+pub(crate) fn group_step<const F: bool, const G: bool, const W: bool>(
     tab: &[f64],
-    f: [&[f64; GL]; GC],
+    f: [&[f64; GL]; GW],
     z: &mut [f64],
     out: &mut [f64; GR * GL],
 ) {
     use crate::kern::mla;
     const P: usize = 2 * GL;
     let n = GS * GL;
-    let (ea, eb, g) = (&tab[..n], &tab[n..2 * n], &tab[2 * n..(2 + GC) * n]);
+    let nc = if W { GW } else { GC };
+    let (ea, eb, g) = (&tab[..n], &tab[n..2 * n], &tab[2 * n..(2 + nc) * n]);
     let (g0, g1, g2, g3) = (&g[..n], &g[n..2 * n], &g[2 * n..3 * n], &g[3 * n..4 * n]);
-    let rows = &tab[(2 + GC) * n..(2 + GC + GR) * n];
+    // the wide group's columns 4..8 (empty otherwise, never read)
+    let gw = &g[4 * n..];
+    let rows = &tab[(2 + nc) * n..(2 + nc + GR) * n];
     let (r0, r1, r2) = (&rows[..n], &rows[n..2 * n], &rows[2 * n..3 * n]);
     let (r3, r4, r5) = (
         &rows[3 * n..4 * n],
         &rows[4 * n..5 * n],
         &rows[5 * n..6 * n],
     );
-    let [f0, f1, f2, f3] = f;
+    let [f0, f1, f2, f3, f4, f5, f6, f7] = f;
     // gather partial sums: row r, even (a) and odd (b) states
     let (mut a0, mut a1, mut a2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
     let (mut a3, mut a4, mut a5) = ([0.0; GL], [0.0; GL], [0.0; GL]);
@@ -696,6 +704,16 @@ pub(crate) fn group_step<const F: bool, const G: bool>(
         let o = p * P;
         let (ea, eb) = (&ea[o..o + P], &eb[o..o + P]);
         let (g0, g1, g2, g3) = (&g0[o..o + P], &g1[o..o + P], &g2[o..o + P], &g3[o..o + P]);
+        let (g4, g5, g6, g7) = if W {
+            (
+                &gw[o..o + P],
+                &gw[n + o..n + o + P],
+                &gw[2 * n + o..2 * n + o + P],
+                &gw[3 * n + o..3 * n + o + P],
+            )
+        } else {
+            (&gw[..0], &gw[..0], &gw[..0], &gw[..0])
+        };
         let (mut oa, mut ob) = ([0.0; GL], [0.0; GL]);
         for i in 0..GL {
             let (a, b) = (zp[i], zp[GL + i]);
@@ -709,6 +727,16 @@ pub(crate) fn group_step<const F: bool, const G: bool>(
             y = mla::<F>(g2[m], f2[i], y);
             x2 = mla::<F>(g3[k], f3[i], x2);
             y2 = mla::<F>(g3[m], f3[i], y2);
+            if W {
+                x = mla::<F>(g4[k], f4[i], x);
+                y = mla::<F>(g4[m], f4[i], y);
+                x2 = mla::<F>(g5[k], f5[i], x2);
+                y2 = mla::<F>(g5[m], f5[i], y2);
+                x = mla::<F>(g6[k], f6[i], x);
+                y = mla::<F>(g6[m], f6[i], y);
+                x2 = mla::<F>(g7[k], f7[i], x2);
+                y2 = mla::<F>(g7[m], f7[i], y2);
+            }
             oa[i] = x + x2;
             ob[i] = y + y2;
         }
@@ -753,7 +781,8 @@ pub(crate) fn group_gather<const F: bool>(tab: &[f64], z: &[f64], out: &mut [f64
     use crate::kern::mla;
     const P: usize = 2 * GL;
     let n = GS * GL;
-    let rows = &tab[(2 + GC) * n..(2 + GC + GR) * n];
+    // the rows close the table (either width)
+    let rows = &tab[tab.len() - GR * n..];
     // two rows per pass: four partial sums in registers, z re-read per pass (L1)
     for (rr, o) in rows.chunks_exact(2 * n).zip(out.chunks_exact_mut(2 * GL)) {
         let (r0, r1) = rr.split_at(n);

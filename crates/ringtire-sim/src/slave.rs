@@ -52,7 +52,9 @@ use crate::error::SimError;
 use crate::expm::ExpmScratch;
 use crate::kern;
 use crate::kern::Aligned;
-use crate::linear::{self, ContinuousBlock, DiscreteBlock, GC, GL, GR, GS, GTAB, ModalBlock, dot4};
+use crate::linear::{
+    self, ContinuousBlock, DiscreteBlock, GC, GL, GR, GS, GTAB, GTAB_W, GW, ModalBlock, dot4,
+};
 use crate::model;
 use ringtire::params::TireParams;
 use std::f64::consts::PI;
@@ -245,22 +247,26 @@ struct Block {
     mf: Vec<f64>,
 }
 
-/// The harmonics n ≥ 2 as lane-wise groups of eight for the hot-path sub-step (one block per
-/// vector lane, see [`linear::group_step`]): built by `rebuild` when all of them are modal with
-/// 8 coordinates and only the 4 belt-load inputs (else `nb = 0`, every block steps alone). n = 1
-/// stays alone: it has more inputs (hub springs), whose sum order a lane would change.
+/// The harmonics n ≥ 1 (or n ≥ 2) as lane-wise groups of eight for the hot-path sub-step (one
+/// block per vector lane, see [`linear::group_step`]): built by `rebuild` when the blocks n ≥ 2
+/// are all modal with 8 coordinates, the belt loads on coordinates 0..4 and no other input (else
+/// `nb = 0`, every block steps alone). n = 1 joins as lane 0 of a wide first group (8 input
+/// columns: the hub loads on all its coordinates, summed in the same order as alone) when it is
+/// such a block too (rigidly held wheel, no extension coordinates).
 #[derive(Clone, Debug)]
 struct Groups {
     /// blocks b0..b0 + nb are grouped; group g holds blocks b0 + 8g + lane
     b0: usize,
     nb: usize,
-    /// [`GTAB`] table entries per group
+    /// group 0 is wide ([`GW`] input columns, [`GTAB_W`] table entries; b0 = 1)
+    wide: bool,
+    /// [`GTAB`] table entries per group (the wide one first)
     tab: Aligned,
     /// modal coordinates of the grouped blocks, per group `[j·8 + lane]` (padding lanes 0);
     /// they are the live copy: `TireSlave::z` mirrors them after `sync_physical`
     z: Aligned,
-    /// the communication step's constant loads on the belt coordinates, per group
-    /// `[c·8 + lane]`, c = u_r cos, sin, u_θ cos, sin (the table's input columns, same order)
+    /// the communication step's constant loads on the input coordinates c (u_r cos, sin, u_θ cos,
+    /// sin, then the wide group's others), per group `[c·8 + lane]`, [`GW`] columns
     fc: Vec<f64>,
     /// Ω (rad/s, model spin) the w rows of the tables were built for (NaN: not built)
     w_om: f64,
@@ -273,6 +279,17 @@ struct Groups {
 impl Groups {
     fn count(&self) -> usize {
         self.nb.div_ceil(GL)
+    }
+
+    /// Range of group g's table in `tab`.
+    #[inline(always)]
+    fn tab_range(&self, g: usize) -> std::ops::Range<usize> {
+        let (w, e) = if self.wide { (1, GTAB_W) } else { (0, 0) };
+        if g < w {
+            0..e
+        } else {
+            e + (g - w) * GTAB..e + (g - w + 1) * GTAB
+        }
     }
 
     /// (group, lane) of block `bi` if it is grouped.
@@ -680,13 +697,14 @@ impl TireSlave {
             zn: vec![0.0; xo],
             z_valid: false,
             grp: {
-                let ng = nh.saturating_sub(1).div_ceil(GL);
+                let ng = nh.div_ceil(GL);
                 Groups {
                     b0: 2,
                     nb: 0,
-                    tab: Aligned::zeros(ng * GTAB),
+                    wide: false,
+                    tab: Aligned::zeros(ng * GTAB + GTAB_W - GTAB),
                     z: Aligned::zeros(ng * GS * GL),
-                    fc: vec![0.0; ng * GC * GL],
+                    fc: vec![0.0; ng * GW * GL],
                     w_om: f64::NAN,
                     fresh: false,
                 }
@@ -870,11 +888,14 @@ impl TireSlave {
     /// Lane-wise group tables from the blocks n ≥ 2 (or no groups, see [`Groups`]).
     fn build_groups(&mut self) {
         let g = &mut self.grp;
-        // a lane: a modal block of 16 states whose only inputs are the 4 belt loads
-        let lane_ok = |b: &Block| b.modal.is_some() && 2 * b.d == GS && b.ncol == GC;
+        // a lane: a modal block of 16 states, the belt loads on coordinates 0..4 (then the table's
+        // columns are in coordinate order, as the block's own step sums them), and no other
+        // input (n ≥ 2) or at most 8 (n = 1, the wide group)
+        let belt = |b: &Block| b.modal.is_some() && 2 * b.d == GS && b.ix[..GC] == [0, 1, 2, 3];
         let nbk = self.blocks.len();
-        let ok = nbk > 2 && self.blocks[2..].iter().all(lane_ok);
-        g.b0 = 2;
+        let ok = nbk > 2 && self.blocks[2..].iter().all(|b| belt(b) && b.ncol == GC);
+        g.wide = ok && belt(&self.blocks[1]) && self.blocks[1].ncol <= GW;
+        g.b0 = if g.wide { 1 } else { 2 };
         g.nb = if ok { nbk - g.b0 } else { 0 };
         // w rows: built by `const_forces` from the spin input
         g.w_om = f64::NAN;
@@ -884,23 +905,24 @@ impl TireSlave {
         }
         let rest = &self.blocks[g.b0..];
         let n = GS * GL;
-        let tab = g.tab.get_mut();
-        tab.fill(0.0);
+        g.tab.get_mut().fill(0.0);
         for (k, b) in rest.iter().enumerate() {
-            let (t, l) = (&mut tab[(k / GL) * GTAB..(k / GL + 1) * GTAB], k % GL);
+            let (r, l) = (g.tab_range(k / GL), k % GL);
+            let nc = if g.wide && k < GL { GW } else { GC };
+            let t = &mut g.tab.get_mut()[r];
             let Some(m) = &b.modal else { continue };
             let (ea, eb, g0t) = m.step_tables();
             let gv8 = b.gv8.get();
             for j in 0..GS {
                 t[j * GL + l] = ea[j];
                 t[n + j * GL + l] = eb[j];
-                // input column c: the belt load slot c (coordinate ix[c])
-                for c in 0..GC {
-                    t[(2 + c) * n + j * GL + l] = g0t[b.ix[c] * GS + j];
+                // input column c = coordinate c
+                for c in 0..b.ncol {
+                    t[(2 + c) * n + j * GL + l] = g0t[c * GS + j];
                 }
                 // u_r and u̇_r rows (cos, sin); the w rows follow the spin
                 for (r, src) in [0, 1, 4, 5].into_iter().enumerate() {
-                    t[(2 + GC + r) * n + j * GL + l] = gv8[j * 8 + src];
+                    t[(2 + nc + r) * n + j * GL + l] = gv8[j * 8 + src];
                 }
             }
         }
@@ -1286,23 +1308,24 @@ impl TireSlave {
         let g = &mut self.grp;
         for (k, b) in self.blocks[g.b0..g.b0 + g.nb].iter().enumerate() {
             let (gi, l) = (k / GL, k % GL);
-            let fc = &mut g.fc[gi * GC * GL..(gi + 1) * GC * GL];
-            for c in 0..GC {
-                fc[c * GL + l] = self.fconst[b.fo + b.ix[c]];
+            let fc = &mut g.fc[gi * GW * GL..(gi + 1) * GW * GL];
+            for c in 0..b.ncol {
+                fc[c * GL + l] = self.fconst[b.fo + c];
             }
         }
         // rows of w = u̇_θ + Ω ∂u_θ/∂φ for the spin input: (cos, sin) = (v_c + Ωn u_s, v_s − Ωn u_c)
         let om = -i.wheel_omega_radps;
         if om.to_bits() != g.w_om.to_bits() && g.nb > 0 {
             let n = GS * GL;
-            let tab = g.tab.get_mut();
             for (k, b) in self.blocks[g.b0..g.b0 + g.nb].iter().enumerate() {
-                let (t, l) = (&mut tab[(k / GL) * GTAB..(k / GL + 1) * GTAB], k % GL);
+                let (r, l) = (g.tab_range(k / GL), k % GL);
+                let t = &mut g.tab.get_mut()[r];
+                let w0 = t.len() - 2 * n;
                 let (gv8, on) = (b.gv8.get(), om * b.n as f64);
                 for j in 0..GS {
                     let v = &gv8[j * 8..j * 8 + 8];
-                    t[(2 + GC + 4) * n + j * GL + l] = v[6] + on * v[3];
-                    t[(2 + GC + 5) * n + j * GL + l] = v[7] - on * v[2];
+                    t[w0 + j * GL + l] = v[6] + on * v[3];
+                    t[w0 + n + j * GL + l] = v[7] - on * v[2];
                 }
             }
             g.w_om = om;
@@ -1319,7 +1342,7 @@ impl TireSlave {
             for g in 0..self.grp.count() {
                 let mut out = [0.0; GR * GL];
                 linear::group_gather::<F>(
-                    &self.grp.tab.get()[g * GTAB..(g + 1) * GTAB],
+                    &self.grp.tab.get()[self.grp.tab_range(g)],
                     &self.grp.z.get()[g * GS * GL..(g + 1) * GS * GL],
                     &mut out,
                 );
@@ -1783,7 +1806,7 @@ impl TireSlave {
                 tr[..2 * nl].copy_from_slice(&self.q_r[k0..k0 + 2 * nl]);
                 tq[..2 * nl].copy_from_slice(&self.q_t[k0..k0 + 2 * nl]);
             }
-            let fc = &self.grp.fc[g * GC * GL..(g + 1) * GC * GL];
+            let fc = &self.grp.fc[g * GW * GL..(g + 1) * GW * GL];
             let (mut f0, mut f1, mut f2, mut f3) = ([0.0; GL], [0.0; GL], [0.0; GL], [0.0; GL]);
             for l in 0..GL {
                 f0[l] = fc[l] + tr[2 * l];
@@ -1791,17 +1814,30 @@ impl TireSlave {
                 f2[l] = fc[2 * GL + l] + tq[2 * l];
                 f3[l] = fc[3 * GL + l] + tq[2 * l + 1];
             }
+            // the wide group's other (constant) inputs
+            let (mut f4, mut f5, mut f6, mut f7) = ([0.0; GL], [0.0; GL], [0.0; GL], [0.0; GL]);
+            let wide = self.grp.wide && g == 0;
+            if wide {
+                f4.copy_from_slice(&fc[4 * GL..5 * GL]);
+                f5.copy_from_slice(&fc[5 * GL..6 * GL]);
+                f6.copy_from_slice(&fc[6 * GL..7 * GL]);
+                f7.copy_from_slice(&fc[7 * GL..8 * GL]);
+            }
+            let f = [&f0, &f1, &f2, &f3, &f4, &f5, &f6, &f7];
             let (tab, zg) = (
-                &self.grp.tab.get()[g * GTAB..(g + 1) * GTAB],
+                &self.grp.tab.get()[self.grp.tab_range(g)],
                 &mut self.grp.z.get_mut()[g * GS * GL..(g + 1) * GS * GL],
             );
             let mut out = [0.0; GR * GL];
+            // with `gather`, the next sub-step's gather, the new state in registers
+            match (gather, wide) {
+                (true, false) => linear::group_step::<F, true, false>(tab, f, zg, &mut out),
+                (true, true) => linear::group_step::<F, true, true>(tab, f, zg, &mut out),
+                (false, false) => linear::group_step::<F, false, false>(tab, f, zg, &mut out),
+                (false, true) => linear::group_step::<F, false, true>(tab, f, zg, &mut out),
+            }
             if gather {
-                // the next sub-step's gather, with the new state in registers
-                linear::group_step::<F, true>(tab, [&f0, &f1, &f2, &f3], zg, &mut out);
                 scatter_rows(&out, k0, nl, &mut self.a_ur, &mut self.a_vr, &mut self.a_w);
-            } else {
-                linear::group_step::<F, false>(tab, [&f0, &f1, &f2, &f3], zg, &mut out);
             }
         }
         self.grp.fresh = gather;
