@@ -657,13 +657,21 @@ pub(crate) const GC: usize = 4;
 /// Gather rows of a grouped block (cos, sin each): belt u_r, u̇_r and w = u̇_θ + Ω ∂u_θ/∂φ
 /// (the slip's tangential rate; its rows depend on Ω and are rebuilt when the spin changes).
 pub(crate) const GR: usize = 6;
-/// Table entries of one group, each a `[j·8 + lane]` array over the states j: the E diagonals
-/// ea, eb (GS × 8 each), the V⁻¹Γ0 columns (GC × GS × 8), the gather rows of V (GR × GS × 8).
+/// Table entries of one group, by state pair p (states 2p, 2p + 1): a block of arrays
+/// `[2·8]` (the pair's two states × 8 lanes) for the E diagonals ea, eb, the [`GC`] V⁻¹Γ0
+/// columns and the [`GR`] gather rows of V; see [`gidx`]. Streamed in order by the step.
 pub(crate) const GTAB: usize = (2 + GC + GR) * GS * GL;
 /// Input columns of the wide group (the one holding n = 1: hub loads on all 8 coordinates).
 pub(crate) const GW: usize = 8;
 /// Table entries of the wide group ([`GTAB`] with [`GW`] input columns).
 pub(crate) const GTAB_W: usize = (2 + GW + GR) * GS * GL;
+
+/// Index in a group table with `nc` input columns of array `a` (0: ea, 1: eb, 2..2 + nc: the
+/// V⁻¹Γ0 columns, then the gather rows), state j, lane l.
+#[inline(always)]
+pub(crate) fn gidx(nc: usize, a: usize, j: usize, l: usize) -> usize {
+    (j / 2) * (2 + nc + GR) * 2 * GL + a * 2 * GL + (j % 2) * GL + l
+}
 
 /// Exact zero-order-hold sub-step `z ← E z + V⁻¹Γ0 f` of eight modal blocks held lane-wise
 /// (`z[j·8 + l]`: state j of lane l's block), `f[i]` the load on the table's input column i
@@ -680,41 +688,40 @@ pub(crate) fn group_step<const F: bool, const G: bool, const W: bool>(
 ) {
     use crate::kern::mla;
     const P: usize = 2 * GL;
-    let n = GS * GL;
     let nc = if W { GW } else { GC };
-    let (ea, eb, g) = (&tab[..n], &tab[n..2 * n], &tab[2 * n..(2 + nc) * n]);
-    let (g0, g1, g2, g3) = (&g[..n], &g[n..2 * n], &g[2 * n..3 * n], &g[3 * n..4 * n]);
-    // the wide group's columns 4..8 (empty otherwise, never read)
-    let gw = &g[4 * n..];
-    let rows = &tab[(2 + nc) * n..(2 + nc + GR) * n];
-    let (r0, r1, r2) = (&rows[..n], &rows[n..2 * n], &rows[2 * n..3 * n]);
-    let (r3, r4, r5) = (
-        &rows[3 * n..4 * n],
-        &rows[4 * n..5 * n],
-        &rows[5 * n..6 * n],
-    );
+    let pb = (2 + nc + GR) * P;
     let [f0, f1, f2, f3, f4, f5, f6, f7] = f;
     // gather partial sums: row r, even (a) and odd (b) states
     let (mut a0, mut a1, mut a2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
     let (mut a3, mut a4, mut a5) = ([0.0; GL], [0.0; GL], [0.0; GL]);
     let (mut b0, mut b1, mut b2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
     let (mut b3, mut b4, mut b5) = ([0.0; GL], [0.0; GL], [0.0; GL]);
-    // one 2×2 pair (states 2p, 2p + 1) per pass
-    for (p, zp) in z[..n].chunks_exact_mut(P).enumerate() {
-        let o = p * P;
-        let (ea, eb) = (&ea[o..o + P], &eb[o..o + P]);
-        let (g0, g1, g2, g3) = (&g0[o..o + P], &g1[o..o + P], &g2[o..o + P], &g3[o..o + P]);
+    // one 2×2 pair (states 2p, 2p + 1) per pass, its table block contiguous
+    for (zp, t) in z[..GS * GL]
+        .chunks_exact_mut(P)
+        .zip(tab[..GS / 2 * pb].chunks_exact(pb))
+    {
+        let (ea, eb) = (&t[..P], &t[P..2 * P]);
+        let (g0, g1, g2, g3) = (
+            &t[2 * P..3 * P],
+            &t[3 * P..4 * P],
+            &t[4 * P..5 * P],
+            &t[5 * P..6 * P],
+        );
+        // the wide group's columns 4..8 (empty otherwise, never read)
         let (g4, g5, g6, g7) = if W {
             (
-                &gw[o..o + P],
-                &gw[n + o..n + o + P],
-                &gw[2 * n + o..2 * n + o + P],
-                &gw[3 * n + o..3 * n + o + P],
+                &t[6 * P..7 * P],
+                &t[7 * P..8 * P],
+                &t[8 * P..9 * P],
+                &t[9 * P..10 * P],
             )
         } else {
-            (&gw[..0], &gw[..0], &gw[..0], &gw[..0])
+            (&t[..0], &t[..0], &t[..0], &t[..0])
         };
-        let (mut oa, mut ob) = ([0.0; GL], [0.0; GL]);
+        let rows = &t[(2 + nc) * P..pb];
+        let mut oa = [0.0; GL];
+        let mut ob = [0.0; GL];
         for i in 0..GL {
             let (a, b) = (zp[i], zp[GL + i]);
             let (k, m) = (i, GL + i);
@@ -743,8 +750,12 @@ pub(crate) fn group_step<const F: bool, const G: bool, const W: bool>(
         zp[..GL].copy_from_slice(&oa);
         zp[GL..].copy_from_slice(&ob);
         if G {
-            let (q0, q1, q2) = (&r0[o..o + P], &r1[o..o + P], &r2[o..o + P]);
-            let (q3, q4, q5) = (&r3[o..o + P], &r4[o..o + P], &r5[o..o + P]);
+            let (q0, q1, q2) = (&rows[..P], &rows[P..2 * P], &rows[2 * P..3 * P]);
+            let (q3, q4, q5) = (
+                &rows[3 * P..4 * P],
+                &rows[4 * P..5 * P],
+                &rows[5 * P..6 * P],
+            );
             for i in 0..GL {
                 let (x, y) = (oa[i], ob[i]);
                 a0[i] = mla::<F>(q0[i], x, a0[i]);
@@ -775,34 +786,55 @@ pub(crate) fn group_step<const F: bool, const G: bool, const W: bool>(
 }
 
 /// The [`GR`] gather rows of eight lane-wise blocks: `out[r·8 + l] = Σ_j V_r[j] z_j` (even and
-/// odd j in two sums, as [`crate::kern::gather8`]: bit-identical to it).
+/// odd j in two sums, as [`crate::kern::gather8`]: bit-identical to it); `W`: the wide table.
 #[inline(always)]
-pub(crate) fn group_gather<const F: bool>(tab: &[f64], z: &[f64], out: &mut [f64; GR * GL]) {
+pub(crate) fn group_gather<const F: bool, const W: bool>(
+    tab: &[f64],
+    z: &[f64],
+    out: &mut [f64; GR * GL],
+) {
     use crate::kern::mla;
     const P: usize = 2 * GL;
-    let n = GS * GL;
-    // the rows close the table (either width)
-    let rows = &tab[tab.len() - GR * n..];
-    // two rows per pass: four partial sums in registers, z re-read per pass (L1)
-    for (rr, o) in rows.chunks_exact(2 * n).zip(out.chunks_exact_mut(2 * GL)) {
-        let (r0, r1) = rr.split_at(n);
-        let (mut a0, mut b0, mut a1, mut b1) = ([0.0; GL], [0.0; GL], [0.0; GL], [0.0; GL]);
-        for ((zp, c0), c1) in z[..n]
-            .chunks_exact(P)
-            .zip(r0.chunks_exact(P))
-            .zip(r1.chunks_exact(P))
-        {
-            for i in 0..GL {
-                a0[i] = mla::<F>(c0[i], zp[i], a0[i]);
-                b0[i] = mla::<F>(c0[GL + i], zp[GL + i], b0[i]);
-                a1[i] = mla::<F>(c1[i], zp[i], a1[i]);
-                b1[i] = mla::<F>(c1[GL + i], zp[GL + i], b1[i]);
-            }
-        }
+    let nc = if W { GW } else { GC };
+    let pb = (2 + nc + GR) * P;
+    let (mut a0, mut a1, mut a2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+    let (mut a3, mut a4, mut a5) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+    let (mut b0, mut b1, mut b2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+    let (mut b3, mut b4, mut b5) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+    for (zp, t) in z[..GS * GL]
+        .chunks_exact(P)
+        .zip(tab[..GS / 2 * pb].chunks_exact(pb))
+    {
+        let rows = &t[(2 + nc) * P..pb];
+        let (q0, q1, q2) = (&rows[..P], &rows[P..2 * P], &rows[2 * P..3 * P]);
+        let (q3, q4, q5) = (
+            &rows[3 * P..4 * P],
+            &rows[4 * P..5 * P],
+            &rows[5 * P..6 * P],
+        );
         for i in 0..GL {
-            o[i] = a0[i] + b0[i];
-            o[GL + i] = a1[i] + b1[i];
+            let (x, y) = (zp[i], zp[GL + i]);
+            a0[i] = mla::<F>(q0[i], x, a0[i]);
+            b0[i] = mla::<F>(q0[GL + i], y, b0[i]);
+            a1[i] = mla::<F>(q1[i], x, a1[i]);
+            b1[i] = mla::<F>(q1[GL + i], y, b1[i]);
+            a2[i] = mla::<F>(q2[i], x, a2[i]);
+            b2[i] = mla::<F>(q2[GL + i], y, b2[i]);
+            a3[i] = mla::<F>(q3[i], x, a3[i]);
+            b3[i] = mla::<F>(q3[GL + i], y, b3[i]);
+            a4[i] = mla::<F>(q4[i], x, a4[i]);
+            b4[i] = mla::<F>(q4[GL + i], y, b4[i]);
+            a5[i] = mla::<F>(q5[i], x, a5[i]);
+            b5[i] = mla::<F>(q5[GL + i], y, b5[i]);
         }
+    }
+    for i in 0..GL {
+        out[i] = a0[i] + b0[i];
+        out[GL + i] = a1[i] + b1[i];
+        out[2 * GL + i] = a2[i] + b2[i];
+        out[3 * GL + i] = a3[i] + b3[i];
+        out[4 * GL + i] = a4[i] + b4[i];
+        out[5 * GL + i] = a5[i] + b5[i];
     }
 }
 

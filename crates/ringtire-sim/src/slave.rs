@@ -53,7 +53,7 @@ use crate::expm::ExpmScratch;
 use crate::kern;
 use crate::kern::Aligned;
 use crate::linear::{
-    self, ContinuousBlock, DiscreteBlock, GC, GL, GR, GS, GTAB, GTAB_W, GW, ModalBlock, dot4,
+    self, ContinuousBlock, DiscreteBlock, GC, GL, GR, GS, GTAB, GTAB_W, GW, ModalBlock, dot4, gidx,
 };
 use crate::model;
 use ringtire::params::TireParams;
@@ -904,7 +904,6 @@ impl TireSlave {
             return;
         }
         let rest = &self.blocks[g.b0..];
-        let n = GS * GL;
         g.tab.get_mut().fill(0.0);
         for (k, b) in rest.iter().enumerate() {
             let (r, l) = (g.tab_range(k / GL), k % GL);
@@ -914,15 +913,15 @@ impl TireSlave {
             let (ea, eb, g0t) = m.step_tables();
             let gv8 = b.gv8.get();
             for j in 0..GS {
-                t[j * GL + l] = ea[j];
-                t[n + j * GL + l] = eb[j];
+                t[gidx(nc, 0, j, l)] = ea[j];
+                t[gidx(nc, 1, j, l)] = eb[j];
                 // input column c = coordinate c
                 for c in 0..b.ncol {
-                    t[(2 + c) * n + j * GL + l] = g0t[c * GS + j];
+                    t[gidx(nc, 2 + c, j, l)] = g0t[c * GS + j];
                 }
                 // u_r and u̇_r rows (cos, sin); the w rows follow the spin
                 for (r, src) in [0, 1, 4, 5].into_iter().enumerate() {
-                    t[(2 + nc + r) * n + j * GL + l] = gv8[j * 8 + src];
+                    t[gidx(nc, 2 + nc + r, j, l)] = gv8[j * 8 + src];
                 }
             }
         }
@@ -1316,16 +1315,15 @@ impl TireSlave {
         // rows of w = u̇_θ + Ω ∂u_θ/∂φ for the spin input: (cos, sin) = (v_c + Ωn u_s, v_s − Ωn u_c)
         let om = -i.wheel_omega_radps;
         if om.to_bits() != g.w_om.to_bits() && g.nb > 0 {
-            let n = GS * GL;
             for (k, b) in self.blocks[g.b0..g.b0 + g.nb].iter().enumerate() {
                 let (r, l) = (g.tab_range(k / GL), k % GL);
+                let nc = if g.wide && k < GL { GW } else { GC };
                 let t = &mut g.tab.get_mut()[r];
-                let w0 = t.len() - 2 * n;
                 let (gv8, on) = (b.gv8.get(), om * b.n as f64);
                 for j in 0..GS {
                     let v = &gv8[j * 8..j * 8 + 8];
-                    t[w0 + j * GL + l] = v[6] + on * v[3];
-                    t[w0 + n + j * GL + l] = v[7] - on * v[2];
+                    t[gidx(nc, 2 + nc + 4, j, l)] = v[6] + on * v[3];
+                    t[gidx(nc, 2 + nc + 5, j, l)] = v[7] - on * v[2];
                 }
             }
             g.w_om = om;
@@ -1341,11 +1339,15 @@ impl TireSlave {
         if !self.grp.fresh {
             for g in 0..self.grp.count() {
                 let mut out = [0.0; GR * GL];
-                linear::group_gather::<F>(
+                let (tab, z) = (
                     &self.grp.tab.get()[self.grp.tab_range(g)],
                     &self.grp.z.get()[g * GS * GL..(g + 1) * GS * GL],
-                    &mut out,
                 );
+                if self.grp.wide && g == 0 {
+                    linear::group_gather::<F, true>(tab, z, &mut out);
+                } else {
+                    linear::group_gather::<F, false>(tab, z, &mut out);
+                }
                 let first = b0 + g * GL;
                 let nl = GL.min(b0 + nb - first);
                 scatter_rows(
