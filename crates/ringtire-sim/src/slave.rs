@@ -255,6 +255,8 @@ struct Block {
 /// such a block too (rigidly held wheel, no extension coordinates).
 #[derive(Clone, Debug)]
 struct Groups {
+    /// grouping allowed (`TireSlave::set_lane_groups`)
+    on: bool,
     /// blocks b0..b0 + nb are grouped; group g holds blocks b0 + 8g + lane
     b0: usize,
     nb: usize,
@@ -699,6 +701,7 @@ impl TireSlave {
             grp: {
                 let ng = nh.div_ceil(GL);
                 Groups {
+                    on: true,
                     b0: 2,
                     nb: 0,
                     wide: false,
@@ -893,7 +896,7 @@ impl TireSlave {
         // input (n ≥ 2) or at most 8 (n = 1, the wide group)
         let belt = |b: &Block| b.modal.is_some() && 2 * b.d == GS && b.ix[..GC] == [0, 1, 2, 3];
         let nbk = self.blocks.len();
-        let ok = nbk > 2 && self.blocks[2..].iter().all(|b| belt(b) && b.ncol == GC);
+        let ok = g.on && nbk > 2 && self.blocks[2..].iter().all(|b| belt(b) && b.ncol == GC);
         g.wide = ok && belt(&self.blocks[1]) && self.blocks[1].ncol <= GW;
         g.b0 = if g.wide { 1 } else { 2 };
         g.nb = if ok { nbk - g.b0 } else { 0 };
@@ -1038,6 +1041,21 @@ impl TireSlave {
     /// (default). Results are identical either way; for tests and benchmarks.
     pub fn set_contact_skip(&mut self, on: bool) {
         self.skip_enabled = on;
+    }
+
+    /// Step the harmonics in lane-wise groups (default, where the blocks allow it) or each block
+    /// alone. Same results up to round-off (bit for bit with the spin input 0); for tests and
+    /// benchmarks. The modal coordinates are recomputed from x at the next step (round-off),
+    /// so switch before the first step for a bit-exact comparison.
+    pub fn set_lane_groups(&mut self, on: bool) {
+        self.grp.on = on;
+        self.build_groups();
+        self.z_valid = false;
+    }
+
+    /// Blocks stepped in lane-wise groups (see [`TireSlave::set_lane_groups`]).
+    pub fn lane_grouped_blocks(&self) -> usize {
+        self.grp.nb
     }
 
     /// Total number of contact stations whose u_r was evaluated so far (stations skipped by the
