@@ -787,6 +787,7 @@ pub(crate) fn group_step<const F: bool, const G: bool, const W: bool>(
 
 /// The [`GR`] gather rows of eight lane-wise blocks: `out[r·8 + l] = Σ_j V_r[j] z_j` (even and
 /// odd j in two sums, as [`crate::kern::gather8`]: bit-identical to it); `W`: the wide table.
+/// Three rows per pass (six partial sums: no spills with 16 AVX2 registers either).
 #[inline(always)]
 pub(crate) fn group_gather<const F: bool, const W: bool>(
     tab: &[f64],
@@ -795,46 +796,33 @@ pub(crate) fn group_gather<const F: bool, const W: bool>(
 ) {
     use crate::kern::mla;
     const P: usize = 2 * GL;
+    const H: usize = GR / 2;
     let nc = if W { GW } else { GC };
     let pb = (2 + nc + GR) * P;
-    let (mut a0, mut a1, mut a2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
-    let (mut a3, mut a4, mut a5) = ([0.0; GL], [0.0; GL], [0.0; GL]);
-    let (mut b0, mut b1, mut b2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
-    let (mut b3, mut b4, mut b5) = ([0.0; GL], [0.0; GL], [0.0; GL]);
-    for (zp, t) in z[..GS * GL]
-        .chunks_exact(P)
-        .zip(tab[..GS / 2 * pb].chunks_exact(pb))
-    {
-        let rows = &t[(2 + nc) * P..pb];
-        let (q0, q1, q2) = (&rows[..P], &rows[P..2 * P], &rows[2 * P..3 * P]);
-        let (q3, q4, q5) = (
-            &rows[3 * P..4 * P],
-            &rows[4 * P..5 * P],
-            &rows[5 * P..6 * P],
-        );
-        for i in 0..GL {
-            let (x, y) = (zp[i], zp[GL + i]);
-            a0[i] = mla::<F>(q0[i], x, a0[i]);
-            b0[i] = mla::<F>(q0[GL + i], y, b0[i]);
-            a1[i] = mla::<F>(q1[i], x, a1[i]);
-            b1[i] = mla::<F>(q1[GL + i], y, b1[i]);
-            a2[i] = mla::<F>(q2[i], x, a2[i]);
-            b2[i] = mla::<F>(q2[GL + i], y, b2[i]);
-            a3[i] = mla::<F>(q3[i], x, a3[i]);
-            b3[i] = mla::<F>(q3[GL + i], y, b3[i]);
-            a4[i] = mla::<F>(q4[i], x, a4[i]);
-            b4[i] = mla::<F>(q4[GL + i], y, b4[i]);
-            a5[i] = mla::<F>(q5[i], x, a5[i]);
-            b5[i] = mla::<F>(q5[GL + i], y, b5[i]);
+    for (h, o) in out.chunks_exact_mut(H * GL).enumerate() {
+        let (mut a0, mut a1, mut a2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+        let (mut b0, mut b1, mut b2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+        for (zp, t) in z[..GS * GL]
+            .chunks_exact(P)
+            .zip(tab[..GS / 2 * pb].chunks_exact(pb))
+        {
+            let rows = &t[(2 + nc + h * H) * P..(2 + nc + (h + 1) * H) * P];
+            let (q0, q1, q2) = (&rows[..P], &rows[P..2 * P], &rows[2 * P..3 * P]);
+            for i in 0..GL {
+                let (x, y) = (zp[i], zp[GL + i]);
+                a0[i] = mla::<F>(q0[i], x, a0[i]);
+                b0[i] = mla::<F>(q0[GL + i], y, b0[i]);
+                a1[i] = mla::<F>(q1[i], x, a1[i]);
+                b1[i] = mla::<F>(q1[GL + i], y, b1[i]);
+                a2[i] = mla::<F>(q2[i], x, a2[i]);
+                b2[i] = mla::<F>(q2[GL + i], y, b2[i]);
+            }
         }
-    }
-    for i in 0..GL {
-        out[i] = a0[i] + b0[i];
-        out[GL + i] = a1[i] + b1[i];
-        out[2 * GL + i] = a2[i] + b2[i];
-        out[3 * GL + i] = a3[i] + b3[i];
-        out[4 * GL + i] = a4[i] + b4[i];
-        out[5 * GL + i] = a5[i] + b5[i];
+        for i in 0..GL {
+            o[i] = a0[i] + b0[i];
+            o[GL + i] = a1[i] + b1[i];
+            o[2 * GL + i] = a2[i] + b2[i];
+        }
     }
 }
 
