@@ -1217,6 +1217,8 @@ impl TireSlave {
     /// Run the steps in compilation `k`, or the best one below it that this CPU supports;
     /// returns the one used. Default: [`Kernels::available`]. For tests and benchmarks.
     pub fn set_kernels(&mut self, k: Kernels) -> Kernels {
+        // the next sub-step gathers again, in the new compilation
+        self.grp.fresh = false;
         self.kernels = k.min(Kernels::available());
         self.kernels
     }
