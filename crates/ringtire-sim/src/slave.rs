@@ -343,7 +343,7 @@ pub struct TireSlave {
     zn: Vec<f64>,
     /// z belongs to the current x and matrices
     z_valid: bool,
-    /// harmonics n ≥ 2 in lane-wise groups (hot path)
+    /// harmonics n ≥ 1 (or ≥ 2) in lane-wise groups (hot path)
     grp: Groups,
     f: Vec<f64>,
     fconst: Vec<f64>,
@@ -1351,8 +1351,9 @@ impl TireSlave {
         }
     }
 
-    /// As [`Self::gather`], from the modal coordinates: the 8 belt rows of V times z, one
-    /// pass per block.
+    /// As [`Self::gather`], from the modal coordinates, and a_w: the grouped harmonics by
+    /// [`linear::group_gather`] unless the previous sub-step's fused gather is still `fresh`,
+    /// the others by their 8 belt rows of V ([`kern::gather8`]).
     #[inline(always)]
     fn gather_modal<const F: bool>(&mut self) {
         let (b0, nb) = (self.grp.b0, self.grp.nb);
