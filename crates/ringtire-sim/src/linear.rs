@@ -633,6 +633,24 @@ impl ModalBlock {
         x[..S].copy_from_slice(&o);
     }
 
+    /// [`ModalBlock::to_physical_k`] of a grouped block (s = [`GS`]), z read from its lane of the
+    /// group (`zg[j·8 + lane]`); same operation order (bit-identical).
+    #[inline(always)]
+    pub(crate) fn to_physical_lane<const F: bool>(&self, zg: &[f64], lane: usize, x: &mut [f64]) {
+        use crate::kern::mla;
+        let mut o = [0.0; GS];
+        for (col, zr) in self.vc.get()[..GS * GS]
+            .chunks_exact(GS)
+            .zip(zg[..GS * GL].chunks_exact(GL))
+        {
+            let zk = zr[lane];
+            for i in 0..GS {
+                o[i] = mla::<F>(col[i], zk, o[i]);
+            }
+        }
+        x[..GS].copy_from_slice(&o);
+    }
+
     /// z = V⁻¹ x.
     pub fn to_modal(&self, x: &[f64], z: &mut [f64]) {
         let s = self.s;

@@ -265,7 +265,7 @@ struct Groups {
     /// [`GTAB`] table entries per group (the wide one first)
     tab: Aligned,
     /// modal coordinates of the grouped blocks, per group `[j·8 + lane]` (padding lanes 0);
-    /// they are the live copy: `TireSlave::z` mirrors them after `sync_physical`
+    /// the only copy (their slices of `TireSlave::z` are stale)
     z: Aligned,
     /// the communication step's constant loads on the input coordinates c (u_r cos, sin, u_θ cos,
     /// sin, then the wide group's others), per group `[c·8 + lane]`, [`GW`] columns
@@ -1794,18 +1794,21 @@ impl TireSlave {
         }
     }
 
-    /// x = V z for every block (and `z` mirrors the grouped blocks' live copy).
+    /// x = V z for every block.
     #[inline(always)]
     fn sync_physical<const F: bool>(&mut self) {
-        let (b0, nb) = (self.grp.b0, self.grp.nb);
-        for (bi, b) in self.blocks.iter().enumerate().skip(b0).take(nb) {
-            self.grp.get_z(bi, &mut self.z[b.xo..b.xo + GS]);
-        }
-        for b in &self.blocks {
+        for (bi, b) in self.blocks.iter().enumerate() {
             let r = b.xo..b.xo + 2 * b.d;
-            match &b.modal {
-                Some(m) => m.to_physical_k::<F>(&self.z[r.clone()], &mut self.x[r]),
-                None => self.x[r.clone()].copy_from_slice(&self.z[r]),
+            match (&b.modal, self.grp.lane(bi)) {
+                // straight from the group's lane (a copy first would stall the loads on store
+                // forwarding)
+                (Some(m), Some((g, l))) => m.to_physical_lane::<F>(
+                    &self.grp.z.get()[g * GS * GL..(g + 1) * GS * GL],
+                    l,
+                    &mut self.x[r],
+                ),
+                (Some(m), None) => m.to_physical_k::<F>(&self.z[r.clone()], &mut self.x[r]),
+                (None, _) => self.x[r.clone()].copy_from_slice(&self.z[r]),
             }
         }
     }
@@ -2140,7 +2143,7 @@ impl TireSlave {
         ]);
         payload.extend_from_slice(&self.x);
         if self.z_valid {
-            // the grouped blocks' live copy (the mirror in `z` may lag)
+            // the grouped blocks' coordinates live in their groups
             let mut z = self.z.clone();
             let (b0, nb) = (self.grp.b0, self.grp.nb);
             for (bi, b) in self.blocks.iter().enumerate().skip(b0).take(nb) {
