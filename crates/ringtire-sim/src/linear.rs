@@ -633,6 +633,24 @@ impl ModalBlock {
         x[..S].copy_from_slice(&o);
     }
 
+    /// [`ModalBlock::to_physical_k`] of a grouped block (s = [`GS`]), z read from its lane of the
+    /// group (`zg[j·8 + lane]`); same operation order (bit-identical).
+    #[inline(always)]
+    pub(crate) fn to_physical_lane<const F: bool>(&self, zg: &[f64], lane: usize, x: &mut [f64]) {
+        use crate::kern::mla;
+        let mut o = [0.0; GS];
+        for (col, zr) in self.vc.get()[..GS * GS]
+            .chunks_exact(GS)
+            .zip(zg[..GS * GL].chunks_exact(GL))
+        {
+            let zk = zr[lane];
+            for i in 0..GS {
+                o[i] = mla::<F>(col[i], zk, o[i]);
+            }
+        }
+        x[..GS].copy_from_slice(&o);
+    }
+
     /// z = V⁻¹ x.
     pub fn to_modal(&self, x: &[f64], z: &mut [f64]) {
         let s = self.s;
@@ -645,5 +663,191 @@ impl ModalBlock {
     #[inline]
     pub fn row(&self, i: usize) -> &[f64] {
         &self.v[i * self.s..(i + 1) * self.s]
+    }
+}
+
+/// Lanes of a block group: eight modal blocks side by side, one per vector lane.
+pub(crate) const GL: usize = crate::kern::LANES;
+/// State dimension of a grouped block (8 coordinates: belt and sidewall u_r, u_θ, cos and sin).
+pub(crate) const GS: usize = 16;
+/// Input columns of a grouped block (the belt loads act on coordinates 0..4).
+pub(crate) const GC: usize = 4;
+/// Gather rows of a grouped block (cos, sin each): belt u_r, u̇_r and w = u̇_θ + Ω ∂u_θ/∂φ
+/// (the slip's tangential rate; its rows depend on Ω and are rebuilt when the spin changes).
+pub(crate) const GR: usize = 6;
+/// Table entries of one group, by state pair p (states 2p, 2p + 1): a block of arrays
+/// `[2·8]` (the pair's two states × 8 lanes) for the E diagonals ea, eb, the [`GC`] V⁻¹Γ0
+/// columns and the [`GR`] gather rows of V; see [`gidx`]. Streamed in order by the step.
+pub(crate) const GTAB: usize = (2 + GC + GR) * GS * GL;
+/// Input columns of the wide group (the one holding n = 1: hub loads on all 8 coordinates).
+pub(crate) const GW: usize = 8;
+/// Table entries of the wide group ([`GTAB`] with [`GW`] input columns).
+pub(crate) const GTAB_W: usize = (2 + GW + GR) * GS * GL;
+
+/// Index in a group table with `nc` input columns of array `a` (0: ea, 1: eb, 2..2 + nc: the
+/// V⁻¹Γ0 columns, then the gather rows), state j, lane l.
+#[inline(always)]
+pub(crate) fn gidx(nc: usize, a: usize, j: usize, l: usize) -> usize {
+    (j / 2) * (2 + nc + GR) * 2 * GL + a * 2 * GL + (j % 2) * GL + l
+}
+
+/// Exact zero-order-hold sub-step `z ← E z + V⁻¹Γ0 f` of eight modal blocks held lane-wise
+/// (`z[j·8 + l]`: state j of lane l's block), `f[i]` the load on the table's input column i
+/// ([`GC`] columns, [`GW`] when `W`: the wide group's table). Lanes are blocks: no broadcasts,
+/// no per-block dispatch. The operation order per block is that of [`ModalBlock::step_k`]
+/// (bit-identical results). When `G`, also the gather of the new state (as [`group_gather`],
+/// bit-identical to it) into `out`, while each state pair is in registers.
+#[inline(always)]
+pub(crate) fn group_step<const F: bool, const G: bool, const W: bool>(
+    tab: &[f64],
+    f: [&[f64; GL]; GW],
+    z: &mut [f64],
+    out: &mut [f64; GR * GL],
+) {
+    use crate::kern::mla;
+    const P: usize = 2 * GL;
+    let nc = if W { GW } else { GC };
+    let pb = (2 + nc + GR) * P;
+    let [f0, f1, f2, f3, f4, f5, f6, f7] = f;
+    // gather partial sums: row r, even (a) and odd (b) states
+    let (mut a0, mut a1, mut a2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+    let (mut a3, mut a4, mut a5) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+    let (mut b0, mut b1, mut b2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+    let (mut b3, mut b4, mut b5) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+    // one 2×2 pair (states 2p, 2p + 1) per pass, its table block contiguous
+    for (zp, t) in z[..GS * GL]
+        .chunks_exact_mut(P)
+        .zip(tab[..GS / 2 * pb].chunks_exact(pb))
+    {
+        let (ea, eb) = (&t[..P], &t[P..2 * P]);
+        let (g0, g1, g2, g3) = (
+            &t[2 * P..3 * P],
+            &t[3 * P..4 * P],
+            &t[4 * P..5 * P],
+            &t[5 * P..6 * P],
+        );
+        // the wide group's columns 4..8 (empty otherwise, never read)
+        let (g4, g5, g6, g7) = if W {
+            (
+                &t[6 * P..7 * P],
+                &t[7 * P..8 * P],
+                &t[8 * P..9 * P],
+                &t[9 * P..10 * P],
+            )
+        } else {
+            (&t[..0], &t[..0], &t[..0], &t[..0])
+        };
+        let rows = &t[(2 + nc) * P..pb];
+        let mut oa = [0.0; GL];
+        let mut ob = [0.0; GL];
+        for i in 0..GL {
+            let (a, b) = (zp[i], zp[GL + i]);
+            let (k, m) = (i, GL + i);
+            let (mut x, mut y) = (mla::<F>(ea[k], a, eb[k] * b), mla::<F>(ea[m], b, eb[m] * a));
+            // odd columns into a second sum, as in `step_n`
+            x = mla::<F>(g0[k], f0[i], x);
+            y = mla::<F>(g0[m], f0[i], y);
+            let (mut x2, mut y2) = (mla::<F>(g1[k], f1[i], 0.0), mla::<F>(g1[m], f1[i], 0.0));
+            x = mla::<F>(g2[k], f2[i], x);
+            y = mla::<F>(g2[m], f2[i], y);
+            x2 = mla::<F>(g3[k], f3[i], x2);
+            y2 = mla::<F>(g3[m], f3[i], y2);
+            if W {
+                x = mla::<F>(g4[k], f4[i], x);
+                y = mla::<F>(g4[m], f4[i], y);
+                x2 = mla::<F>(g5[k], f5[i], x2);
+                y2 = mla::<F>(g5[m], f5[i], y2);
+                x = mla::<F>(g6[k], f6[i], x);
+                y = mla::<F>(g6[m], f6[i], y);
+                x2 = mla::<F>(g7[k], f7[i], x2);
+                y2 = mla::<F>(g7[m], f7[i], y2);
+            }
+            oa[i] = x + x2;
+            ob[i] = y + y2;
+        }
+        zp[..GL].copy_from_slice(&oa);
+        zp[GL..].copy_from_slice(&ob);
+        if G {
+            let (q0, q1, q2) = (&rows[..P], &rows[P..2 * P], &rows[2 * P..3 * P]);
+            let (q3, q4, q5) = (
+                &rows[3 * P..4 * P],
+                &rows[4 * P..5 * P],
+                &rows[5 * P..6 * P],
+            );
+            for i in 0..GL {
+                let (x, y) = (oa[i], ob[i]);
+                a0[i] = mla::<F>(q0[i], x, a0[i]);
+                b0[i] = mla::<F>(q0[GL + i], y, b0[i]);
+                a1[i] = mla::<F>(q1[i], x, a1[i]);
+                b1[i] = mla::<F>(q1[GL + i], y, b1[i]);
+                a2[i] = mla::<F>(q2[i], x, a2[i]);
+                b2[i] = mla::<F>(q2[GL + i], y, b2[i]);
+                a3[i] = mla::<F>(q3[i], x, a3[i]);
+                b3[i] = mla::<F>(q3[GL + i], y, b3[i]);
+                a4[i] = mla::<F>(q4[i], x, a4[i]);
+                b4[i] = mla::<F>(q4[GL + i], y, b4[i]);
+                a5[i] = mla::<F>(q5[i], x, a5[i]);
+                b5[i] = mla::<F>(q5[GL + i], y, b5[i]);
+            }
+        }
+    }
+    if G {
+        for i in 0..GL {
+            out[i] = a0[i] + b0[i];
+            out[GL + i] = a1[i] + b1[i];
+            out[2 * GL + i] = a2[i] + b2[i];
+            out[3 * GL + i] = a3[i] + b3[i];
+            out[4 * GL + i] = a4[i] + b4[i];
+            out[5 * GL + i] = a5[i] + b5[i];
+        }
+    }
+}
+
+/// The [`GR`] gather rows of eight lane-wise blocks: `out[r·8 + l] = Σ_j V_r[j] z_j` (even and
+/// odd j in two sums, as [`crate::kern::gather8`]: bit-identical to it); `W`: the wide table.
+/// Three rows per pass (six partial sums: no spills with 16 AVX2 registers either).
+#[inline(always)]
+pub(crate) fn group_gather<const F: bool, const W: bool>(
+    tab: &[f64],
+    z: &[f64],
+    out: &mut [f64; GR * GL],
+) {
+    use crate::kern::mla;
+    const P: usize = 2 * GL;
+    const H: usize = GR / 2;
+    let nc = if W { GW } else { GC };
+    let pb = (2 + nc + GR) * P;
+    for (h, o) in out.chunks_exact_mut(H * GL).enumerate() {
+        let (mut a0, mut a1, mut a2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+        let (mut b0, mut b1, mut b2) = ([0.0; GL], [0.0; GL], [0.0; GL]);
+        for (zp, t) in z[..GS * GL]
+            .chunks_exact(P)
+            .zip(tab[..GS / 2 * pb].chunks_exact(pb))
+        {
+            let rows = &t[(2 + nc + h * H) * P..(2 + nc + (h + 1) * H) * P];
+            let (q0, q1, q2) = (&rows[..P], &rows[P..2 * P], &rows[2 * P..3 * P]);
+            for i in 0..GL {
+                let (x, y) = (zp[i], zp[GL + i]);
+                a0[i] = mla::<F>(q0[i], x, a0[i]);
+                b0[i] = mla::<F>(q0[GL + i], y, b0[i]);
+                a1[i] = mla::<F>(q1[i], x, a1[i]);
+                b1[i] = mla::<F>(q1[GL + i], y, b1[i]);
+                a2[i] = mla::<F>(q2[i], x, a2[i]);
+                b2[i] = mla::<F>(q2[GL + i], y, b2[i]);
+            }
+        }
+        for i in 0..GL {
+            o[i] = a0[i] + b0[i];
+            o[GL + i] = a1[i] + b1[i];
+            o[2 * GL + i] = a2[i] + b2[i];
+        }
+    }
+}
+
+impl ModalBlock {
+    /// The E diagonals ea, eb (s long) and the V⁻¹Γ0 columns (`ncol` columns of s), for the
+    /// lane-wise group tables.
+    pub(crate) fn step_tables(&self) -> (&[f64], &[f64], &[f64]) {
+        (self.ea.get(), self.eb.get(), self.g0t.get())
     }
 }

@@ -52,7 +52,9 @@ use crate::error::SimError;
 use crate::expm::ExpmScratch;
 use crate::kern;
 use crate::kern::Aligned;
-use crate::linear::{ContinuousBlock, DiscreteBlock, ModalBlock, dot4};
+use crate::linear::{
+    self, ContinuousBlock, DiscreteBlock, GC, GL, GR, GS, GTAB, GTAB_W, GW, ModalBlock, dot4, gidx,
+};
 use crate::model;
 use ringtire::params::TireParams;
 use std::f64::consts::PI;
@@ -267,6 +269,81 @@ struct Block {
     mf: Vec<f64>,
 }
 
+/// The harmonics n ≥ 1 (or n ≥ 2) as lane-wise groups of eight for the hot-path sub-step (one
+/// block per vector lane, see [`linear::group_step`]): built by `rebuild` when the blocks n ≥ 2
+/// are all modal with 8 coordinates, the belt loads on coordinates 0..4 and no other input (else
+/// `nb = 0`, every block steps alone). n = 1 joins as lane 0 of a wide first group (8 input
+/// columns: the hub loads on all its coordinates, summed in the same order as alone) when it is
+/// such a block too (rigidly held wheel, no extension coordinates).
+#[derive(Clone, Debug)]
+struct Groups {
+    /// grouping allowed (`TireSlave::set_lane_groups`)
+    on: bool,
+    /// blocks b0..b0 + nb are grouped; group g holds blocks b0 + 8g + lane
+    b0: usize,
+    nb: usize,
+    /// group 0 is wide ([`GW`] input columns, [`GTAB_W`] table entries; b0 = 1)
+    wide: bool,
+    /// [`GTAB`] table entries per group (the wide one first)
+    tab: Aligned,
+    /// modal coordinates of the grouped blocks, per group `[j·8 + lane]` (padding lanes 0);
+    /// the only copy (their slices of `TireSlave::z` are stale)
+    z: Aligned,
+    /// the communication step's constant loads on the input coordinates c (u_r cos, sin, u_θ cos,
+    /// sin, then the wide group's others), per group `[c·8 + lane]`, [`GW`] columns
+    fc: Vec<f64>,
+    /// Ω (rad/s, model spin) the w rows of the tables were built for (NaN: not built)
+    w_om: f64,
+    /// a_ur, a_vr, a_w of the grouped harmonics hold the gather of the current `z` (done by the
+    /// previous sub-step with the state in registers); cleared whenever z, the rows or those
+    /// vectors change otherwise
+    fresh: bool,
+}
+
+impl Groups {
+    fn count(&self) -> usize {
+        self.nb.div_ceil(GL)
+    }
+
+    /// Range of group g's table in `tab`.
+    #[inline(always)]
+    fn tab_range(&self, g: usize) -> std::ops::Range<usize> {
+        let (w, e) = if self.wide { (1, GTAB_W) } else { (0, 0) };
+        if g < w {
+            0..e
+        } else {
+            e + (g - w) * GTAB..e + (g - w + 1) * GTAB
+        }
+    }
+
+    /// (group, lane) of block `bi` if it is grouped.
+    #[inline(always)]
+    fn lane(&self, bi: usize) -> Option<(usize, usize)> {
+        (bi >= self.b0 && bi < self.b0 + self.nb)
+            .then(|| ((bi - self.b0) / GL, (bi - self.b0) % GL))
+    }
+
+    /// Modal coordinates of grouped block `bi` into `out` (GS long).
+    fn get_z(&self, bi: usize, out: &mut [f64]) {
+        if let Some((g, l)) = self.lane(bi) {
+            let z = &self.z.get()[g * GS * GL..(g + 1) * GS * GL];
+            for (j, o) in out[..GS].iter_mut().enumerate() {
+                *o = z[j * GL + l];
+            }
+        }
+    }
+
+    /// Set the modal coordinates of grouped block `bi` from `v` (GS long).
+    fn set_z(&mut self, bi: usize, v: &[f64]) {
+        if let Some((g, l)) = self.lane(bi) {
+            let z = &mut self.z.get_mut()[g * GS * GL..(g + 1) * GS * GL];
+            for (j, x) in v[..GS].iter().enumerate() {
+                z[j * GL + l] = *x;
+            }
+        }
+    }
+}
+
 /// Co-simulation slave. `Clone` is the complete state snapshot (FMU get/set state).
 #[derive(Clone, Debug)]
 pub struct TireSlave {
@@ -295,6 +372,8 @@ pub struct TireSlave {
     /// x of the blocks n ≥ 2 is behind z (z is the truth): a step refreshes only the blocks the
     /// hub outputs read (n = 0, 1); [`TireSlave::ensure_physical`] does the rest on demand
     x_stale: bool,
+    /// harmonics n ≥ 1 (or ≥ 2) in lane-wise groups (hot path)
+    grp: Groups,
     f: Vec<f64>,
     fconst: Vec<f64>,
     /// travelled distance s (m) and the latched initial hub x (m)
@@ -651,6 +730,20 @@ impl TireSlave {
             zn: vec![0.0; xo],
             z_valid: false,
             x_stale: false,
+            grp: {
+                let ng = nh.div_ceil(GL);
+                Groups {
+                    on: true,
+                    b0: 2,
+                    nb: 0,
+                    wide: false,
+                    tab: Aligned::zeros(ng * GTAB + GTAB_W - GTAB),
+                    z: Aligned::zeros(ng * GS * GL),
+                    fc: vec![0.0; ng * GW * GL],
+                    w_om: f64::NAN,
+                    fresh: false,
+                }
+            },
             f: vec![0.0; fo],
             fconst: vec![0.0; fo],
             travel: 0.0,
@@ -820,12 +913,55 @@ impl TireSlave {
                 }
             }
         }
+        self.build_groups();
         self.z_valid = false;
         self.omega_max = wmax;
         self.p_cur = p;
         self.om_cur = om;
         self.odd_h = f64::NAN;
         Ok(())
+    }
+
+    /// Lane-wise group tables from the blocks n ≥ 2 (or no groups, see [`Groups`]).
+    fn build_groups(&mut self) {
+        let g = &mut self.grp;
+        // a lane: a modal block of 16 states, the belt loads on coordinates 0..4 (then the table's
+        // columns are in coordinate order, as the block's own step sums them), and no other
+        // input (n ≥ 2) or at most 8 (n = 1, the wide group)
+        let belt = |b: &Block| b.modal.is_some() && 2 * b.d == GS && b.ix[..GC] == [0, 1, 2, 3];
+        let nbk = self.blocks.len();
+        let ok = g.on && nbk > 2 && self.blocks[2..].iter().all(|b| belt(b) && b.ncol == GC);
+        g.wide = ok && belt(&self.blocks[1]) && self.blocks[1].ncol <= GW;
+        g.b0 = if g.wide { 1 } else { 2 };
+        g.nb = if ok { nbk - g.b0 } else { 0 };
+        // w rows: built by `const_forces` from the spin input
+        g.w_om = f64::NAN;
+        g.fresh = false;
+        if !ok {
+            return;
+        }
+        let rest = &self.blocks[g.b0..];
+        g.tab.get_mut().fill(0.0);
+        for (k, b) in rest.iter().enumerate() {
+            let (r, l) = (g.tab_range(k / GL), k % GL);
+            let nc = if g.wide && k < GL { GW } else { GC };
+            let t = &mut g.tab.get_mut()[r];
+            let Some(m) = &b.modal else { continue };
+            let (ea, eb, g0t) = m.step_tables();
+            let gv8 = b.gv8.get();
+            for j in 0..GS {
+                t[gidx(nc, 0, j, l)] = ea[j];
+                t[gidx(nc, 1, j, l)] = eb[j];
+                // input column c = coordinate c
+                for c in 0..b.ncol {
+                    t[gidx(nc, 2 + c, j, l)] = g0t[c * GS + j];
+                }
+                // u_r and u̇_r rows (cos, sin); the w rows follow the spin
+                for (r, src) in [0, 1, 4, 5].into_iter().enumerate() {
+                    t[gidx(nc, 2 + nc + r, j, l)] = gv8[j * 8 + src];
+                }
+            }
+        }
     }
 
     /// Hub springs `(k_hub N/m, k_hub_rot N·m/rad)` of the `hub_compliance` extension, when the
@@ -973,6 +1109,21 @@ impl TireSlave {
     /// (default). Results are identical either way; for tests and benchmarks.
     pub fn set_contact_skip(&mut self, on: bool) {
         self.skip_enabled = on;
+    }
+
+    /// Step the harmonics in lane-wise groups (default, where the blocks allow it) or each block
+    /// alone. Same results up to round-off (bit for bit with the spin input 0); for tests and
+    /// benchmarks. The modal coordinates are recomputed from x at the next step (round-off),
+    /// so switch before the first step for a bit-exact comparison.
+    pub fn set_lane_groups(&mut self, on: bool) {
+        self.grp.on = on;
+        self.build_groups();
+        self.z_valid = false;
+    }
+
+    /// Blocks stepped in lane-wise groups (see [`TireSlave::set_lane_groups`]).
+    pub fn lane_grouped_blocks(&self) -> usize {
+        self.grp.nb
     }
 
     /// Total number of contact stations whose u_r was evaluated so far (stations skipped by the
@@ -1147,6 +1298,8 @@ impl TireSlave {
         if self.detail_stale {
             self.refresh_detail();
         }
+        // the next sub-step gathers again, in the new compilation
+        self.grp.fresh = false;
         self.kernels = k.min(Kernels::available());
         self.kernels
     }
@@ -1261,13 +1414,67 @@ impl TireSlave {
                 }
             }
         }
+        let g = &mut self.grp;
+        for (k, b) in self.blocks[g.b0..g.b0 + g.nb].iter().enumerate() {
+            let (gi, l) = (k / GL, k % GL);
+            let fc = &mut g.fc[gi * GW * GL..(gi + 1) * GW * GL];
+            for c in 0..b.ncol {
+                fc[c * GL + l] = self.fconst[b.fo + c];
+            }
+        }
+        // rows of w = u̇_θ + Ω ∂u_θ/∂φ for the spin input: (cos, sin) = (v_c + Ωn u_s, v_s − Ωn u_c)
+        let om = -i.wheel_omega_radps;
+        if om.to_bits() != g.w_om.to_bits() && g.nb > 0 {
+            for (k, b) in self.blocks[g.b0..g.b0 + g.nb].iter().enumerate() {
+                let (r, l) = (g.tab_range(k / GL), k % GL);
+                let nc = if g.wide && k < GL { GW } else { GC };
+                let t = &mut g.tab.get_mut()[r];
+                let (gv8, on) = (b.gv8.get(), om * b.n as f64);
+                for j in 0..GS {
+                    let v = &gv8[j * 8..j * 8 + 8];
+                    t[gidx(nc, 2 + nc + 4, j, l)] = v[6] + on * v[3];
+                    t[gidx(nc, 2 + nc + 5, j, l)] = v[7] - on * v[2];
+                }
+            }
+            g.w_om = om;
+            g.fresh = false;
+        }
     }
 
-    /// As [`Self::gather`], from the modal coordinates: the 8 belt rows of V times z, one
-    /// pass per block.
+    /// As [`Self::gather`], from the modal coordinates, and a_w: the grouped harmonics by
+    /// [`linear::group_gather`] unless the previous sub-step's fused gather is still `fresh`,
+    /// the others by their 8 belt rows of V ([`kern::gather8`]).
     #[inline(always)]
     fn gather_modal<const F: bool>(&mut self) {
-        for b in &self.blocks {
+        let (b0, nb) = (self.grp.b0, self.grp.nb);
+        if !self.grp.fresh {
+            for g in 0..self.grp.count() {
+                let mut out = [0.0; GR * GL];
+                let (tab, z) = (
+                    &self.grp.tab.get()[self.grp.tab_range(g)],
+                    &self.grp.z.get()[g * GS * GL..(g + 1) * GS * GL],
+                );
+                if self.grp.wide && g == 0 {
+                    linear::group_gather::<F, true>(tab, z, &mut out);
+                } else {
+                    linear::group_gather::<F, false>(tab, z, &mut out);
+                }
+                let first = b0 + g * GL;
+                let nl = GL.min(b0 + nb - first);
+                scatter_rows(
+                    &out,
+                    2 * first - 1,
+                    nl,
+                    &mut self.a_ur,
+                    &mut self.a_vr,
+                    &mut self.a_w,
+                );
+            }
+        }
+        let om = -self.inputs.wheel_omega_radps;
+        let n = self.blocks.len();
+        let (before, after) = (&self.blocks[..b0.min(n)], &self.blocks[(b0 + nb).min(n)..]);
+        for b in before.iter().chain(after) {
             let s = 2 * b.d;
             let gv = kern::gather8::<F>(b.gv8.get(), &self.z[b.xo..b.xo + s]);
             let g = |i: usize| gv[i];
@@ -1276,8 +1483,9 @@ impl TireSlave {
                 self.a_ut[0] = g(2);
                 self.a_vr[0] = g(4);
                 self.a_vt[0] = g(6);
+                self.a_w[0] = g(6);
             } else {
-                let k = 2 * b.n - 1;
+                let (k, nf) = (2 * b.n - 1, b.n as f64);
                 self.a_ur[k] = g(0);
                 self.a_ur[k + 1] = g(1);
                 self.a_ut[k] = g(2);
@@ -1286,6 +1494,9 @@ impl TireSlave {
                 self.a_vr[k + 1] = g(5);
                 self.a_vt[k] = g(6);
                 self.a_vt[k + 1] = g(7);
+                // as in `contact_forces` for the state x
+                self.a_w[k] = g(6) + om * nf * g(3);
+                self.a_w[k + 1] = g(7) - om * nf * g(2);
             }
         }
     }
@@ -1293,6 +1504,7 @@ impl TireSlave {
     /// Gather the belt coefficient vectors (ur, vr, ut, vt) from the state.
     #[inline]
     fn gather(&mut self) {
+        self.grp.fresh = false;
         for b in &self.blocks {
             let x = &self.x[b.xo..b.xo + 2 * b.d];
             let d = b.d;
@@ -1350,23 +1562,34 @@ impl TireSlave {
             1.0 / c.slip_regularisation_mps,
         );
         let base = self.x0 + self.travel;
-        // slip needs u̇_t + Ω ∂u_t/∂φ = Σ t_k (a_vt + Ω D a_ut)_k: one dot per station
-        self.a_w[0] = self.a_vt[0];
-        for n in 1..=self.cfg.harmonics {
-            let nf = n as f64;
-            self.a_w[2 * n - 1] = self.a_vt[2 * n - 1] + om * nf * self.a_ut[2 * n];
-            self.a_w[2 * n] = self.a_vt[2 * n] - om * nf * self.a_ut[2 * n - 1];
+        // slip needs u̇_t + Ω ∂u_t/∂φ = Σ t_k (a_vt + Ω D a_ut)_k: one dot per station (the
+        // modal gather filled a_w itself, from rows of V that include Ω D)
+        if !modal {
+            self.a_w[0] = self.a_vt[0];
+            for n in 1..=self.cfg.harmonics {
+                let nf = n as f64;
+                self.a_w[2 * n - 1] = self.a_vt[2 * n - 1] + om * nf * self.a_ut[2 * n];
+                self.a_w[2 * n] = self.a_vt[2 * n] - om * nf * self.a_ut[2 * n - 1];
+            }
         }
         // Skip test (hot path): |u_r(φ) now − u_r(φ) then| ≤ Σ_k |Δa_ur,k| since |trig| ≤ 1, so
         // a station whose bound R + u_r,then + drift + (R − h)/sinφ is ≤ 0 cannot touch and
         // contributes exactly nothing; only it skips the projection. Off the hot path
         // (outputs, RK4) every station is evaluated (exact δ for the patch edges).
         if modal {
-            let mut dd = 0.0;
-            for (a, b) in self.a_ur[..kc].iter().zip(&self.a_ur_prev[..kc]) {
-                dd += (a - b).abs();
+            // 8 partial sums (no serial add chain), a_ur_prev updated in the same pass; the
+            // padding beyond kc is 0 in both
+            let mut acc = [0.0; kern::LANES];
+            for (a, b) in self.a_ur[..kp]
+                .chunks_exact(kern::LANES)
+                .zip(self.a_ur_prev[..kp].chunks_exact_mut(kern::LANES))
+            {
+                for i in 0..kern::LANES {
+                    acc[i] += (a[i] - b[i]).abs();
+                }
+                b.copy_from_slice(a);
             }
-            self.a_ur_prev.copy_from_slice(&self.a_ur);
+            let dd: f64 = acc.iter().sum();
             // + 1 nm for the round-off of the station dot products
             self.drift += dd + 1e-9;
         }
@@ -1526,9 +1749,14 @@ impl TireSlave {
     #[inline(always)]
     fn total_forces_from<const F: bool>(&mut self, modal: bool) {
         self.contact_forces::<F>(modal);
-        self.f.copy_from_slice(&self.fconst);
-        for b in &self.blocks {
+        // the grouped blocks take fconst + q in `substep_modal`: f only for the others there
+        let (b0, e) = (self.grp.b0, self.grp.b0 + self.grp.nb);
+        for (bi, b) in self.blocks.iter().enumerate() {
+            if modal && bi >= b0 && bi < e {
+                continue;
+            }
             let fo = b.fo;
+            self.f[fo..fo + b.d].copy_from_slice(&self.fconst[fo..fo + b.d]);
             let ix = &b.ix;
             if b.n == 0 {
                 self.f[fo + ix[0]] += self.q_r[0];
@@ -1646,7 +1874,17 @@ impl TireSlave {
                 None => self.z[r.clone()].copy_from_slice(&self.x[r]),
             }
         }
+        self.load_group_z();
         self.z_valid = true;
+    }
+
+    /// The grouped blocks' modal coordinates from their slices of `z`.
+    fn load_group_z(&mut self) {
+        self.grp.fresh = false;
+        let (b0, nb) = (self.grp.b0, self.grp.nb);
+        for (bi, b) in self.blocks.iter().enumerate().skip(b0).take(nb) {
+            self.grp.set_z(bi, &self.z[b.xo..b.xo + GS]);
+        }
     }
 
     /// x = V z for every block.
@@ -1659,7 +1897,7 @@ impl TireSlave {
     /// x = V z for the blocks with these indices (n).
     #[inline(always)]
     fn sync_physical_blocks<const F: bool>(&mut self, which: std::ops::Range<usize>) {
-        blocks_to_physical::<F>(&self.blocks[which], &self.z, &mut self.x);
+        blocks_to_physical::<F>(&self.blocks, &self.grp, &self.z, &mut self.x, which);
     }
 
     /// Bring x up to z where a step left it behind, in the steps' compilation (so the result is
@@ -1692,7 +1930,7 @@ impl TireSlave {
 
     #[inline(always)]
     fn physical_into_k<const F: bool>(&self, x: &mut [f64]) {
-        blocks_to_physical::<F>(&self.blocks, &self.z, x);
+        blocks_to_physical::<F>(&self.blocks, &self.grp, &self.z, x, 0..self.blocks.len());
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -1723,7 +1961,61 @@ impl TireSlave {
     #[inline(always)]
     fn substep_modal<const F: bool>(&mut self, h: f64) {
         self.total_forces_from::<F>(true);
-        for b in &self.blocks {
+        let (b0, nb) = (self.grp.b0, self.grp.nb);
+        let gather = self.cfg.contact.enabled;
+        for g in 0..self.grp.count() {
+            // this group's belt loads by lane (the coefficient vectors interleave cos, sin)
+            let first = b0 + g * GL;
+            let nl = GL.min(b0 + nb - first);
+            let k0 = 2 * first - 1;
+            let (mut tr, mut tq) = ([0.0; 2 * GL], [0.0; 2 * GL]);
+            if nl == GL {
+                tr.copy_from_slice(&self.q_r[k0..k0 + 2 * GL]);
+                tq.copy_from_slice(&self.q_t[k0..k0 + 2 * GL]);
+            } else {
+                tr[..2 * nl].copy_from_slice(&self.q_r[k0..k0 + 2 * nl]);
+                tq[..2 * nl].copy_from_slice(&self.q_t[k0..k0 + 2 * nl]);
+            }
+            let fc = &self.grp.fc[g * GW * GL..(g + 1) * GW * GL];
+            let (mut f0, mut f1, mut f2, mut f3) = ([0.0; GL], [0.0; GL], [0.0; GL], [0.0; GL]);
+            for l in 0..GL {
+                f0[l] = fc[l] + tr[2 * l];
+                f1[l] = fc[GL + l] + tr[2 * l + 1];
+                f2[l] = fc[2 * GL + l] + tq[2 * l];
+                f3[l] = fc[3 * GL + l] + tq[2 * l + 1];
+            }
+            // the wide group's other (constant) inputs
+            let (mut f4, mut f5, mut f6, mut f7) = ([0.0; GL], [0.0; GL], [0.0; GL], [0.0; GL]);
+            let wide = self.grp.wide && g == 0;
+            if wide {
+                f4.copy_from_slice(&fc[4 * GL..5 * GL]);
+                f5.copy_from_slice(&fc[5 * GL..6 * GL]);
+                f6.copy_from_slice(&fc[6 * GL..7 * GL]);
+                f7.copy_from_slice(&fc[7 * GL..8 * GL]);
+            }
+            let f = [&f0, &f1, &f2, &f3, &f4, &f5, &f6, &f7];
+            let (tab, zg) = (
+                &self.grp.tab.get()[self.grp.tab_range(g)],
+                &mut self.grp.z.get_mut()[g * GS * GL..(g + 1) * GS * GL],
+            );
+            let mut out = [0.0; GR * GL];
+            // with `gather`, the next sub-step's gather, the new state in registers
+            match (gather, wide) {
+                (true, false) => linear::group_step::<F, true, false>(tab, f, zg, &mut out),
+                (true, true) => linear::group_step::<F, true, true>(tab, f, zg, &mut out),
+                (false, false) => linear::group_step::<F, false, false>(tab, f, zg, &mut out),
+                (false, true) => linear::group_step::<F, false, true>(tab, f, zg, &mut out),
+            }
+            if gather {
+                scatter_rows(&out, k0, nl, &mut self.a_ur, &mut self.a_vr, &mut self.a_w);
+            }
+        }
+        self.grp.fresh = gather;
+        let (b0, e) = (b0, b0 + nb);
+        for (bi, b) in self.blocks.iter().enumerate() {
+            if bi >= b0 && bi < e {
+                continue;
+            }
             let s = 2 * b.d;
             let r = b.xo..b.xo + s;
             let f = &self.f[b.fo..b.fo + b.d];
@@ -2056,7 +2348,13 @@ impl TireSlave {
             payload.extend_from_slice(&self.x);
         }
         if self.z_valid {
-            payload.extend_from_slice(&self.z);
+            // the grouped blocks' coordinates live in their groups
+            let mut z = self.z.clone();
+            let (b0, nb) = (self.grp.b0, self.grp.nb);
+            for (bi, b) in self.blocks.iter().enumerate().skip(b0).take(nb) {
+                self.grp.get_z(bi, &mut z[b.xo..b.xo + GS]);
+            }
+            payload.extend_from_slice(&z);
         } else {
             let mut z = vec![0.0; self.x.len()];
             for b in &self.blocks {
@@ -2165,6 +2463,7 @@ impl TireSlave {
         let nx = self.x.len();
         self.x.copy_from_slice(&v[HDR..HDR + nx]);
         self.z.copy_from_slice(&v[HDR + nx..]);
+        self.load_group_z();
         self.z_valid = true;
         self.x_stale = false;
         self.const_forces_at_wx();
@@ -2173,14 +2472,60 @@ impl TireSlave {
     }
 }
 
-/// x = V z (dense blocks: x = z) for `blocks`, at their offsets in the full vectors.
+/// x = V z (dense blocks: x = z) for the blocks with indices `which`, at their offsets in the
+/// full vectors; grouped blocks straight from their group's lane (their slices of `z` are
+/// stale; a copy first would stall the loads on store forwarding).
 #[inline(always)]
-fn blocks_to_physical<const F: bool>(blocks: &[Block], z: &[f64], x: &mut [f64]) {
-    for b in blocks {
+fn blocks_to_physical<const F: bool>(
+    blocks: &[Block],
+    grp: &Groups,
+    z: &[f64],
+    x: &mut [f64],
+    which: std::ops::Range<usize>,
+) {
+    for (bi, b) in blocks
+        .iter()
+        .enumerate()
+        .skip(which.start)
+        .take(which.len())
+    {
         let r = b.xo..b.xo + 2 * b.d;
-        match &b.modal {
-            Some(m) => m.to_physical_k::<F>(&z[r.clone()], &mut x[r]),
-            None => x[r.clone()].copy_from_slice(&z[r]),
+        match (&b.modal, grp.lane(bi)) {
+            (Some(m), Some((g, l))) => {
+                m.to_physical_lane::<F>(&grp.z.get()[g * GS * GL..(g + 1) * GS * GL], l, &mut x[r])
+            }
+            (Some(m), None) => m.to_physical_k::<F>(&z[r.clone()], &mut x[r]),
+            (None, _) => x[r.clone()].copy_from_slice(&z[r]),
+        }
+    }
+}
+
+/// Interleave one group's gathered rows (`out[r·8 + lane]`, r = u_r, u̇_r, w by cos, sin) into
+/// the coefficient vectors from index `k0` (= 2n − 1 of its first harmonic), `nl` lanes.
+#[inline(always)]
+fn scatter_rows(
+    out: &[f64; GR * GL],
+    k0: usize,
+    nl: usize,
+    a_ur: &mut [f64],
+    a_vr: &mut [f64],
+    a_w: &mut [f64],
+) {
+    for (q, a) in [a_ur, a_vr, a_w].into_iter().enumerate() {
+        let (rc, rs) = (
+            &out[2 * q * GL..(2 * q + 1) * GL],
+            &out[(2 * q + 1) * GL..(2 * q + 2) * GL],
+        );
+        let mut t = [0.0; 2 * GL];
+        for l in 0..GL {
+            t[2 * l] = rc[l];
+            t[2 * l + 1] = rs[l];
+        }
+        // fixed length when the group is full (no library copy)
+        if nl == GL {
+            a[k0..k0 + 2 * GL].copy_from_slice(&t);
+        } else {
+            a[k0..k0 + 2 * nl].copy_from_slice(&t[..2 * nl]);
         }
     }
 }
