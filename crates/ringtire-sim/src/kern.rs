@@ -231,9 +231,10 @@ pub fn col8x2<const F: bool>(
 
 /// Projection of station loads on the harmonics: `q_r = Σ_j qr_j t_j`, `q_t = Σ_j qt_j t_j`
 /// for the stations j in `js` (rows `t_j = trig[j·kp..]`, kp a multiple of [`LANES`]),
-/// harmonics in lanes, the station sum in registers, two chunks of 8 harmonics per pass (four
-/// independent FMA chains; each lane still sums the stations in order). Overwrites `q_r`,
-/// `q_t` (length kp).
+/// harmonics in lanes, the station sum in registers: chunks of 32 harmonics per pass over the
+/// stations (eight independent FMA chains), then 16 and 8 for the rest; each lane sums the
+/// stations in order (the result does not depend on the chunking). Overwrites `q_r`, `q_t`
+/// (length kp).
 #[inline(always)]
 pub fn project<const F: bool>(
     trig: &[f64],
@@ -246,40 +247,44 @@ pub fn project<const F: bool>(
 ) {
     let (qr, qt) = (&qr[js.clone()], &qt[js.clone()]);
     let mut c = 0;
-    while c + 2 * LANES <= kp {
-        let (mut ar, mut at) = ([0.0; LANES], [0.0; LANES]);
-        let (mut br, mut bt) = ([0.0; LANES], [0.0; LANES]);
-        let mut o = js.start * kp + c;
-        for (cr, ct) in qr.iter().zip(qt) {
-            let t = &trig[o..o + 2 * LANES];
-            for i in 0..LANES {
-                ar[i] = mla::<F>(*cr, t[i], ar[i]);
-                at[i] = mla::<F>(*ct, t[i], at[i]);
-                br[i] = mla::<F>(*cr, t[LANES + i], br[i]);
-                bt[i] = mla::<F>(*ct, t[LANES + i], bt[i]);
-            }
-            o += kp;
-        }
-        q_r[c..c + LANES].copy_from_slice(&ar);
-        q_t[c..c + LANES].copy_from_slice(&at);
-        q_r[c + LANES..c + 2 * LANES].copy_from_slice(&br);
-        q_t[c + LANES..c + 2 * LANES].copy_from_slice(&bt);
+    while c + 4 * LANES <= kp {
+        project_w::<F, { 4 * LANES }>(trig, kp, js.start, c, qr, qt, q_r, q_t);
+        c += 4 * LANES;
+    }
+    if c + 2 * LANES <= kp {
+        project_w::<F, { 2 * LANES }>(trig, kp, js.start, c, qr, qt, q_r, q_t);
         c += 2 * LANES;
     }
     if c < kp {
-        let (mut ar, mut at) = ([0.0; LANES], [0.0; LANES]);
-        let mut o = js.start * kp + c;
-        for (cr, ct) in qr.iter().zip(qt) {
-            let t = &trig[o..o + LANES];
-            for i in 0..LANES {
-                ar[i] = mla::<F>(*cr, t[i], ar[i]);
-                at[i] = mla::<F>(*ct, t[i], at[i]);
-            }
-            o += kp;
-        }
-        q_r[c..c + LANES].copy_from_slice(&ar);
-        q_t[c..c + LANES].copy_from_slice(&at);
+        project_w::<F, LANES>(trig, kp, js.start, c, qr, qt, q_r, q_t);
     }
+}
+
+/// [`project`] for the W harmonics c..c + W, stations j0.. (`qr`, `qt` start at j0).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn project_w<const F: bool, const W: usize>(
+    trig: &[f64],
+    kp: usize,
+    j0: usize,
+    c: usize,
+    qr: &[f64],
+    qt: &[f64],
+    q_r: &mut [f64],
+    q_t: &mut [f64],
+) {
+    let (mut ar, mut at) = ([0.0; W], [0.0; W]);
+    let mut o = j0 * kp + c;
+    for (cr, ct) in qr.iter().zip(qt) {
+        let t = &trig[o..o + W];
+        for i in 0..W {
+            ar[i] = mla::<F>(*cr, t[i], ar[i]);
+            at[i] = mla::<F>(*ct, t[i], at[i]);
+        }
+        o += kp;
+    }
+    q_r[c..c + W].copy_from_slice(&ar);
+    q_t[c..c + W].copy_from_slice(&at);
 }
 
 /// tanh(x), branch-free (vectorisable in a loop): `tanh|x| = (1 − e)/(1 + e)`, `e = e^{−2|x|}`,

@@ -314,22 +314,19 @@ pub struct TireSlave {
     drift_at: Vec<f64>,
     drift: f64,
     a_ur_prev: Vec<f64>,
+    /// δ (m) and pressure (N/m) per station. This and the other per-station vectors (sinp,
+    /// cosp, w, gap, …) are pp long: stations j ≥ P are padding for the 16-station passes
+    /// (gap = δ = −∞, weight 0: never candidates, never in contact)
     delta: Vec<f64>,
     press: Vec<f64>,
     /// per station: road gap R + (R − h_j)/sin φ_j and road slope h'(X_j) of this evaluation
     gap: Vec<f64>,
     dhs: Vec<f64>,
-    /// contact stations of this evaluation (first `nc` entries) and their slip arguments
-    /// station takes part in this evaluation (not skipped by the bound)
-    cand: Vec<bool>,
-    /// u_r, u̇_r, w, then the slip argument / tanh, per station (pp long)
-    c_ur: Vec<f64>,
-    c_vr: Vec<f64>,
-    c_vw: Vec<f64>,
-    c_arg: Vec<f64>,
-    /// station loads per unit length along e_r, e_θ times the weight (N)
+    /// station loads per unit length along e_r, e_θ times the weight (N), and the tread
+    /// energy ½k_t δ² times the weight (J), of this evaluation (pp long)
     c_qr: Vec<f64>,
     c_qt: Vec<f64>,
+    c_en: Vec<f64>,
     /// road-profile segment cursor (a search hint only; results do not depend on it)
     road_hint: usize,
     /// instantiation the steps run in; never above [`Kernels::available`] (checked in `new`
@@ -598,9 +595,24 @@ impl TireSlave {
         }
         let mut load_trig = vec![0.0; kc];
         trig_row(cfg.belt_load_angle_rad, &mut load_trig, None);
+        // station tables padded to pp (16-station passes); padding stations weigh 0
+        let pad = |v: Vec<f64>| -> Vec<f64> {
+            let mut v = v;
+            v.resize(pp, 0.0);
+            v
+        };
         let sinp: Vec<f64> = phi.iter().map(|a| a.sin()).collect();
-        let inv_sinp = sinp.iter().map(|s| 1.0 / s).collect();
-        let cosp = phi.iter().map(|a| a.cos()).collect();
+        let inv_sinp = pad(sinp.iter().map(|s| 1.0 / s).collect());
+        let sinp = pad(sinp);
+        let cosp = pad(phi.iter().map(|a| a.cos()).collect());
+        let w = pad(w);
+        // padding stations: gap = δ = −∞ (never candidates, never in contact)
+        let mut ur_last = vec![f64::INFINITY; p];
+        ur_last.resize(pp, 0.0);
+        let mut gap = vec![0.0; p];
+        gap.resize(pp, f64::NEG_INFINITY);
+        let mut delta = vec![0.0; p];
+        delta.resize(pp, f64::NEG_INFINITY);
         let p0 = cfg.params.pressure_law.reference_pressure_pa;
         let inputs = SlaveInputs {
             inflation_pressure_pa: p0,
@@ -648,21 +660,17 @@ impl TireSlave {
             q_r: vec![0.0; kp],
             q_t: vec![0.0; kp],
             a_w: vec![0.0; kp],
-            ur_last: vec![f64::INFINITY; p],
-            drift_at: vec![0.0; p],
+            ur_last,
+            drift_at: vec![0.0; pp],
             drift: 0.0,
             a_ur_prev: vec![0.0; kp],
-            delta: vec![0.0; p],
-            press: vec![0.0; p],
-            gap: vec![0.0; p],
-            dhs: vec![0.0; p],
-            cand: vec![false; p],
-            c_ur: vec![0.0; pp],
-            c_vr: vec![0.0; pp],
-            c_vw: vec![0.0; pp],
-            c_arg: vec![0.0; pp],
+            delta,
+            press: vec![0.0; pp],
+            gap,
+            dhs: vec![0.0; pp],
             c_qr: vec![0.0; pp],
             c_qt: vec![0.0; pp],
+            c_en: vec![0.0; pp],
             road_hint: 0,
             kernels: Kernels::available(),
             acc: vec![0.0; xo],
@@ -887,7 +895,7 @@ impl TireSlave {
 
     /// Normal pressure per unit belt length at each contact station at the current state (N/m).
     pub fn station_pressures(&self) -> &[f64] {
-        &self.press
+        &self.press[..self.phi.len()]
     }
 
     /// Fixed-frame angles of the contact stations (rad).
@@ -1228,8 +1236,8 @@ impl TireSlave {
 
     /// Station loop: fills q_r, q_t (generalised coefficients), δ and the pressure. In
     /// phases, each a straight loop that vectorises: gather the belt coefficients; road gap per
-    /// station; skip bound and u_r at the remaining stations, collecting the contact stations;
-    /// rates, pressure and slip there; friction saturation of all of them; projection.
+    /// station; skip bound; one pass per 16 stations over the range the bound leaves (u_r, u̇_r,
+    /// w, δ, pressure, slip, tanh, station loads); projection of the contact range.
     #[inline(always)]
     fn contact_forces<const F: bool>(&mut self, modal: bool) {
         self.q_r.fill(0.0);
@@ -1272,13 +1280,23 @@ impl TireSlave {
         // contributes exactly nothing; only it skips the projection. Off the hot path
         // (outputs, RK4) every station is evaluated (exact δ for the patch edges).
         if modal {
-            let mut dd = 0.0;
-            for (a, b) in self.a_ur[..kc].iter().zip(&self.a_ur_prev[..kc]) {
-                dd += (a - b).abs();
+            // 8 partial sums (no serial add chain); the 1 nm margin covers their round-off too
+            let mut dd = [0.0f64; kern::LANES];
+            let (mut a8, mut b8) = (
+                self.a_ur[..kc].chunks_exact(kern::LANES),
+                self.a_ur_prev[..kc].chunks_exact(kern::LANES),
+            );
+            for (a, b) in (&mut a8).zip(&mut b8) {
+                for i in 0..kern::LANES {
+                    dd[i] += (a[i] - b[i]).abs();
+                }
+            }
+            for (i, (a, b)) in a8.remainder().iter().zip(b8.remainder()).enumerate() {
+                dd[i] += (a - b).abs();
             }
             self.a_ur_prev.copy_from_slice(&self.a_ur);
             // + 1 nm for the round-off of the station dot products
-            self.drift += dd + 1e-9;
+            self.drift += dd.iter().sum::<f64>() + 1e-9;
         }
         let np = self.phi.len();
         // road height h_j = road_height + tan(slope)·x_j (+ profile cell mean) and the gap; a
@@ -1303,74 +1321,122 @@ impl TireSlave {
                 self.road_hint = hint;
             }
         }
-        let skip = modal && self.skip_enabled;
-        // stations the bound cannot exclude: `cand`, their range [lo, hi). Both loops are
-        // branch-free (they vectorise); an excluded station keeps δ = its bound (≤ 0).
-        let (lo, hi) = if skip {
-            let dr = self.drift;
-            for j in 0..np {
-                let bound = self.gap[j] + self.ur_last[j] + (dr - self.drift_at[j]);
-                self.delta[j] = bound;
-                self.press[j] = 0.0;
-                self.cand[j] = bound > 0.0;
-            }
-            match self.cand[..np].iter().position(|&c| c) {
-                Some(l) => (
-                    l,
-                    np - self.cand[..np].iter().rev().position(|&c| c).unwrap_or(0),
-                ),
-                None => (np, np),
-            }
-        } else {
-            self.cand[..np].fill(true);
-            self.press[..np].fill(0.0);
-            (0, np)
-        };
-        // u_r over the range (results of excluded stations are unused). Vector compilations:
-        // with u̇_r and w, 16 stations per pass, trig values by recurrence from the table's
-        // cos φ, sin φ rows (no table streamed); baseline: from the table, 8 per pass, the
-        // rates later over the contact range only (its results are the committed reference).
-        let (pp, kl, w16) = (self.pp, kern::LANES, 2 * kern::LANES);
-        if F {
-            let tt = self.tt.get();
-            let (c1, s1) = (&tt[pp..2 * pp], &tt[2 * pp..3 * pp]);
-            for j0 in (lo..hi).step_by(w16) {
-                let (u, v, w) = kern::trig_eval16::<F>(
-                    c1,
-                    s1,
-                    j0,
-                    &self.a_ur[..kc],
-                    &self.a_vr[..kc],
-                    &self.a_w[..kc],
-                );
-                self.c_ur[j0..j0 + w16].copy_from_slice(&u);
-                self.c_vr[j0..j0 + w16].copy_from_slice(&v);
-                self.c_vw[j0..j0 + w16].copy_from_slice(&w);
-            }
-        } else {
-            for j0 in (lo..hi).step_by(kl) {
-                let u = kern::col8::<F>(self.tt.get(), pp, j0, &self.a_ur[..kc]);
-                self.c_ur[j0..j0 + kl].copy_from_slice(&u);
-            }
-        }
-        let mut evaluated = 0;
+        // From here on only disjoint field borrows (pointers and lengths stay in registers).
+        // Station arrays are pp long; the padding stations j ≥ np have gap = δ = −∞.
+        let pp = self.pp;
         let dr = self.drift;
-        for j in lo..hi {
-            let (c, ur) = (self.cand[j], self.c_ur[j]);
-            evaluated += c as u64;
-            if modal {
-                // the bound chains along hot-path states only (a_ur_prev is one of them)
-                self.ur_last[j] = if c { ur } else { self.ur_last[j] };
-                self.drift_at[j] = if c { dr } else { self.drift_at[j] };
+        let delta = &mut self.delta[..pp];
+        let press = &mut self.press[..pp];
+        let (ur_last, drift_at) = (&mut self.ur_last[..pp], &mut self.drift_at[..pp]);
+        let (gap, dhs) = (&self.gap[..pp], &self.dhs[..pp]);
+        let (sinp, cosp) = (&self.sinp[..pp], &self.cosp[..pp]);
+        let (inv_sinp, wt) = (&self.inv_sinp[..pp], &self.w[..pp]);
+        let (c_qr, c_qt, c_en) = (
+            &mut self.c_qr[..pp],
+            &mut self.c_qt[..pp],
+            &mut self.c_en[..pp],
+        );
+        // candidates: δ > 0 before the station pass. Hot path: δ = the bound (an excluded
+        // station keeps it, ≤ 0); otherwise δ = +∞ at every station. Both loops vectorise.
+        if modal && self.skip_enabled {
+            for ((d, &g), (&ul, &da)) in delta
+                .iter_mut()
+                .zip(gap)
+                .zip(ur_last.iter().zip(drift_at.iter()))
+            {
+                *d = g + ul + (dr - da);
             }
-            self.delta[j] = if c { ur + self.gap[j] } else { self.delta[j] };
+        } else {
+            delta[..np].fill(f64::INFINITY);
+            delta[np..].fill(f64::NEG_INFINITY);
+        }
+        press.fill(0.0);
+        let (lo, hi) = match delta[..np].iter().position(|&d| d > 0.0) {
+            Some(l) => (
+                l,
+                np - delta[..np].iter().rev().position(|&d| d > 0.0).unwrap_or(0),
+            ),
+            None => (np, np),
+        };
+        // One branch-free pass per 16 stations over [lo, hi): u_r, u̇_r and w, then the
+        // bound cache, δ, pressure, slip, tanh and the station loads (selects, no branches;
+        // lanes past hi are not candidates and keep their state). Vector compilations: trig
+        // values by recurrence from the table's cos φ, sin φ rows; baseline: from the table
+        // (its results are the committed reference; same per-station sums either way).
+        const W: usize = 2 * kern::LANES;
+        let tt = self.tt.get();
+        let (a_ur, a_vr, a_w) = (&self.a_ur[..kc], &self.a_vr[..kc], &self.a_w[..kc]);
+        let mut evaluated = 0u64;
+        for j0 in (lo..hi).step_by(W) {
+            let (u, v, wv) = if F {
+                kern::trig_eval16::<F>(&tt[pp..2 * pp], &tt[2 * pp..3 * pp], j0, a_ur, a_vr, a_w)
+            } else {
+                let (u0, u1) = (
+                    kern::col8::<F>(tt, pp, j0, a_ur),
+                    kern::col8::<F>(tt, pp, j0 + kern::LANES, a_ur),
+                );
+                let (v0, w0) = kern::col8x2::<F>(tt, pp, j0, a_vr, a_w);
+                let (v1, w1) = kern::col8x2::<F>(tt, pp, j0 + kern::LANES, a_vr, a_w);
+                let (mut u, mut v, mut wv) = ([0.0; W], [0.0; W], [0.0; W]);
+                u[..kern::LANES].copy_from_slice(&u0);
+                u[kern::LANES..].copy_from_slice(&u1);
+                v[..kern::LANES].copy_from_slice(&v0);
+                v[kern::LANES..].copy_from_slice(&v1);
+                wv[..kern::LANES].copy_from_slice(&w0);
+                wv[kern::LANES..].copy_from_slice(&w1);
+                (u, v, wv)
+            };
+            // fixed-length views (no bounds checks in the lane loop, which vectorises)
+            let s = j0..j0 + W;
+            let dl: &mut [f64; W] = (&mut delta[s.clone()]).try_into().unwrap();
+            let pr: &mut [f64; W] = (&mut press[s.clone()]).try_into().unwrap();
+            let ul: &mut [f64; W] = (&mut ur_last[s.clone()]).try_into().unwrap();
+            let da: &mut [f64; W] = (&mut drift_at[s.clone()]).try_into().unwrap();
+            let qr: &mut [f64; W] = (&mut c_qr[s.clone()]).try_into().unwrap();
+            let qt: &mut [f64; W] = (&mut c_qt[s.clone()]).try_into().unwrap();
+            let en: &mut [f64; W] = (&mut c_en[s.clone()]).try_into().unwrap();
+            let g: &[f64; W] = gap[s.clone()].try_into().unwrap();
+            let dh: &[f64; W] = dhs[s.clone()].try_into().unwrap();
+            let is: &[f64; W] = inv_sinp[s.clone()].try_into().unwrap();
+            let sp: &[f64; W] = sinp[s.clone()].try_into().unwrap();
+            let cp: &[f64; W] = cosp[s.clone()].try_into().unwrap();
+            let ww: &[f64; W] = wt[s].try_into().unwrap();
+            for i in 0..W {
+                let c = dl[i] > 0.0;
+                evaluated += c as u64;
+                let ur = u[i];
+                if modal {
+                    // the bound chains along hot-path states only (a_ur_prev is one of them)
+                    ul[i] = if c { ur } else { ul[i] };
+                    da[i] = if c { dr } else { da[i] };
+                }
+                let d = if c { ur + g[i] } else { dl[i] };
+                dl[i] = d;
+                // no `if` around the expensive parts (LLVM would turn it into a branch and
+                // the loop would stay scalar): off-contact stations get p = 0 by a 0/1
+                // factor (exact for the others), hence zero loads; δ⁺ zeroes the energy
+                let on = (d > 0.0) as u8 as f64;
+                let vr = v[i];
+                // δ̇ at the fixed station: u̇_r − ḣ/sinφ, ḣ = h'(X)·v (road moving under the tyre)
+                let ddelta = vr - dh[i] * vframe * is[i];
+                let p = (kt * d + ct * ddelta).max(0.0) * on;
+                pr[i] = p;
+                let dp = d.max(0.0);
+                en[i] = 0.5 * kt * dp * dp * ww[i];
+                let vslip = vframe - sp[i] * (om * (r + ur) + wv[i]) + cp[i] * vr;
+                // friction saturation tanh(v_slip/v_reg)
+                let th = kern::tanh::<F>(vslip * ireg);
+                let fr = -mu * p * th;
+                qr[i] = (-p + fr * cp[i]) * ww[i];
+                qt[i] = (-fr * sp[i]) * ww[i];
+            }
         }
         self.station_eval_count += evaluated;
         // contact stations: δ > 0 (an excluded station's δ is its bound ≤ 0)
-        let (clo, chi) = match self.delta[lo..hi].iter().position(|&d| d > 0.0) {
+        let (clo, chi) = match delta[lo..hi].iter().position(|&d| d > 0.0) {
             Some(l) => (
                 lo + l,
-                hi - self.delta[lo..hi]
+                hi - delta[lo..hi]
                     .iter()
                     .rev()
                     .position(|&d| d > 0.0)
@@ -1378,53 +1444,19 @@ impl TireSlave {
             ),
             None => (np, 0),
         };
-        if !F {
-            for j0 in (clo..chi).step_by(kl) {
-                let (v, w) =
-                    kern::col8x2::<F>(self.tt.get(), pp, j0, &self.a_vr[..kc], &self.a_w[..kc]);
-                self.c_vr[j0..j0 + kl].copy_from_slice(&v);
-                self.c_vw[j0..j0 + kl].copy_from_slice(&w);
-            }
-        }
-        // pressure and slip at the contact stations
-        for j in clo..chi {
-            let delta = self.delta[j];
-            if delta <= 0.0 {
-                self.c_arg[j] = 0.0;
-                continue;
-            }
-            let vr = self.c_vr[j];
-            // δ̇ at the fixed station: u̇_r − ḣ/sinφ, ḣ = h'(X)·v (road moving under the tyre).
-            let ddelta = vr - self.dhs[j] * vframe * self.inv_sinp[j];
-            let p = (kt * delta + ct * ddelta).max(0.0);
-            self.press[j] = p;
-            self.contact_energy += 0.5 * kt * delta * delta * self.w[j];
-            let vslip = vframe - self.sinp[j] * (om * (r + self.c_ur[j]) + self.c_vw[j])
-                + self.cosp[j] * vr;
-            self.c_arg[j] = vslip * ireg;
-        }
-        // friction saturation tanh(v_slip/v_reg), the whole contact range at once
-        for a in self.c_arg[clo..chi.max(clo)].iter_mut() {
-            *a = kern::tanh::<F>(*a);
-        }
-        for j in clo..chi {
-            let (mut qr, mut qt) = (0.0, 0.0);
-            if self.delta[j] > 0.0 {
-                let p = self.press[j];
-                let fr = -mu * p * self.c_arg[j];
-                qr = (-p + fr * self.cosp[j]) * self.w[j];
-                qt = (-fr * self.sinp[j]) * self.w[j];
-            }
-            self.c_qr[j] = qr;
-            self.c_qt[j] = qt;
-        }
         if clo < chi {
+            // in station order (exact zeros between contact stations)
+            let mut e = 0.0;
+            for x in &c_en[clo..chi] {
+                e += x;
+            }
+            self.contact_energy = e;
             kern::project::<F>(
                 self.trig.get(),
                 kp,
                 clo..chi,
-                &self.c_qr,
-                &self.c_qt,
+                c_qr,
+                c_qt,
                 &mut self.q_r,
                 &mut self.q_t,
             );
