@@ -547,16 +547,29 @@ mod tests {
                 assert!((gb[i] - eb).abs() < 1e-13);
             }
         }
-        let kp = 16;
-        let trig: Vec<f64> = (0..kp * 6).map(|i| (i as f64 * 0.17).sin()).collect();
-        let (qr, qt): (Vec<f64>, Vec<f64>) =
-            (0..6).map(|j| (j as f64 - 2.5, 0.3 * j as f64)).unzip();
-        let (mut pr, mut pt) = (vec![9.0; kp], vec![9.0; kp]);
-        project::<true>(&trig, kp, 1..5, &qr, &qt, &mut pr, &mut pt);
-        for k in 0..kp {
-            let er: f64 = (1..5).map(|j| qr[j] * trig[j * kp + k]).sum();
-            let et: f64 = (1..5).map(|j| qt[j] * trig[j * kp + k]).sum();
-            assert!((pr[k] - er).abs() < 1e-13 && (pt[k] - et).abs() < 1e-13);
+        // every chunk width of `project` (32, 16, 8), both compilations
+        for kp in [8usize, 16, 24, 40, 72] {
+            let trig: Vec<f64> = (0..kp * 6).map(|i| (i as f64 * 0.17).sin()).collect();
+            let (qr, qt): (Vec<f64>, Vec<f64>) =
+                (0..6).map(|j| (j as f64 - 2.5, 0.3 * j as f64)).unzip();
+            for js in [1..5, 0..6, 2..5, 3..4] {
+                for fused in [false, true] {
+                    let (mut pr, mut pt) = (vec![9.0; kp], vec![9.0; kp]);
+                    if fused {
+                        project::<true>(&trig, kp, js.clone(), &qr, &qt, &mut pr, &mut pt);
+                    } else {
+                        project::<false>(&trig, kp, js.clone(), &qr, &qt, &mut pr, &mut pt);
+                    }
+                    for k in 0..kp {
+                        let er: f64 = js.clone().map(|j| qr[j] * trig[j * kp + k]).sum();
+                        let et: f64 = js.clone().map(|j| qt[j] * trig[j * kp + k]).sum();
+                        assert!(
+                            (pr[k] - er).abs() < 1e-13 && (pt[k] - et).abs() < 1e-13,
+                            "kp {kp}, {js:?}, {fused}, k {k}"
+                        );
+                    }
+                }
+            }
         }
         for s in [7usize, 8, 16] {
             let cols: Vec<f64> = (0..8 * s).map(|i| (i as f64 * 0.3).sin()).collect();
