@@ -1401,6 +1401,9 @@ impl TireSlave {
             let sp: &[f64; W] = sinp[s.clone()].try_into().unwrap();
             let cp: &[f64; W] = cosp[s.clone()].try_into().unwrap();
             let ww: &[f64; W] = wt[s].try_into().unwrap();
+            // baseline: tanh and the loads in lane loops of their own (only then does its
+            // tanh vectorise); vector compilations: all in one loop (measured faster)
+            let (mut xs, mut ps) = ([0.0; W], [0.0; W]);
             for i in 0..W {
                 let c = dl[i] > 0.0;
                 evaluated += c as u64;
@@ -1424,11 +1427,25 @@ impl TireSlave {
                 let dp = d.max(0.0);
                 en[i] = 0.5 * kt * dp * dp * ww[i];
                 let vslip = vframe - sp[i] * (om * (r + ur) + wv[i]) + cp[i] * vr;
-                // friction saturation tanh(v_slip/v_reg)
-                let th = kern::tanh::<F>(vslip * ireg);
-                let fr = -mu * p * th;
-                qr[i] = (-p + fr * cp[i]) * ww[i];
-                qt[i] = (-fr * sp[i]) * ww[i];
+                if F {
+                    // friction saturation tanh(v_slip/v_reg) and the loads
+                    let fr = -mu * p * kern::tanh::<F>(vslip * ireg);
+                    qr[i] = (-p + fr * cp[i]) * ww[i];
+                    qt[i] = (-fr * sp[i]) * ww[i];
+                } else {
+                    (xs[i], ps[i]) = (vslip * ireg, p);
+                }
+            }
+            if !F {
+                let mut th = [0.0; W];
+                for i in 0..W {
+                    th[i] = kern::tanh::<F>(xs[i]);
+                }
+                for i in 0..W {
+                    let (p, fr) = (ps[i], -mu * ps[i] * th[i]);
+                    qr[i] = (-p + fr * cp[i]) * ww[i];
+                    qt[i] = (-fr * sp[i]) * ww[i];
+                }
             }
         }
         self.station_eval_count += evaluated;
