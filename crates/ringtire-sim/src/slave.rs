@@ -1325,6 +1325,8 @@ impl TireSlave {
         // Station arrays are pp long; the padding stations j ≥ np have gap = δ = −∞.
         let pp = self.pp;
         let dr = self.drift;
+        // 32 vector registers (AVX-512): one 16-station trig pass; AVX2: two of 8
+        let wide = self.kernels == Kernels::Avx512;
         let delta = &mut self.delta[..pp];
         let press = &mut self.press[..pp];
         let (ur_last, drift_at) = (&mut self.ur_last[..pp], &mut self.drift_at[..pp]);
@@ -1368,8 +1370,11 @@ impl TireSlave {
         let (a_ur, a_vr, a_w) = (&self.a_ur[..kc], &self.a_vr[..kc], &self.a_w[..kc]);
         let mut evaluated = 0u64;
         for j0 in (lo..hi).step_by(W) {
-            let (u, v, wv) = if F {
-                kern::trig_eval16::<F>(&tt[pp..2 * pp], &tt[2 * pp..3 * pp], j0, a_ur, a_vr, a_w)
+            let (c1, s1) = (&tt[pp..2 * pp], &tt[2 * pp..3 * pp]);
+            let (u, v, wv) = if F && wide {
+                kern::trig_eval16::<F>(c1, s1, j0, a_ur, a_vr, a_w)
+            } else if F {
+                kern::trig_eval16_halves::<F>(c1, s1, j0, a_ur, a_vr, a_w)
             } else {
                 let (u0, u1) = (
                     kern::col8::<F>(tt, pp, j0, a_ur),
