@@ -169,10 +169,10 @@ pub fn trig_eval16<const F: bool>(
     trig_eval_w::<F, 16>(c1, s1, j0, a, b, c)
 }
 
-/// [`trig_eval16`] as two passes of 8 stations: for AVX2 (16 ymm registers; one 16-station
-/// pass spills there), measured 1.3 → 1.08 µs per N = 16 sub-step.
+/// [`trig_eval16`] as four passes of 4 stations: for AVX2 (16 ymm registers; a 16-station
+/// pass spills there), measured 1.25 → 0.99 µs per N = 16 sub-step.
 #[inline(always)]
-pub fn trig_eval16_halves<const F: bool>(
+pub fn trig_eval16_narrow<const F: bool>(
     c1: &[f64],
     s1: &[f64],
     j0: usize,
@@ -180,12 +180,13 @@ pub fn trig_eval16_halves<const F: bool>(
     b: &[f64],
     c: &[f64],
 ) -> ([f64; 16], [f64; 16], [f64; 16]) {
+    const P: usize = 4;
     let (mut u, mut v, mut w) = ([0.0; 16], [0.0; 16], [0.0; 16]);
-    for h in 0..2 {
-        let (uh, vh, wh) = trig_eval_w::<F, LANES>(c1, s1, j0 + h * LANES, a, b, c);
-        u[h * LANES..(h + 1) * LANES].copy_from_slice(&uh);
-        v[h * LANES..(h + 1) * LANES].copy_from_slice(&vh);
-        w[h * LANES..(h + 1) * LANES].copy_from_slice(&wh);
+    for h in 0..16 / P {
+        let (uh, vh, wh) = trig_eval_w::<F, P>(c1, s1, j0 + h * P, a, b, c);
+        u[h * P..(h + 1) * P].copy_from_slice(&uh);
+        v[h * P..(h + 1) * P].copy_from_slice(&vh);
+        w[h * P..(h + 1) * P].copy_from_slice(&wh);
     }
     (u, v, w)
 }
@@ -540,8 +541,8 @@ mod tests {
             for j0 in [0usize, 3, 24] {
                 let (ua, ub, uc) = trig_eval16::<true>(&c1, &s1, j0, &a, &b, &c);
                 let (va, _, _) = trig_eval16::<false>(&c1, &s1, j0, &a, &b, &c);
-                // the two-pass form does the same arithmetic per station
-                let h = trig_eval16_halves::<true>(&c1, &s1, j0, &a, &b, &c);
+                // the narrow form does the same arithmetic per station
+                let h = trig_eval16_narrow::<true>(&c1, &s1, j0, &a, &b, &c);
                 assert!(h.0 == ua && h.1 == ub && h.2 == uc);
                 for i in 0..16 {
                     let p = phi[j0 + i];

@@ -1325,7 +1325,7 @@ impl TireSlave {
         // Station arrays are pp long; the padding stations j ≥ np have gap = δ = −∞.
         let pp = self.pp;
         let dr = self.drift;
-        // 32 vector registers (AVX-512): one 16-station trig pass; AVX2: two of 8
+        // 32 vector registers (AVX-512): one 16-station trig pass; AVX2: four of 4
         let wide = self.kernels == Kernels::Avx512;
         let delta = &mut self.delta[..pp];
         let press = &mut self.press[..pp];
@@ -1374,7 +1374,7 @@ impl TireSlave {
             let (u, v, wv) = if F && wide {
                 kern::trig_eval16::<F>(c1, s1, j0, a_ur, a_vr, a_w)
             } else if F {
-                kern::trig_eval16_halves::<F>(c1, s1, j0, a_ur, a_vr, a_w)
+                kern::trig_eval16_narrow::<F>(c1, s1, j0, a_ur, a_vr, a_w)
             } else {
                 let (u0, u1) = (
                     kern::col8::<F>(tt, pp, j0, a_ur),
