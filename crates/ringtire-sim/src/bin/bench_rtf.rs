@@ -42,26 +42,26 @@ fn roll(s: &mut TireSlave, t: f64, v: f64, z: f64) {
     i.wheel_omega_radps = v / 0.65;
 }
 
-/// Useful flops of one hot-path sub-step (padding lanes not counted): per block the one-pass
-/// gather of the 8 belt rows of V (n = 0: 4), the 2×2 rotations (3 per state) and V⁻¹Γ0 f;
-/// the contact: a_w and the skip drift (6 K), the bound (3 per station), u_r, u̇_r and w at the
-/// evaluated stations (2 flops per coefficient each, + 3 per coefficient for the trig
-/// recurrence; vector compilations), ~60 for pressure, slip and tanh at the contact stations, and the projection of
-/// q_r, q_t.
+/// Useful flops of one hot-path sub-step (padding lanes not counted): per block the gather of
+/// the 6 belt rows of V giving u_r, u̇_r, w (n = 0: 3), the 2×2 rotations (3 per state) and
+/// V⁻¹Γ0 f; the contact: the skip drift (3 K), the bound (3 per station), u_r, u̇_r and w at the
+/// evaluated stations (2 flops per coefficient each, + 2 per coefficient for the Chebyshev trig
+/// recurrence; vector compilations), ~60 for pressure, slip and tanh at the contact stations,
+/// and the projection of q_r, q_t.
 fn flops(s: &mut TireSlave, n: usize, evaluated: f64) -> (f64, usize) {
     let mut f = 0.0;
     for b in 0..=n {
         let (_, d) = s.block_layout(b).unwrap_or((0, 0));
         let st = 2 * d;
         let ncol = if b <= 1 { d } else { 4 };
-        let rows = if b == 0 { 4 } else { 8 };
+        let rows = if b == 0 { 3 } else { 6 };
         f += (3 * st + 2 * st * ncol + 2 * rows * st) as f64;
     }
     let kc = (2 * n + 1) as f64;
     let p = s.station_angles().len() as f64;
     let pc = s.station_pressures().iter().filter(|&&x| x > 0.0).count();
     let c = pc as f64;
-    f += 6.0 * kc + 3.0 * p + 9.0 * evaluated * kc + 60.0 * c + 4.0 * c * kc;
+    f += 3.0 * kc + 3.0 * p + 8.0 * evaluated * kc + 60.0 * c + 4.0 * c * kc;
     (f, pc)
 }
 
