@@ -33,6 +33,16 @@
 //! scenarios that amplify round-off (a tyre dropped onto the road: stations switching with
 //! damping) differ accordingly between machines with and without AVX2/FMA.
 //!
+//! # Outputs on demand
+//! A step computes only what a vehicle master reads every communication step: the hub forces,
+//! hub motion and deflection ([`TireSlave::hub_outputs`], from the n = 0, 1 blocks, with x = V z
+//! refreshed for those blocks only). The sensors, the contact patch and the energy need a full
+//! contact evaluation at all stations (about one more sub-step) and are evaluated by
+//! [`TireSlave::outputs`] on its first call after a step, with the inputs that step used (a
+//! caller may already have set the next ones); x = V z of the other blocks likewise
+//! ([`TireSlave::state`], serialisation, a rebuild). Neither changes the trajectory: reading or
+//! not gives bit-identical runs (tests/slave.rs).
+//!
 //! # Compliant hub (`hub_compliance` extension)
 //! With `k_hub`/`k_hub_rot` set, the rim is not held rigidly (Eq. 34 relaxed): in motion-in mode
 //! the rim's offset from the prescribed hub, e = rim − hub (n = 1: x, z) and γ (n = 0), is
