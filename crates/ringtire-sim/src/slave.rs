@@ -1587,17 +1587,42 @@ impl TireSlave {
         if modal {
             // 8 partial sums (no serial add chain), a_ur_prev updated in the same pass; the
             // padding beyond kc is 0 in both
+            // chunks start where the groups' scatter stores start (index 2·b0 − 1): a load
+            // spanning two stores (a_ur[0] and a group's first) cannot be forwarded and waits
+            let o = if self.grp.nb > 0 {
+                (2 * self.grp.b0 - 1) % kern::LANES
+            } else {
+                0
+            };
             let mut acc = [0.0; kern::LANES];
-            for (a, b) in self.a_ur[..kp]
-                .chunks_exact(kern::LANES)
-                .zip(self.a_ur_prev[..kp].chunks_exact_mut(kern::LANES))
-            {
+            let (a, b) = (&self.a_ur[..kp], &mut self.a_ur_prev[..kp]);
+            for i in 0..o {
+                acc[i] = (a[i] - b[i]).abs();
+                b[i] = a[i];
+            }
+            let (mut ca, mut cb) = (
+                a[o..].chunks_exact(kern::LANES),
+                b[o..].chunks_exact_mut(kern::LANES),
+            );
+            for (a, b) in (&mut ca).zip(&mut cb) {
                 for i in 0..kern::LANES {
                     acc[i] += (a[i] - b[i]).abs();
                 }
                 b.copy_from_slice(a);
             }
-            let dd: f64 = acc.iter().sum();
+            // the rest up to kc (beyond it both are padding zeros)
+            let m = kc.saturating_sub(kp - ca.remainder().len());
+            for (i, (a, b)) in ca.remainder()[..m]
+                .iter()
+                .zip(cb.into_remainder())
+                .enumerate()
+            {
+                acc[i] += (a - *b).abs();
+                *b = *a;
+            }
+            // pairwise: the bound below waits for this sum
+            let dd =
+                ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
             // + 1 nm for the round-off of the station dot products
             self.drift += dd + 1e-9;
         }
