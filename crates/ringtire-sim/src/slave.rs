@@ -376,6 +376,11 @@ pub struct TireSlave {
     grp: Groups,
     f: Vec<f64>,
     fconst: Vec<f64>,
+    /// bits of the inputs `fconst` holds except the hub motion (belt loads, hub forces and
+    /// torque); None: recompute all (new blocks or groups)
+    fconst_key: Option<[u64; 5]>,
+    /// `fconst` of block n = 1's rows before the motion-in wheel terms (valid with `fconst_key`)
+    fbase: Vec<f64>,
     /// travelled distance s (m) and the latched initial hub x (m)
     travel: f64,
     x0: f64,
@@ -430,6 +435,8 @@ pub struct TireSlave {
     /// per station: road gap R + (R − h_j)/sin φ_j and road slope h'(X_j) of this evaluation
     gap: Vec<f64>,
     dhs: Vec<f64>,
+    /// (road height, slope) bits the flat-road gaps were computed for (None: not computed)
+    flat_key: Option<(u64, u64)>,
     /// station loads per unit length along e_r, e_θ times the weight (N), and the tread
     /// energy ½k_t δ² times the weight (J), of this evaluation (pp long)
     c_qr: Vec<f64>,
@@ -758,6 +765,8 @@ impl TireSlave {
             },
             f: vec![0.0; fo],
             fconst: vec![0.0; fo],
+            fconst_key: None,
+            fbase: vec![0.0; fo],
             travel: 0.0,
             x0: 0.0,
             wx: 0.0,
@@ -792,6 +801,7 @@ impl TireSlave {
             delta,
             press: vec![0.0; pp],
             gap,
+            flat_key: None,
             dhs: vec![0.0; pp],
             c_qr: vec![0.0; pp],
             c_qt: vec![0.0; pp],
@@ -831,6 +841,7 @@ impl TireSlave {
 
     /// (Re)build all block matrices for pressure `p` (Pa) and model spin `om` (rad/s).
     fn rebuild(&mut self, p: f64, om: f64) -> Result<(), SimError> {
+        self.fconst_key = None;
         // x is the state that carries over to the new matrices (z is re-derived from it)
         self.ensure_physical();
         let params = &self.cfg.params;
@@ -932,6 +943,7 @@ impl TireSlave {
 
     /// Lane-wise group tables from the blocks n ≥ 2 (or no groups, see [`Groups`]).
     fn build_groups(&mut self) {
+        self.fconst_key = None;
         let g = &mut self.grp;
         // a lane: a modal block of 16 states, the belt loads on coordinates 0..4 (then the table's
         // columns are in coordinate order, as the block's own step sums them), and no other
@@ -1230,6 +1242,15 @@ impl TireSlave {
 
     /// Station gaps R + (R − h_j)/sin φ_j of the flat road, h_j = road_height + tan(slope)·x_j.
     fn flat_gaps(&mut self) {
+        // they depend on these two inputs only (tan and a station pass per step otherwise)
+        let key = (
+            self.inputs.road_height_m.to_bits(),
+            self.inputs.road_slope_rad.to_bits(),
+        );
+        if self.flat_key == Some(key) {
+            return;
+        }
+        self.flat_key = Some(key);
         let r = self.cfg.params.geometry.belt_radius_m;
         let slope = self.inputs.road_slope_rad.tan();
         for j in 0..self.phi.len() {
@@ -1372,6 +1393,48 @@ impl TireSlave {
     /// `fconst` from the inputs and the recorded hub offset `wx` (also after a restore or a
     /// reset, where the deferred belt accelerations need the loads of the state's step).
     fn const_forces_at_wx(&mut self) {
+        let i = self.inputs;
+        let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
+        let hub = self.hub_springs();
+        let (wx, wz) = (self.wx, i.hub_z_m);
+        let key = [
+            i.belt_load_radial_n,
+            i.belt_load_tangential_n,
+            i.hub_fx_n,
+            i.hub_fz_n,
+            i.hub_my_nm,
+        ]
+        .map(f64::to_bits);
+        if self.fconst_key == Some(key) {
+            // only the motion-in wheel terms of n = 1 moved: those rows (same operations as
+            // below) and that block's group columns
+            if motion_in && self.blocks.len() > 1 && self.blocks[1].n == 1 {
+                let b = &self.blocks[1];
+                let (fo, nf) = (b.fo, b.nr + b.nw);
+                let rows = if hub.is_some() { nf } else { b.nr };
+                for r in 0..rows {
+                    let kx = b.kf[r * nf + b.nr];
+                    let kz = b.kf[r * nf + b.nr + 1];
+                    let cz = b.cf[r * nf + b.nr + 1];
+                    self.fconst[fo + r] = self.fbase[r] - (kx * wx + kz * wz + cz * i.hub_vz_mps);
+                }
+                let g = &mut self.grp;
+                if let Some((gi, l)) = g.lane(1) {
+                    let fc = &mut g.fc[gi * GW * GL..(gi + 1) * GW * GL];
+                    for c in 0..b.ncol {
+                        fc[c * GL + l] = self.fconst[fo + c];
+                    }
+                }
+            }
+        } else {
+            self.const_forces_all();
+            self.fconst_key = Some(key);
+        }
+        self.spin_rows();
+    }
+
+    /// All of `fconst` and the group columns (and `fbase`).
+    fn const_forces_all(&mut self) {
         self.fconst.iter_mut().for_each(|v| *v = 0.0);
         let i = self.inputs;
         let hw = self.cfg.belt_load_half_width_rad;
@@ -1404,6 +1467,7 @@ impl TireSlave {
                 // or on the ring and the rim offset e = rim − hub (compliant hub: the hub springs
                 // act on e alone, so a stiff hub tends to the rigid one)
                 let rows = if hub.is_some() { nf } else { b.nr };
+                self.fbase[..rows].copy_from_slice(&self.fconst[fo..fo + rows]);
                 for r in 0..rows {
                     let kx = b.kf[r * nf + b.nr];
                     let kz = b.kf[r * nf + b.nr + 1];
@@ -1430,8 +1494,13 @@ impl TireSlave {
                 fc[c * GL + l] = self.fconst[b.fo + c];
             }
         }
+    }
+
+    /// The w rows of the group tables for the current spin input (when it changed).
+    fn spin_rows(&mut self) {
+        let g = &mut self.grp;
         // rows of w = u̇_θ + Ω ∂u_θ/∂φ for the spin input: (cos, sin) = (v_c + Ωn u_s, v_s − Ωn u_c)
-        let om = -i.wheel_omega_radps;
+        let om = -self.inputs.wheel_omega_radps;
         if om.to_bits() != g.w_om.to_bits() && g.nb > 0 {
             for (k, b) in self.blocks[g.b0..g.b0 + g.nb].iter().enumerate() {
                 let (r, l) = (g.tab_range(k / GL), k % GL);
@@ -1542,8 +1611,15 @@ impl TireSlave {
     /// w, δ, pressure, slip, tanh, station loads); projection of the contact range.
     #[inline(always)]
     fn contact_forces<const F: bool>(&mut self, modal: bool) {
-        self.q_r.fill(0.0);
-        self.q_t.fill(0.0);
+        // by 8-chunks in one loop: `fill` is a memset call, slow for these few hundred bytes
+        for (a, b) in self
+            .q_r
+            .chunks_exact_mut(kern::LANES)
+            .zip(self.q_t.chunks_exact_mut(kern::LANES))
+        {
+            a.copy_from_slice(&[0.0; kern::LANES]);
+            b.copy_from_slice(&[0.0; kern::LANES]);
+        }
         self.contact_energy = 0.0;
         if !self.cfg.contact.enabled {
             self.delta.fill(f64::NEG_INFINITY);
@@ -1561,7 +1637,12 @@ impl TireSlave {
         let inp = &self.inputs;
         let om = -inp.wheel_omega_radps;
         let vframe = inp.hub_vx_mps;
-        let slope = inp.road_slope_rad.tan();
+        // tan only where it is used (the profile road's gaps; the flat road's are from begin_step)
+        let slope = if matches!(self.cfg.road, Road::Profile(_)) {
+            inp.road_slope_rad.tan()
+        } else {
+            0.0
+        };
         let cell = r * 2.0 * c.window_half_angle_rad / (c.points - 1) as f64;
         let (kt, ct, mu, ireg) = (
             c.tread_stiffness_n_per_m2,
