@@ -544,11 +544,8 @@ impl ModalBlock {
                 self.step_n::<F, 8>(z, f, &mut o);
                 z[..8].copy_from_slice(&o);
             }
-            s => {
-                let mut o = [0.0; 32];
-                self.step_any::<F>(z, f, &mut o[..s]);
-                z[..s].copy_from_slice(&o[..s]);
-            }
+            // in place (no copy back: a memcpy call for a variable length)
+            _ => self.step_any_inplace::<F>(z, f),
         }
     }
 
@@ -582,6 +579,27 @@ impl ModalBlock {
             o[i] += o2[i];
         }
         out[..S].copy_from_slice(&o);
+    }
+
+    /// [`Self::step_any`] in place, same operations.
+    #[inline(always)]
+    fn step_any_inplace<const F: bool>(&self, z: &mut [f64], f: &[f64]) {
+        use crate::kern::mla;
+        let s = self.s;
+        let z = &mut z[..s];
+        for (zz, e) in z.chunks_exact_mut(2).zip(&self.e) {
+            let (a, b) = (zz[0], zz[1]);
+            zz[0] = mla::<F>(e[0], a, e[1] * b);
+            zz[1] = mla::<F>(e[2], a, e[3] * b);
+        }
+        for (col, &fj) in self.g0t.get().chunks_exact(s).zip(&f[..self.ncol]) {
+            if fj == 0.0 {
+                continue;
+            }
+            for (o, c) in z.iter_mut().zip(col) {
+                *o = mla::<F>(*c, fj, *o);
+            }
+        }
     }
 
     #[inline(always)]

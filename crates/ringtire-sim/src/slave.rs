@@ -1430,6 +1430,8 @@ impl TireSlave {
             self.const_forces_all();
             self.fconst_key = Some(key);
         }
+        // f = fconst except on the belt-load coordinates, which `total_forces_from` rewrites
+        self.f.copy_from_slice(&self.fconst);
         self.spin_rows();
     }
 
@@ -1905,18 +1907,17 @@ impl TireSlave {
             if modal && bi >= b0 && bi < e {
                 continue;
             }
-            let fo = b.fo;
-            self.f[fo..fo + b.d].copy_from_slice(&self.fconst[fo..fo + b.d]);
-            let ix = &b.ix;
+            // the other coordinates of f hold fconst already (`const_forces_at_wx`)
+            let (f, fc, ix) = (&mut self.f[b.fo..], &self.fconst[b.fo..], &b.ix);
             if b.n == 0 {
-                self.f[fo + ix[0]] += self.q_r[0];
-                self.f[fo + ix[2]] += self.q_t[0];
+                f[ix[0]] = fc[ix[0]] + self.q_r[0];
+                f[ix[2]] = fc[ix[2]] + self.q_t[0];
             } else {
                 let k = 2 * b.n - 1;
-                self.f[fo + ix[0]] += self.q_r[k];
-                self.f[fo + ix[1]] += self.q_r[k + 1];
-                self.f[fo + ix[2]] += self.q_t[k];
-                self.f[fo + ix[3]] += self.q_t[k + 1];
+                f[ix[0]] = fc[ix[0]] + self.q_r[k];
+                f[ix[1]] = fc[ix[1]] + self.q_r[k + 1];
+                f[ix[2]] = fc[ix[2]] + self.q_t[k];
+                f[ix[3]] = fc[ix[3]] + self.q_t[k + 1];
             }
         }
     }
