@@ -2667,15 +2667,20 @@ fn scatter_rows(
             &out[2 * q * GL..(2 * q + 1) * GL],
             &out[(2 * q + 1) * GL..(2 * q + 2) * GL],
         );
-        let mut t = [0.0; 2 * GL];
-        for l in 0..GL {
-            t[2 * l] = rc[l];
-            t[2 * l + 1] = rs[l];
-        }
-        // fixed length when the group is full (no library copy)
         if nl == GL {
-            a[k0..k0 + 2 * GL].copy_from_slice(&t);
+            // straight into the fixed-length target (no staging array: one store-to-load
+            // round trip less on the path to the station pass)
+            let t: &mut [f64; 2 * GL] = (&mut a[k0..k0 + 2 * GL]).try_into().unwrap();
+            for l in 0..GL {
+                t[2 * l] = rc[l];
+                t[2 * l + 1] = rs[l];
+            }
         } else {
+            let mut t = [0.0; 2 * GL];
+            for l in 0..GL {
+                t[2 * l] = rc[l];
+                t[2 * l + 1] = rs[l];
+            }
             a[k0..k0 + 2 * nl].copy_from_slice(&t[..2 * nl]);
         }
     }
