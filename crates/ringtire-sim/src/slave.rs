@@ -1902,11 +1902,13 @@ impl TireSlave {
     fn total_forces_from<const F: bool>(&mut self, modal: bool) {
         self.contact_forces::<F>(modal);
         // the grouped blocks take fconst + q in `substep_modal`: f only for the others there
-        let (b0, e) = (self.grp.b0, self.grp.b0 + self.grp.nb);
-        for (bi, b) in self.blocks.iter().enumerate() {
-            if modal && bi >= b0 && bi < e {
-                continue;
-            }
+        let n = self.blocks.len();
+        let (b0, e) = if modal {
+            ((self.grp.b0).min(n), (self.grp.b0 + self.grp.nb).min(n))
+        } else {
+            (n, n)
+        };
+        for b in self.blocks[..b0].iter().chain(&self.blocks[e..]) {
             // the other coordinates of f hold fconst already (`const_forces_at_wx`)
             let (f, fc, ix) = (&mut self.f[b.fo..], &self.fconst[b.fo..], &b.ix);
             if b.n == 0 {
@@ -2162,11 +2164,10 @@ impl TireSlave {
             }
         }
         self.grp.fresh = gather;
-        let (b0, e) = (b0, b0 + nb);
-        for (bi, b) in self.blocks.iter().enumerate() {
-            if bi >= b0 && bi < e {
-                continue;
-            }
+        // the ungrouped blocks only (ranges, not a test per block)
+        let n = self.blocks.len();
+        let (before, after) = (&self.blocks[..b0.min(n)], &self.blocks[(b0 + nb).min(n)..]);
+        for b in before.iter().chain(after) {
             let s = 2 * b.d;
             let r = b.xo..b.xo + s;
             let f = &self.f[b.fo..b.fo + b.d];
