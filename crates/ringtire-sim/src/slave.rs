@@ -497,6 +497,147 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     h
 }
 
+/// Constants of the station law for one contact evaluation (SI units; `om` = −wheel spin,
+/// `dr` = the drift bound at this evaluation).
+#[derive(Clone, Copy)]
+struct Law {
+    kt: f64,
+    ct: f64,
+    mu: f64,
+    ireg: f64,
+    om: f64,
+    vframe: f64,
+    r: f64,
+    dr: f64,
+}
+
+/// Disjoint borrows of the per-station vectors (pp long) and the belt coefficients (kc long)
+/// for the station passes of `contact_forces`.
+struct Stations<'a> {
+    delta: &'a mut [f64],
+    press: &'a mut [f64],
+    ur_last: &'a mut [f64],
+    drift_at: &'a mut [f64],
+    c_qr: &'a mut [f64],
+    c_qt: &'a mut [f64],
+    c_en: &'a mut [f64],
+    gap: &'a [f64],
+    dhs: &'a [f64],
+    inv_sinp: &'a [f64],
+    sinp: &'a [f64],
+    cosp: &'a [f64],
+    wt: &'a [f64],
+    tt: &'a [f64],
+    pp: usize,
+    a_ur: &'a [f64],
+    a_vr: &'a [f64],
+    a_w: &'a [f64],
+    law: Law,
+}
+
+impl Stations<'_> {
+    /// One branch-free pass over the W stations j0..j0 + W (W a multiple of 8, j0 + W ≤ pp):
+    /// u_r, u̇_r and w, then the bound cache, δ, pressure, slip, tanh and the station loads
+    /// (selects, no branches; lanes that are not candidates keep their state). Vector
+    /// compilations: trig values by recurrence from the table's cos φ, sin φ rows; baseline:
+    /// from the table (its results are the committed reference; same per-station sums
+    /// either way, and the same for any W). Returns the number of candidates evaluated.
+    #[inline(always)]
+    fn pass<const F: bool, const W: usize>(&mut self, j0: usize, wide: bool, modal: bool) -> u64 {
+        let Law {
+            kt,
+            ct,
+            mu,
+            ireg,
+            om,
+            vframe,
+            r,
+            dr,
+        } = self.law;
+        let (tt, pp) = (self.tt, self.pp);
+        let (a_ur, a_vr, a_w) = (self.a_ur, self.a_vr, self.a_w);
+        let (c1, s1) = (&tt[pp..2 * pp], &tt[2 * pp..3 * pp]);
+        let (u, v, wv) = if F && wide {
+            kern::trig_eval_wide::<F, W>(c1, s1, j0, a_ur, a_vr, a_w)
+        } else if F {
+            kern::trig_eval_narrow::<F, W>(c1, s1, j0, a_ur, a_vr, a_w)
+        } else {
+            let (mut u, mut v, mut wv) = ([0.0; W], [0.0; W], [0.0; W]);
+            for h in 0..W / kern::LANES {
+                let (o, s) = (j0 + h * kern::LANES, h * kern::LANES..(h + 1) * kern::LANES);
+                u[s.clone()].copy_from_slice(&kern::col8::<F>(tt, pp, o, a_ur));
+                let (vh, wh) = kern::col8x2::<F>(tt, pp, o, a_vr, a_w);
+                v[s.clone()].copy_from_slice(&vh);
+                wv[s].copy_from_slice(&wh);
+            }
+            (u, v, wv)
+        };
+        // fixed-length views (no bounds checks in the lane loop, which vectorises)
+        let s = j0..j0 + W;
+        let dl: &mut [f64; W] = (&mut self.delta[s.clone()]).try_into().unwrap();
+        let pr: &mut [f64; W] = (&mut self.press[s.clone()]).try_into().unwrap();
+        let ul: &mut [f64; W] = (&mut self.ur_last[s.clone()]).try_into().unwrap();
+        let da: &mut [f64; W] = (&mut self.drift_at[s.clone()]).try_into().unwrap();
+        let qr: &mut [f64; W] = (&mut self.c_qr[s.clone()]).try_into().unwrap();
+        let qt: &mut [f64; W] = (&mut self.c_qt[s.clone()]).try_into().unwrap();
+        let en: &mut [f64; W] = (&mut self.c_en[s.clone()]).try_into().unwrap();
+        let g: &[f64; W] = self.gap[s.clone()].try_into().unwrap();
+        let dh: &[f64; W] = self.dhs[s.clone()].try_into().unwrap();
+        let is: &[f64; W] = self.inv_sinp[s.clone()].try_into().unwrap();
+        let sp: &[f64; W] = self.sinp[s.clone()].try_into().unwrap();
+        let cp: &[f64; W] = self.cosp[s.clone()].try_into().unwrap();
+        let ww: &[f64; W] = self.wt[s].try_into().unwrap();
+        let mut evaluated = 0u64;
+        // baseline: tanh and the loads in lane loops of their own (only then does its
+        // tanh vectorise); vector compilations: all in one loop (measured faster)
+        let (mut xs, mut ps) = ([0.0; W], [0.0; W]);
+        for i in 0..W {
+            let c = dl[i] > 0.0;
+            evaluated += c as u64;
+            let ur = u[i];
+            if modal {
+                // the bound chains along hot-path states only (a_ur_prev is one of them)
+                ul[i] = if c { ur } else { ul[i] };
+                da[i] = if c { dr } else { da[i] };
+            }
+            let d = if c { ur + g[i] } else { dl[i] };
+            dl[i] = d;
+            // no `if` around the expensive parts (LLVM would turn it into a branch and
+            // the loop would stay scalar): off-contact stations get p = 0 by a 0/1
+            // factor (exact for the others), hence zero loads; δ⁺ zeroes the energy
+            let on = (d > 0.0) as u8 as f64;
+            let vr = v[i];
+            // δ̇ at the fixed station: u̇_r − ḣ/sinφ, ḣ = h'(X)·v (road moving under the tyre)
+            let ddelta = vr - dh[i] * vframe * is[i];
+            let p = (kt * d + ct * ddelta).max(0.0) * on;
+            pr[i] = p;
+            let dp = d.max(0.0);
+            en[i] = 0.5 * kt * dp * dp * ww[i];
+            let vslip = vframe - sp[i] * (om * (r + ur) + wv[i]) + cp[i] * vr;
+            if F {
+                // friction saturation tanh(v_slip/v_reg) and the loads
+                let fr = -mu * p * kern::tanh::<F>(vslip * ireg);
+                qr[i] = (-p + fr * cp[i]) * ww[i];
+                qt[i] = (-fr * sp[i]) * ww[i];
+            } else {
+                (xs[i], ps[i]) = (vslip * ireg, p);
+            }
+        }
+        if !F {
+            let mut th = [0.0; W];
+            for i in 0..W {
+                th[i] = kern::tanh::<F>(xs[i]);
+            }
+            for i in 0..W {
+                let (p, fr) = (ps[i], -mu * ps[i] * th[i]);
+                qr[i] = (-p + fr * cp[i]) * ww[i];
+                qt[i] = (-fr * sp[i]) * ww[i];
+            }
+        }
+        evaluated
+    }
+}
+
 impl TireSlave {
     /// Build the slave at rest (t = 0, q = 0) with the inputs at their defaults and the pressure
     /// at the reference pressure p0 of the parameters.
@@ -1663,99 +1804,52 @@ impl TireSlave {
             ),
             None => (np, np),
         };
-        // One branch-free pass per 16 stations over [lo, hi): u_r, u̇_r and w, then the
-        // bound cache, δ, pressure, slip, tanh and the station loads (selects, no branches;
-        // lanes past hi are not candidates and keep their state). Vector compilations: trig
-        // values by recurrence from the table's cos φ, sin φ rows; baseline: from the table
-        // (its results are the committed reference; same per-station sums either way).
-        const W: usize = 2 * kern::LANES;
         let tt = self.tt.get();
         let (a_ur, a_vr, a_w) = (&self.a_ur[..kc], &self.a_vr[..kc], &self.a_w[..kc]);
+        let mut st = Stations {
+            delta,
+            press,
+            ur_last,
+            drift_at,
+            c_qr,
+            c_qt,
+            c_en,
+            gap,
+            dhs,
+            inv_sinp,
+            sinp,
+            cosp,
+            wt,
+            tt,
+            pp,
+            a_ur,
+            a_vr,
+            a_w,
+            law: Law {
+                kt,
+                ct,
+                mu,
+                ireg,
+                om,
+                vframe,
+                r,
+                dr,
+            },
+        };
+        // passes of 16 stations; one of 24 where 17..24 are left (the usual ~20-station patch:
+        // 24 lanes instead of 32)
         let mut evaluated = 0u64;
-        for j0 in (lo..hi).step_by(W) {
-            let (c1, s1) = (&tt[pp..2 * pp], &tt[2 * pp..3 * pp]);
-            let (u, v, wv) = if F && wide {
-                kern::trig_eval16::<F>(c1, s1, j0, a_ur, a_vr, a_w)
-            } else if F {
-                kern::trig_eval16_narrow::<F>(c1, s1, j0, a_ur, a_vr, a_w)
+        let mut j0 = lo;
+        while j0 < hi {
+            if hi - j0 > 16 && hi - j0 <= 24 {
+                evaluated += st.pass::<F, 24>(j0, wide, modal);
+                j0 += 24;
             } else {
-                let (u0, u1) = (
-                    kern::col8::<F>(tt, pp, j0, a_ur),
-                    kern::col8::<F>(tt, pp, j0 + kern::LANES, a_ur),
-                );
-                let (v0, w0) = kern::col8x2::<F>(tt, pp, j0, a_vr, a_w);
-                let (v1, w1) = kern::col8x2::<F>(tt, pp, j0 + kern::LANES, a_vr, a_w);
-                let (mut u, mut v, mut wv) = ([0.0; W], [0.0; W], [0.0; W]);
-                u[..kern::LANES].copy_from_slice(&u0);
-                u[kern::LANES..].copy_from_slice(&u1);
-                v[..kern::LANES].copy_from_slice(&v0);
-                v[kern::LANES..].copy_from_slice(&v1);
-                wv[..kern::LANES].copy_from_slice(&w0);
-                wv[kern::LANES..].copy_from_slice(&w1);
-                (u, v, wv)
-            };
-            // fixed-length views (no bounds checks in the lane loop, which vectorises)
-            let s = j0..j0 + W;
-            let dl: &mut [f64; W] = (&mut delta[s.clone()]).try_into().unwrap();
-            let pr: &mut [f64; W] = (&mut press[s.clone()]).try_into().unwrap();
-            let ul: &mut [f64; W] = (&mut ur_last[s.clone()]).try_into().unwrap();
-            let da: &mut [f64; W] = (&mut drift_at[s.clone()]).try_into().unwrap();
-            let qr: &mut [f64; W] = (&mut c_qr[s.clone()]).try_into().unwrap();
-            let qt: &mut [f64; W] = (&mut c_qt[s.clone()]).try_into().unwrap();
-            let en: &mut [f64; W] = (&mut c_en[s.clone()]).try_into().unwrap();
-            let g: &[f64; W] = gap[s.clone()].try_into().unwrap();
-            let dh: &[f64; W] = dhs[s.clone()].try_into().unwrap();
-            let is: &[f64; W] = inv_sinp[s.clone()].try_into().unwrap();
-            let sp: &[f64; W] = sinp[s.clone()].try_into().unwrap();
-            let cp: &[f64; W] = cosp[s.clone()].try_into().unwrap();
-            let ww: &[f64; W] = wt[s].try_into().unwrap();
-            // baseline: tanh and the loads in lane loops of their own (only then does its
-            // tanh vectorise); vector compilations: all in one loop (measured faster)
-            let (mut xs, mut ps) = ([0.0; W], [0.0; W]);
-            for i in 0..W {
-                let c = dl[i] > 0.0;
-                evaluated += c as u64;
-                let ur = u[i];
-                if modal {
-                    // the bound chains along hot-path states only (a_ur_prev is one of them)
-                    ul[i] = if c { ur } else { ul[i] };
-                    da[i] = if c { dr } else { da[i] };
-                }
-                let d = if c { ur + g[i] } else { dl[i] };
-                dl[i] = d;
-                // no `if` around the expensive parts (LLVM would turn it into a branch and
-                // the loop would stay scalar): off-contact stations get p = 0 by a 0/1
-                // factor (exact for the others), hence zero loads; δ⁺ zeroes the energy
-                let on = (d > 0.0) as u8 as f64;
-                let vr = v[i];
-                // δ̇ at the fixed station: u̇_r − ḣ/sinφ, ḣ = h'(X)·v (road moving under the tyre)
-                let ddelta = vr - dh[i] * vframe * is[i];
-                let p = (kt * d + ct * ddelta).max(0.0) * on;
-                pr[i] = p;
-                let dp = d.max(0.0);
-                en[i] = 0.5 * kt * dp * dp * ww[i];
-                let vslip = vframe - sp[i] * (om * (r + ur) + wv[i]) + cp[i] * vr;
-                if F {
-                    // friction saturation tanh(v_slip/v_reg) and the loads
-                    let fr = -mu * p * kern::tanh::<F>(vslip * ireg);
-                    qr[i] = (-p + fr * cp[i]) * ww[i];
-                    qt[i] = (-fr * sp[i]) * ww[i];
-                } else {
-                    (xs[i], ps[i]) = (vslip * ireg, p);
-                }
-            }
-            if !F {
-                let mut th = [0.0; W];
-                for i in 0..W {
-                    th[i] = kern::tanh::<F>(xs[i]);
-                }
-                for i in 0..W {
-                    let (p, fr) = (ps[i], -mu * ps[i] * th[i]);
-                    qr[i] = (-p + fr * cp[i]) * ww[i];
-                    qt[i] = (-fr * sp[i]) * ww[i];
-                }
+                evaluated += st.pass::<F, 16>(j0, wide, modal);
+                j0 += 16;
             }
         }
+        let (delta, c_qr, c_qt, c_en) = (st.delta, st.c_qr, st.c_qt, st.c_en);
         self.station_eval_count += evaluated;
         // contact stations: δ > 0 (an excluded station's δ is its bound ≤ 0)
         let (clo, chi) = match delta[lo..hi].iter().position(|&d| d > 0.0) {
