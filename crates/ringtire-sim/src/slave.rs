@@ -544,16 +544,6 @@ impl Stations<'_> {
     /// either way, and the same for any W). Returns the number of candidates evaluated.
     #[inline(always)]
     fn pass<const F: bool, const W: usize>(&mut self, j0: usize, wide: bool, modal: bool) -> u64 {
-        let Law {
-            kt,
-            ct,
-            mu,
-            ireg,
-            om,
-            vframe,
-            r,
-            dr,
-        } = self.law;
         let (tt, pp) = (self.tt, self.pp);
         let (a_ur, a_vr, a_w) = (self.a_ur, self.a_vr, self.a_w);
         let (c1, s1) = (&tt[pp..2 * pp], &tt[2 * pp..3 * pp]);
@@ -587,55 +577,96 @@ impl Stations<'_> {
         let sp: &[f64; W] = self.sinp[s.clone()].try_into().unwrap();
         let cp: &[f64; W] = self.cosp[s.clone()].try_into().unwrap();
         let ww: &[f64; W] = self.wt[s].try_into().unwrap();
-        let mut evaluated = 0u64;
-        // baseline: tanh and the loads in lane loops of their own (only then does its
-        // tanh vectorise); vector compilations: all in one loop (measured faster)
-        let (mut xs, mut ps) = ([0.0; W], [0.0; W]);
-        for i in 0..W {
-            let c = dl[i] > 0.0;
-            evaluated += c as u64;
-            let ur = u[i];
-            if modal {
-                // the bound chains along hot-path states only (a_ur_prev is one of them)
-                ul[i] = if c { ur } else { ul[i] };
-                da[i] = if c { dr } else { da[i] };
-            }
-            let d = if c { ur + g[i] } else { dl[i] };
-            dl[i] = d;
-            // no `if` around the expensive parts (LLVM would turn it into a branch and
-            // the loop would stay scalar): off-contact stations get p = 0 by a 0/1
-            // factor (exact for the others), hence zero loads; δ⁺ zeroes the energy
-            let on = (d > 0.0) as u8 as f64;
-            let vr = v[i];
-            // δ̇ at the fixed station: u̇_r − ḣ/sinφ, ḣ = h'(X)·v (road moving under the tyre)
-            let ddelta = vr - dh[i] * vframe * is[i];
-            let p = (kt * d + ct * ddelta).max(0.0) * on;
-            pr[i] = p;
-            let dp = d.max(0.0);
-            en[i] = 0.5 * kt * dp * dp * ww[i];
-            let vslip = vframe - sp[i] * (om * (r + ur) + wv[i]) + cp[i] * vr;
-            if F {
-                // friction saturation tanh(v_slip/v_reg) and the loads
-                let fr = -mu * p * kern::tanh::<F>(vslip * ireg);
-                qr[i] = (-p + fr * cp[i]) * ww[i];
-                qt[i] = (-fr * sp[i]) * ww[i];
-            } else {
-                (xs[i], ps[i]) = (vslip * ireg, p);
-            }
-        }
-        if !F {
-            let mut th = [0.0; W];
-            for i in 0..W {
-                th[i] = kern::tanh::<F>(xs[i]);
-            }
-            for i in 0..W {
-                let (p, fr) = (ps[i], -mu * ps[i] * th[i]);
-                qr[i] = (-p + fr * cp[i]) * ww[i];
-                qt[i] = (-fr * sp[i]) * ww[i];
-            }
-        }
-        evaluated
+        lanes::<F, W>(
+            &u, &v, &wv, dl, pr, ul, da, qr, qt, en, g, dh, is, sp, cp, ww, self.law, modal,
+        )
     }
+}
+
+/// The lane loop of [`Stations::pass`]. A function of its own so that the arrays are
+/// parameters: `&mut` parameters are `noalias` for LLVM (struct fields are not), otherwise
+/// the vectorised loop starts with runtime overlap checks of every pair of its 16 arrays
+/// (~8 % of the sub-step).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn lanes<const F: bool, const W: usize>(
+    u: &[f64; W],
+    v: &[f64; W],
+    wv: &[f64; W],
+    dl: &mut [f64; W],
+    pr: &mut [f64; W],
+    ul: &mut [f64; W],
+    da: &mut [f64; W],
+    qr: &mut [f64; W],
+    qt: &mut [f64; W],
+    en: &mut [f64; W],
+    g: &[f64; W],
+    dh: &[f64; W],
+    is: &[f64; W],
+    sp: &[f64; W],
+    cp: &[f64; W],
+    ww: &[f64; W],
+    law: Law,
+    modal: bool,
+) -> u64 {
+    let Law {
+        kt,
+        ct,
+        mu,
+        ireg,
+        om,
+        vframe,
+        r,
+        dr,
+    } = law;
+    let mut evaluated = 0u64;
+    // baseline: tanh and the loads in lane loops of their own (only then does its
+    // tanh vectorise); vector compilations: all in one loop (measured faster)
+    let (mut xs, mut ps) = ([0.0; W], [0.0; W]);
+    for i in 0..W {
+        let c = dl[i] > 0.0;
+        evaluated += c as u64;
+        let ur = u[i];
+        if modal {
+            // the bound chains along hot-path states only (a_ur_prev is one of them)
+            ul[i] = if c { ur } else { ul[i] };
+            da[i] = if c { dr } else { da[i] };
+        }
+        let d = if c { ur + g[i] } else { dl[i] };
+        dl[i] = d;
+        // no `if` around the expensive parts (LLVM would turn it into a branch and
+        // the loop would stay scalar): off-contact stations get p = 0 by a 0/1
+        // factor (exact for the others), hence zero loads; δ⁺ zeroes the energy
+        let on = (d > 0.0) as u8 as f64;
+        let vr = v[i];
+        // δ̇ at the fixed station: u̇_r − ḣ/sinφ, ḣ = h'(X)·v (road moving under the tyre)
+        let ddelta = vr - dh[i] * vframe * is[i];
+        let p = (kt * d + ct * ddelta).max(0.0) * on;
+        pr[i] = p;
+        let dp = d.max(0.0);
+        en[i] = 0.5 * kt * dp * dp * ww[i];
+        let vslip = vframe - sp[i] * (om * (r + ur) + wv[i]) + cp[i] * vr;
+        if F {
+            // friction saturation tanh(v_slip/v_reg) and the loads
+            let fr = -mu * p * kern::tanh::<F>(vslip * ireg);
+            qr[i] = (-p + fr * cp[i]) * ww[i];
+            qt[i] = (-fr * sp[i]) * ww[i];
+        } else {
+            (xs[i], ps[i]) = (vslip * ireg, p);
+        }
+    }
+    if !F {
+        let mut th = [0.0; W];
+        for i in 0..W {
+            th[i] = kern::tanh::<F>(xs[i]);
+        }
+        for i in 0..W {
+            let (p, fr) = (ps[i], -mu * ps[i] * th[i]);
+            qr[i] = (-p + fr * cp[i]) * ww[i];
+            qt[i] = (-fr * sp[i]) * ww[i];
+        }
+    }
+    evaluated
 }
 
 impl TireSlave {
