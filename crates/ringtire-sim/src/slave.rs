@@ -1714,10 +1714,10 @@ impl TireSlave {
     /// w, δ, pressure, slip, tanh, station loads); projection of the contact range.
     #[inline(always)]
     fn contact_forces<const F: bool>(&mut self, modal: bool) {
-        self.q_r.fill(0.0);
-        self.q_t.fill(0.0);
         self.contact_energy = 0.0;
         if !self.cfg.contact.enabled {
+            self.q_r.fill(0.0);
+            self.q_t.fill(0.0);
             self.delta.fill(f64::NEG_INFINITY);
             self.press.fill(0.0);
             return;
@@ -1910,6 +1910,10 @@ impl TireSlave {
                 &mut self.q_r,
                 &mut self.q_t,
             );
+        } else {
+            // (the projection overwrites all kp coefficients)
+            self.q_r.fill(0.0);
+            self.q_t.fill(0.0);
         }
     }
 
