@@ -397,7 +397,7 @@ pub struct TireSlave {
     trig: Aligned,
     /// the same table by harmonic rows (`tt[k·pp + j]`, row length pp = P + 16, zero padded);
     /// the vector compilations read only its cos φ, sin φ rows (u_r, u̇_r, w by recurrence,
-    /// 16 stations per pass), the baseline all of it
+    /// 16 or 24 stations per pass), the baseline all of it
     tt: Aligned,
     pp: usize,
     /// sensor trig rows by harmonic: `sens_tt[k·16 + i]` (16 sensors = two 8-lane passes)
@@ -1710,8 +1710,9 @@ impl TireSlave {
 
     /// Station loop: fills q_r, q_t (generalised coefficients), δ and the pressure. In
     /// phases, each a straight loop that vectorises: gather the belt coefficients; road gap per
-    /// station; skip bound; one pass per 16 stations over the range the bound leaves (u_r, u̇_r,
-    /// w, δ, pressure, slip, tanh, station loads); projection of the contact range.
+    /// station; skip bound; one pass per 16 stations (24 for a 17..24 remainder) over the range
+    /// the bound leaves (u_r, u̇_r, w, δ, pressure, slip, tanh, station loads); projection of
+    /// the contact range.
     #[inline(always)]
     fn contact_forces<const F: bool>(&mut self, modal: bool) {
         self.contact_energy = 0.0;
