@@ -430,6 +430,8 @@ pub struct TireSlave {
     /// per station: road gap R + (R − h_j)/sin φ_j and road slope h'(X_j) of this evaluation
     gap: Vec<f64>,
     dhs: Vec<f64>,
+    /// (road height, road slope) bits the flat-road `gap`, `dhs` were computed for
+    flat_key: Option<(u64, u64)>,
     /// station loads per unit length along e_r, e_θ times the weight (N), and the tread
     /// energy ½k_t δ² times the weight (J), of this evaluation (pp long)
     c_qr: Vec<f64>,
@@ -965,6 +967,7 @@ impl TireSlave {
             press: vec![0.0; pp],
             gap,
             dhs: vec![0.0; pp],
+            flat_key: None,
             c_qr: vec![0.0; pp],
             c_qt: vec![0.0; pp],
             c_en: vec![0.0; pp],
@@ -1401,7 +1404,17 @@ impl TireSlave {
     }
 
     /// Station gaps R + (R − h_j)/sin φ_j of the flat road, h_j = road_height + tan(slope)·x_j.
+    /// Recomputed only when the road inputs changed (they rarely do; the gaps are otherwise
+    /// constant, and the road is fixed by the configuration).
     fn flat_gaps(&mut self) {
+        let key = (
+            self.inputs.road_height_m.to_bits(),
+            self.inputs.road_slope_rad.to_bits(),
+        );
+        if self.flat_key == Some(key) {
+            return;
+        }
+        self.flat_key = Some(key);
         let r = self.cfg.params.geometry.belt_radius_m;
         let slope = self.inputs.road_slope_rad.tan();
         for j in 0..self.phi.len() {
