@@ -9,8 +9,8 @@
 //! used. They differ at round-off level only (AVX2 and AVX-512 agree bit for bit: same
 //! operation order). The baseline never calls `mul_add`: without hardware FMA that is a libm
 //! call. Why `unsafe` appears in this crate (beside the FMI layer's FFI): calling a
-//! `#[target_feature]` function is `unsafe`; the three dispatch points in `slave.rs` and
-//! [`fma_peak_gflops`] call them only below [`crate::Kernels::available`] (runtime CPUID), which
+//! `#[target_feature]` function is `unsafe`; the dispatch points in `slave.rs` (step, reference
+//! step, deferred outputs, x = V z) and [`fma_peak_gflops`] call them only below [`crate::Kernels::available`] (runtime CPUID), which
 //! is the whole soundness argument. No intrinsics with pointers, no raw memory access.
 //!
 //! Patterns that keep LLVM's vectoriser at full width (checked on the generated code): partial
