@@ -148,25 +148,70 @@ pub fn col8<const F: bool>(tt: &[f64], ld: usize, j0: usize, a: &[f64]) -> [f64;
     out
 }
 
-/// [`trig_eval_w`] as passes of 4 stations (W a multiple of 4): for AVX2 (16 ymm registers; a
-/// 16-station pass spills there), measured 1.25 → 0.99 µs per N = 16 sub-step. The same
-/// arithmetic per station.
+/// The trig values [`trig_eval_w`] generates, as a table by harmonic rows: `tr[k·pp + j]` =
+/// the recurrence's cos nφ_j (k = 2n − 1) and sin nφ_j (k = 2n), row 0 = 1, for the stations
+/// j < `c1.len()` ≤ pp (`c1 = cos φ_j`, `s1 = sin φ_j`); zero beyond. The same fused
+/// operations, so the same bits (`mul_add` is correctly rounded with or without hardware FMA).
+pub fn trig_rec_rows(c1: &[f64], s1: &[f64], kc: usize, pp: usize) -> Vec<f64> {
+    let mut tr = vec![0.0; kc * pp];
+    for (j, (&c, &s)) in c1.iter().zip(s1).enumerate() {
+        tr[j] = 1.0;
+        let (mut cm, mut sm, mut cn, mut sn) = (1.0, 0.0, c, s);
+        for n in 1..=kc / 2 {
+            tr[(2 * n - 1) * pp + j] = cn;
+            tr[2 * n * pp + j] = sn;
+            let (cp, sp) = ((2.0 * c).mul_add(cn, -cm), (2.0 * c).mul_add(sn, -sm));
+            (cm, sm, cn, sn) = (cn, sn, cp, sp);
+        }
+    }
+    tr
+}
+
+/// [`trig_eval_w`] at the 8 stations j..j + 8 from the table [`trig_rec_rows`] (`tr`, rows of
+/// `pp`): for AVX2, where loading the trig values beats generating them (the recurrence is a
+/// dependent FMA chain, and the 16 ymm registers allowed it only 4 stations per coefficient
+/// broadcast; here 8, the 12 sums in registers). Per harmonic the cos row feeds the three cos
+/// sums, then the sin row the sin sums. The same values and the same sums in the same order:
+/// bit-identical to [`trig_eval_w`].
 #[inline(always)]
-pub fn trig_eval_narrow<const F: bool, const W: usize>(
-    c1: &[f64],
-    s1: &[f64],
-    j0: usize,
+pub fn trig_tab8<const F: bool>(
+    tr: &[f64],
+    pp: usize,
+    j: usize,
     a: &[f64],
     b: &[f64],
     c: &[f64],
-) -> ([f64; W], [f64; W], [f64; W]) {
-    const P: usize = 4;
-    let (mut u, mut v, mut w) = ([0.0; W], [0.0; W], [0.0; W]);
-    for h in 0..W / P {
-        let (uh, vh, wh) = trig_eval_w::<F, P>(c1, s1, j0 + h * P, a, b, c);
-        u[h * P..(h + 1) * P].copy_from_slice(&uh);
-        v[h * P..(h + 1) * P].copy_from_slice(&vh);
-        w[h * P..(h + 1) * P].copy_from_slice(&wh);
+) -> ([f64; LANES], [f64; LANES], [f64; LANES]) {
+    const P: usize = LANES;
+    let (mut oa, mut ob, mut oc) = ([a[0]; P], [b[0]; P], [c[0]; P]);
+    let (mut pa, mut pb, mut pc) = ([0.0; P], [0.0; P], [0.0; P]);
+    let m = 2 * (a.len() / 2);
+    let (a2, b2, c2) = (&a[1..m + 1], &b[1..m + 1], &c[1..m + 1]);
+    let mut o = pp + j;
+    for ((ak, bk), ck) in a2
+        .chunks_exact(2)
+        .zip(b2.chunks_exact(2))
+        .zip(c2.chunks_exact(2))
+    {
+        let cr: &[f64; P] = tr[o..o + P].try_into().unwrap();
+        for i in 0..P {
+            oa[i] = mla::<F>(ak[0], cr[i], oa[i]);
+            ob[i] = mla::<F>(bk[0], cr[i], ob[i]);
+            oc[i] = mla::<F>(ck[0], cr[i], oc[i]);
+        }
+        let sr: &[f64; P] = tr[o + pp..o + pp + P].try_into().unwrap();
+        for i in 0..P {
+            pa[i] = mla::<F>(ak[1], sr[i], pa[i]);
+            pb[i] = mla::<F>(bk[1], sr[i], pb[i]);
+            pc[i] = mla::<F>(ck[1], sr[i], pc[i]);
+        }
+        o += 2 * pp;
+    }
+    let (mut u, mut v, mut w) = ([0.0; P], [0.0; P], [0.0; P]);
+    for i in 0..P {
+        u[i] = oa[i] + pa[i];
+        v[i] = ob[i] + pb[i];
+        w[i] = oc[i] + pc[i];
     }
     (u, v, w)
 }
@@ -208,8 +253,9 @@ pub fn trig_eval_wide<const F: bool, const W: usize>(
 /// per harmonic. Its round-off grows like n·ε/|sin φ| (≈ 1e-13 for sin 256φ on the widest
 /// contact window, |sin φ| ≥ 0.07; see the test). Cos and sin terms go to separate sums (one FMA per chain and
 /// harmonic: these values sit on the sub-step's critical path). `a.len() = b.len() =
-/// c.len() = 2N + 1`; `c1`, `s1` at least j0 + W long. Used by the vector compilations only
-/// (the baseline keeps the table: its results are the committed reference).
+/// c.len() = 2N + 1`; `c1`, `s1` at least j0 + W long. Used by AVX-512 (AVX2 reads the same
+/// values from [`trig_rec_rows`]; the baseline keeps the table: its results are the committed
+/// reference).
 #[inline(always)]
 pub fn trig_eval_w<const F: bool, const W: usize>(
     c1: &[f64],
@@ -329,9 +375,11 @@ pub fn col8x2<const F: bool>(
 /// harmonics in lanes, the station sum in registers: chunks of 32 harmonics per pass over the
 /// stations (eight independent FMA chains) while more than 48 are left, then the rest (8..48)
 /// in one pass (a separate 8-wide pass would be two FMA chains, latency-bound); each lane sums
-/// the stations in order (the result does not depend on the chunking). Overwrites `q_r`,
-/// `q_t` (length kp).
+/// the stations in order (the result does not depend on the chunking). `!wide` (AVX2, 16 ymm
+/// registers: a 40-harmonic pass keeps its 20 sums on the stack): chunks of at most 24
+/// harmonics (12 sums). Overwrites `q_r`, `q_t` (length kp).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn project<const F: bool>(
     trig: &[f64],
     kp: usize,
@@ -340,9 +388,29 @@ pub fn project<const F: bool>(
     qt: &[f64],
     q_r: &mut [f64],
     q_t: &mut [f64],
+    wide: bool,
 ) {
     let (qr, qt) = (&qr[js.clone()], &qt[js.clone()]);
     let mut c = 0;
+    if !wide {
+        // 24 while more than 32 are left, then 32 as 16 + 16 (an 8-wide pass is latency-bound)
+        while kp - c > 4 * LANES {
+            project_w::<F, { 3 * LANES }>(trig, kp, js.start, c, qr, qt, q_r, q_t);
+            c += 3 * LANES;
+        }
+        let j0 = js.start;
+        match (kp - c) / LANES {
+            4 => {
+                project_w::<F, { 2 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t);
+                project_w::<F, { 2 * LANES }>(trig, kp, j0, c + 2 * LANES, qr, qt, q_r, q_t);
+            }
+            3 => project_w::<F, { 3 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t),
+            2 => project_w::<F, { 2 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t),
+            1 => project_w::<F, LANES>(trig, kp, j0, c, qr, qt, q_r, q_t),
+            _ => {}
+        }
+        return;
+    }
     while kp - c > 6 * LANES {
         project_w::<F, { 4 * LANES }>(trig, kp, js.start, c, qr, qt, q_r, q_t);
         c += 4 * LANES;
@@ -591,12 +659,18 @@ mod tests {
         for (w, phi) in windows.iter().enumerate() {
             let mut worst = [0.0f64; 3];
             let (c1, s1): (Vec<f64>, Vec<f64>) = phi.iter().map(|p| (p.cos(), p.sin())).unzip();
+            let pp = c1.len() + 3;
+            let tr = trig_rec_rows(&c1, &s1, kc, pp);
             for j0 in [0usize, 3, 16] {
                 let (ua, ub, uc) = trig_eval_w::<true, 24>(&c1, &s1, j0, &a, &b, &c);
                 let (va, _, _) = trig_eval_w::<false, 24>(&c1, &s1, j0, &a, &b, &c);
-                // the narrow form and other widths do the same arithmetic per station
-                let h = trig_eval_narrow::<true, 24>(&c1, &s1, j0, &a, &b, &c);
-                assert!(h.0 == ua && h.1 == ub && h.2 == uc);
+                // the table form and other widths do the same arithmetic per station
+                for k in 0..3 {
+                    let h = trig_tab8::<true>(&tr, pp, j0 + 8 * k, &a, &b, &c);
+                    let s = 8 * k..8 * k + 8;
+                    assert!(h.0[..] == ua[s.clone()] && h.1[..] == ub[s.clone()]);
+                    assert!(h.2[..] == uc[s]);
+                }
                 let h = trig_eval_wide::<true, 24>(&c1, &s1, j0, &a, &b, &c);
                 assert!(h.0 == ua && h.1 == ub && h.2 == uc);
                 let h = trig_eval_w::<true, 16>(&c1, &s1, j0, &a, &b, &c);
@@ -641,26 +715,36 @@ mod tests {
                 assert!((gb[i] - eb).abs() < 1e-13);
             }
         }
-        // every chunk width of `project` (32 while > 48 are left, then 8..48), both compilations
+        // every chunk width of `project` (32 while > 48 are left, then 8..48; AVX2: at most 24),
+        // both compilations
         for kp in [8usize, 16, 24, 32, 40, 48, 56, 72, 136] {
             let trig: Vec<f64> = (0..kp * 6).map(|i| (i as f64 * 0.17).sin()).collect();
             let (qr, qt): (Vec<f64>, Vec<f64>) =
                 (0..6).map(|j| (j as f64 - 2.5, 0.3 * j as f64)).unzip();
             for js in [1..5, 0..6, 2..5, 3..4] {
                 for fused in [false, true] {
-                    let (mut pr, mut pt) = (vec![9.0; kp], vec![9.0; kp]);
-                    if fused {
-                        project::<true>(&trig, kp, js.clone(), &qr, &qt, &mut pr, &mut pt);
-                    } else {
-                        project::<false>(&trig, kp, js.clone(), &qr, &qt, &mut pr, &mut pt);
-                    }
-                    for k in 0..kp {
-                        let er: f64 = js.clone().map(|j| qr[j] * trig[j * kp + k]).sum();
-                        let et: f64 = js.clone().map(|j| qt[j] * trig[j * kp + k]).sum();
-                        assert!(
-                            (pr[k] - er).abs() < 1e-13 && (pt[k] - et).abs() < 1e-13,
-                            "kp {kp}, {js:?}, {fused}, k {k}"
-                        );
+                    let mut prev: Option<(Vec<f64>, Vec<f64>)> = None;
+                    for wide in [true, false] {
+                        let (mut pr, mut pt) = (vec![9.0; kp], vec![9.0; kp]);
+                        let (r, t) = (&mut pr, &mut pt);
+                        if fused {
+                            project::<true>(&trig, kp, js.clone(), &qr, &qt, r, t, wide);
+                        } else {
+                            project::<false>(&trig, kp, js.clone(), &qr, &qt, r, t, wide);
+                        }
+                        // the chunking does not change any lane's sum
+                        if let Some((r0, t0)) = &prev {
+                            assert!(*r0 == pr && *t0 == pt, "kp {kp}, {js:?}: chunkings differ");
+                        }
+                        for k in 0..kp {
+                            let er: f64 = js.clone().map(|j| qr[j] * trig[j * kp + k]).sum();
+                            let et: f64 = js.clone().map(|j| qt[j] * trig[j * kp + k]).sum();
+                            assert!(
+                                (pr[k] - er).abs() < 1e-13 && (pt[k] - et).abs() < 1e-13,
+                                "kp {kp}, {js:?}, {fused}, k {k}"
+                            );
+                        }
+                        prev = Some((pr, pt));
                     }
                 }
             }

@@ -411,9 +411,12 @@ pub struct TireSlave {
     w: Vec<f64>,
     trig: Aligned,
     /// the same table by harmonic rows (`tt[k·pp + j]`, row length pp = P + 16, zero padded);
-    /// the vector compilations read only its cos φ, sin φ rows (u_r, u̇_r, w by recurrence,
-    /// 16 or 24 stations per pass), the baseline all of it
+    /// AVX-512 reads only its cos φ, sin φ rows (u_r, u̇_r, w by recurrence, 16 or 24 stations
+    /// per pass), the baseline all of it
     tt: Aligned,
+    /// the recurrence's trig values in the layout of `tt` (AVX2: u_r, u̇_r, w from this table,
+    /// the same bits as the recurrence)
+    tr: Aligned,
     pp: usize,
     /// sensor trig rows by harmonic: `sens_tt[k·16 + i]` (16 sensors = two 8-lane passes)
     sens_tt: Vec<f64>,
@@ -545,6 +548,7 @@ struct Stations<'a> {
     cosp: &'a [f64],
     wt: &'a [f64],
     tt: &'a [f64],
+    tr: &'a [f64],
     pp: usize,
     a_ur: &'a [f64],
     a_vr: &'a [f64],
@@ -555,19 +559,29 @@ struct Stations<'a> {
 impl Stations<'_> {
     /// One branch-free pass over the W stations j0..j0 + W (W a multiple of 8, j0 + W ≤ pp):
     /// u_r, u̇_r and w, then the bound cache, δ, pressure, slip, tanh and the station loads
-    /// (selects, no branches; lanes that are not candidates keep their state). Vector
-    /// compilations: trig values by recurrence from the table's cos φ, sin φ rows; baseline:
-    /// from the table (its results are the committed reference; same per-station sums
-    /// either way, and the same for any W). Returns the number of candidates evaluated.
+    /// (selects, no branches; lanes that are not candidates keep their state). AVX-512: trig
+    /// values by recurrence from the table's cos φ, sin φ rows; AVX2: the same values from
+    /// `tr`, 8 stations per lane loop; baseline: from the table (its results are the
+    /// committed reference; same per-station sums either way, and the same for any W).
+    /// Returns the number of candidates evaluated.
     #[inline(always)]
     fn pass<const F: bool, const W: usize>(&mut self, j0: usize, wide: bool, modal: bool) -> u64 {
         let (tt, pp) = (self.tt, self.pp);
         let (a_ur, a_vr, a_w) = (self.a_ur, self.a_vr, self.a_w);
         let (c1, s1) = (&tt[pp..2 * pp], &tt[2 * pp..3 * pp]);
-        let (u, v, wv) = if F && wide {
+        if F && !wide {
+            // AVX2: trig values from the table, 8 stations at a time straight into their lane
+            // loop (no pass's results held in registers across the next one)
+            let mut evaluated = 0;
+            for h in 0..W / kern::LANES {
+                let j = j0 + h * kern::LANES;
+                let (u, v, wv) = kern::trig_tab8::<F>(self.tr, pp, j, a_ur, a_vr, a_w);
+                evaluated += self.loads::<F, { kern::LANES }>(j, &u, &v, &wv, modal);
+            }
+            return evaluated;
+        }
+        let (u, v, wv) = if F {
             kern::trig_eval_wide::<F, W>(c1, s1, j0, a_ur, a_vr, a_w)
-        } else if F {
-            kern::trig_eval_narrow::<F, W>(c1, s1, j0, a_ur, a_vr, a_w)
         } else {
             let (mut u, mut v, mut wv) = ([0.0; W], [0.0; W], [0.0; W]);
             for h in 0..W / kern::LANES {
@@ -579,6 +593,19 @@ impl Stations<'_> {
             }
             (u, v, wv)
         };
+        self.loads::<F, W>(j0, &u, &v, &wv, modal)
+    }
+
+    /// The lane loop at the W stations j0..j0 + W given u_r, u̇_r and w there.
+    #[inline(always)]
+    fn loads<const F: bool, const W: usize>(
+        &mut self,
+        j0: usize,
+        u: &[f64; W],
+        v: &[f64; W],
+        wv: &[f64; W],
+        modal: bool,
+    ) -> u64 {
         // fixed-length views (no bounds checks in the lane loop, which vectorises)
         let s = j0..j0 + W;
         let dl: &mut [f64; W] = (&mut self.delta[s.clone()]).try_into().unwrap();
@@ -595,7 +622,7 @@ impl Stations<'_> {
         let cp: &[f64; W] = self.cosp[s.clone()].try_into().unwrap();
         let ww: &[f64; W] = self.wt[s].try_into().unwrap();
         lanes::<F, W>(
-            &u, &v, &wv, dl, pr, ul, da, qr, qt, en, g, dh, is, sp, cp, ww, self.law, modal,
+            u, v, wv, dl, pr, ul, da, qr, qt, en, g, dh, is, sp, cp, ww, self.law, modal,
         )
     }
 }
@@ -963,6 +990,12 @@ impl TireSlave {
             w,
             trig: Aligned::from_slice(&trig),
             tt: Aligned::from_slice(&tt),
+            tr: Aligned::from_slice(&kern::trig_rec_rows(
+                &tt[pp..2 * pp],
+                &tt[2 * pp..3 * pp],
+                kc,
+                pp,
+            )),
             pp,
             sens_tt,
             load_trig,
@@ -1949,7 +1982,7 @@ impl TireSlave {
             ),
             None => (np, np),
         };
-        let tt = self.tt.get();
+        let (tt, tr) = (self.tt.get(), self.tr.get());
         let (a_ur, a_vr, a_w) = (&self.a_ur[..kc], &self.a_vr[..kc], &self.a_w[..kc]);
         let mut st = Stations {
             delta,
@@ -1966,6 +1999,7 @@ impl TireSlave {
             cosp,
             wt,
             tt,
+            tr,
             pp,
             a_ur,
             a_vr,
@@ -2023,6 +2057,7 @@ impl TireSlave {
                 c_qt,
                 &mut self.q_r,
                 &mut self.q_t,
+                wide,
             );
         } else {
             // (the projection overwrites all kp coefficients)
