@@ -627,6 +627,28 @@ impl Stations<'_> {
     }
 }
 
+/// First index and last index + 1 of the entries > 0 of `d` (length a multiple of 8; None if
+/// there are none): whole 8-entry chunks skipped by a vectorised max, a scalar search only
+/// inside the first and the last chunk that holds one.
+#[inline(always)]
+fn positive_range(d: &[f64]) -> Option<(usize, usize)> {
+    // max by select (`maxpd`; a NaN entry is skipped, not positive)
+    let any = |ch: &[f64]| {
+        let mut m = [f64::NEG_INFINITY; kern::LANES];
+        for (i, x) in ch.iter().enumerate() {
+            let k = i % kern::LANES;
+            m[k] = if *x > m[k] { *x } else { m[k] };
+        }
+        m.iter().any(|&x| x > 0.0)
+    };
+    let l = kern::LANES;
+    let cf = d.chunks_exact(l).position(any)?;
+    let lo = l * cf + d[l * cf..].iter().position(|&x| x > 0.0)?;
+    let cb = d.chunks_exact(l).rposition(any)?;
+    let hi = l * cb + 1 + d[l * cb..l * cb + l].iter().rposition(|&x| x > 0.0)?;
+    Some((lo, hi))
+}
+
 /// The lane loop of [`Stations::pass`]. A function of its own so that the arrays are
 /// parameters: `&mut` parameters are `noalias` for LLVM (struct fields are not), otherwise
 /// the vectorised loop starts with runtime overlap checks of every pair of its 16 arrays
@@ -1947,7 +1969,7 @@ impl TireSlave {
         // Station arrays are pp long; the padding stations j ≥ np have gap = δ = −∞.
         let pp = self.pp;
         let dr = self.drift;
-        // 32 vector registers (AVX-512): one 16-station trig pass; AVX2: four of 4
+        // 32 vector registers (AVX-512): one 16-station trig pass; AVX2: blocks of 8
         let wide = self.kernels == Kernels::Avx512;
         let delta = &mut self.delta[..pp];
         let press = &mut self.press[..pp];
@@ -1975,13 +1997,8 @@ impl TireSlave {
             delta[np..].fill(f64::NEG_INFINITY);
         }
         press.fill(0.0);
-        let (lo, hi) = match delta[..np].iter().position(|&d| d > 0.0) {
-            Some(l) => (
-                l,
-                np - delta[..np].iter().rev().position(|&d| d > 0.0).unwrap_or(0),
-            ),
-            None => (np, np),
-        };
+        // (δ at the padding stations np.. is −∞)
+        let (lo, hi) = positive_range(&delta[..kern::padded(np)]).unwrap_or((np, np));
         let (tt, tr) = (self.tt.get(), self.tr.get());
         let (a_ur, a_vr, a_w) = (&self.a_ur[..kc], &self.a_vr[..kc], &self.a_w[..kc]);
         let mut st = Stations {
@@ -2030,25 +2047,22 @@ impl TireSlave {
         }
         let (delta, c_qr, c_qt, c_en) = (st.delta, st.c_qr, st.c_qt, st.c_en);
         self.station_eval_count += evaluated;
-        // contact stations: δ > 0 (an excluded station's δ is its bound ≤ 0)
-        let (clo, chi) = match delta[lo..hi].iter().position(|&d| d > 0.0) {
-            Some(l) => (
-                lo + l,
-                hi - delta[lo..hi]
-                    .iter()
-                    .rev()
-                    .position(|&d| d > 0.0)
-                    .unwrap_or(0),
-            ),
+        // contact stations: δ > 0 (an excluded station's δ is its bound ≤ 0, and so is every
+        // station from hi on up to the padding's −∞)
+        let (clo, chi) = match positive_range(&delta[lo..lo + kern::padded(hi - lo)]) {
+            Some((l, h)) => (lo + l, lo + h),
             None => (np, 0),
         };
         if clo < chi {
-            // in station order (exact zeros between contact stations)
-            let mut e = 0.0;
-            for x in &c_en[clo..chi] {
-                e += x;
+            // in station order (exact zeros between contact stations); only the outputs read
+            // it, and they evaluate the contact off the hot path
+            if !modal {
+                let mut e = 0.0;
+                for x in &c_en[clo..chi] {
+                    e += x;
+                }
+                self.contact_energy = e;
             }
-            self.contact_energy = e;
             kern::project::<F>(
                 self.trig.get(),
                 kp,
@@ -2869,5 +2883,28 @@ impl DMatrixExt {
         let y = l.solve_lower_triangular(&ks)?;
         let z = l.solve_lower_triangular(&y.transpose())?;
         Some((&z + z.transpose()) * 0.5)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn positive_range_matches_a_search_from_both_ends() {
+        // patterns of 24 entries: each bit set → positive, else 0, −∞ or NaN in turn
+        for pat in [
+            0u32, 1, 0x80_0000, 0x81, 0x100, 0xff00, 0x0f_f0f0, 0xff_ffff, 0x1_0001,
+        ] {
+            let d: Vec<f64> = (0..24)
+                .map(|i| match (pat >> i & 1, i % 3) {
+                    (1, _) => 1e-9 * (i + 1) as f64,
+                    (_, 0) => 0.0,
+                    (_, 1) => f64::NEG_INFINITY,
+                    _ => f64::NAN,
+                })
+                .collect();
+            let lo = d.iter().position(|&x| x > 0.0);
+            let e = lo.map(|l| (l, 24 - d.iter().rev().position(|&x| x > 0.0).unwrap()));
+            assert_eq!(super::positive_range(&d), e, "{pat:x}");
+        }
     }
 }
