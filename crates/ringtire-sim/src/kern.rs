@@ -150,10 +150,11 @@ pub fn col8<const F: bool>(tt: &[f64], ld: usize, j0: usize, a: &[f64]) -> [f64;
 
 /// The trig values [`trig_eval_w`] generates, as a table by harmonic rows: `tr[k·pp + j]` =
 /// the recurrence's cos nφ_j (k = 2n − 1) and sin nφ_j (k = 2n), row 0 = 1, for the stations
-/// j < `c1.len()` ≤ pp (`c1 = cos φ_j`, `s1 = sin φ_j`); zero beyond. The same fused
-/// operations, so the same bits (`mul_add` is correctly rounded with or without hardware FMA).
+/// j < `c1.len()` ≤ pp (`c1 = cos φ_j`, `s1 = sin φ_j`); zero beyond, and one zero row kc
+/// more (row windows of [`trig_tab8`] need no bounds check). The same fused operations, so the
+/// same bits (`mul_add` is correctly rounded with or without hardware FMA).
 pub fn trig_rec_rows(c1: &[f64], s1: &[f64], kc: usize, pp: usize) -> Vec<f64> {
-    let mut tr = vec![0.0; kc * pp];
+    let mut tr = vec![0.0; (kc + 1) * pp];
     for (j, (&c, &s)) in c1.iter().zip(s1).enumerate() {
         tr[j] = 1.0;
         let (mut cm, mut sm, mut cn, mut sn) = (1.0, 0.0, c, s);
@@ -187,25 +188,30 @@ pub fn trig_tab8<const F: bool>(
     let (mut pa, mut pb, mut pc) = ([0.0; P], [0.0; P], [0.0; P]);
     let m = 2 * (a.len() / 2);
     let (a2, b2, c2) = (&a[1..m + 1], &b[1..m + 1], &c[1..m + 1]);
-    let mut o = pp + j;
-    for ((ak, bk), ck) in a2
+    // rows 2n − 1 and 2n from station j on, as one window of 2·pp per harmonic (the checks
+    // below are then loop-invariant; a window per harmonic by `split_at` measured worse:
+    // register moves and spills in the loop)
+    assert!(pp >= P);
+    let rows = tr[pp + j..pp + j + m * pp].chunks_exact(2 * pp);
+    for (((ak, bk), ck), rw) in a2
         .chunks_exact(2)
         .zip(b2.chunks_exact(2))
         .zip(c2.chunks_exact(2))
+        .zip(rows)
     {
-        let cr: &[f64; P] = tr[o..o + P].try_into().unwrap();
+        let (cw, sw) = rw.split_at(pp);
+        let cr: &[f64; P] = cw[..P].try_into().unwrap();
         for i in 0..P {
             oa[i] = mla::<F>(ak[0], cr[i], oa[i]);
             ob[i] = mla::<F>(bk[0], cr[i], ob[i]);
             oc[i] = mla::<F>(ck[0], cr[i], oc[i]);
         }
-        let sr: &[f64; P] = tr[o + pp..o + pp + P].try_into().unwrap();
+        let sr: &[f64; P] = sw[..P].try_into().unwrap();
         for i in 0..P {
             pa[i] = mla::<F>(ak[1], sr[i], pa[i]);
             pb[i] = mla::<F>(bk[1], sr[i], pb[i]);
             pc[i] = mla::<F>(ck[1], sr[i], pc[i]);
         }
-        o += 2 * pp;
     }
     let (mut u, mut v, mut w) = ([0.0; P], [0.0; P], [0.0; P]);
     for i in 0..P {
