@@ -576,7 +576,7 @@ impl Stations<'_> {
             for h in 0..W / kern::LANES {
                 let j = j0 + h * kern::LANES;
                 let (u, v, wv) = kern::trig_tab8::<F>(self.tr, pp, j, a_ur, a_vr, a_w);
-                evaluated += self.loads::<F, { kern::LANES }>(j, &u, &v, &wv, modal);
+                evaluated += self.loads::<F, { kern::LANES }, true>(j, &u, &v, &wv, modal);
             }
             return evaluated;
         }
@@ -593,12 +593,13 @@ impl Stations<'_> {
             }
             (u, v, wv)
         };
-        self.loads::<F, W>(j0, &u, &v, &wv, modal)
+        self.loads::<F, W, false>(j0, &u, &v, &wv, modal)
     }
 
-    /// The lane loop at the W stations j0..j0 + W given u_r, u̇_r and w there.
+    /// The lane loop at the W stations j0..j0 + W given u_r, u̇_r and w there (`S`: tanh in a
+    /// loop of its own, see [`lanes`]).
     #[inline(always)]
-    fn loads<const F: bool, const W: usize>(
+    fn loads<const F: bool, const W: usize, const S: bool>(
         &mut self,
         j0: usize,
         u: &[f64; W],
@@ -621,7 +622,7 @@ impl Stations<'_> {
         let sp: &[f64; W] = self.sinp[s.clone()].try_into().unwrap();
         let cp: &[f64; W] = self.cosp[s.clone()].try_into().unwrap();
         let ww: &[f64; W] = self.wt[s].try_into().unwrap();
-        lanes::<F, W>(
+        lanes::<F, W, S>(
             u, v, wv, dl, pr, ul, da, qr, qt, en, g, dh, is, sp, cp, ww, self.law, modal,
         )
     }
@@ -655,7 +656,7 @@ fn positive_range(d: &[f64]) -> Option<(usize, usize)> {
 /// (~8 % of the sub-step).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn lanes<const F: bool, const W: usize>(
+fn lanes<const F: bool, const W: usize, const S: bool>(
     u: &[f64; W],
     v: &[f64; W],
     wv: &[f64; W],
@@ -687,7 +688,8 @@ fn lanes<const F: bool, const W: usize>(
     } = law;
     let mut evaluated = 0u64;
     // baseline: tanh and the loads in lane loops of their own (only then does its
-    // tanh vectorise); vector compilations: all in one loop (measured faster)
+    // tanh vectorise); AVX-512: all in one loop (measured faster); AVX2 (`S`, 8 stations):
+    // split as the baseline (measured slightly faster: the short tanh loop's chains overlap)
     let (mut xs, mut ps) = ([0.0; W], [0.0; W]);
     for i in 0..W {
         let c = dl[i] > 0.0;
@@ -712,7 +714,7 @@ fn lanes<const F: bool, const W: usize>(
         let dp = d.max(0.0);
         en[i] = 0.5 * kt * dp * dp * ww[i];
         let vslip = vframe - sp[i] * (om * (r + ur) + wv[i]) + cp[i] * vr;
-        if F {
+        if F && !S {
             // friction saturation tanh(v_slip/v_reg) and the loads
             let fr = -mu * p * kern::tanh::<F>(vslip * ireg);
             qr[i] = (-p + fr * cp[i]) * ww[i];
@@ -721,7 +723,7 @@ fn lanes<const F: bool, const W: usize>(
             (xs[i], ps[i]) = (vslip * ireg, p);
         }
     }
-    if !F {
+    if !F || S {
         let mut th = [0.0; W];
         for i in 0..W {
             th[i] = kern::tanh::<F>(xs[i]);
