@@ -411,9 +411,12 @@ pub struct TireSlave {
     w: Vec<f64>,
     trig: Aligned,
     /// the same table by harmonic rows (`tt[k·pp + j]`, row length pp = P + 16, zero padded);
-    /// the vector compilations read only its cos φ, sin φ rows (u_r, u̇_r, w by recurrence,
-    /// 16 or 24 stations per pass), the baseline all of it
+    /// AVX-512 reads only its cos φ, sin φ rows (u_r, u̇_r, w by recurrence, 16 or 24 stations
+    /// per pass), the baseline all of it
     tt: Aligned,
+    /// the recurrence's trig values in the layout of `tt` (AVX2: u_r, u̇_r, w from this table,
+    /// the same bits as the recurrence)
+    tr: Aligned,
     pp: usize,
     /// sensor trig rows by harmonic: `sens_tt[k·16 + i]` (16 sensors = two 8-lane passes)
     sens_tt: Vec<f64>,
@@ -545,6 +548,7 @@ struct Stations<'a> {
     cosp: &'a [f64],
     wt: &'a [f64],
     tt: &'a [f64],
+    tr: &'a [f64],
     pp: usize,
     a_ur: &'a [f64],
     a_vr: &'a [f64],
@@ -555,19 +559,29 @@ struct Stations<'a> {
 impl Stations<'_> {
     /// One branch-free pass over the W stations j0..j0 + W (W a multiple of 8, j0 + W ≤ pp):
     /// u_r, u̇_r and w, then the bound cache, δ, pressure, slip, tanh and the station loads
-    /// (selects, no branches; lanes that are not candidates keep their state). Vector
-    /// compilations: trig values by recurrence from the table's cos φ, sin φ rows; baseline:
-    /// from the table (its results are the committed reference; same per-station sums
-    /// either way, and the same for any W). Returns the number of candidates evaluated.
+    /// (selects, no branches; lanes that are not candidates keep their state). AVX-512: trig
+    /// values by recurrence from the table's cos φ, sin φ rows; AVX2: the same values from
+    /// `tr`, 8 stations per lane loop; baseline: from the table (its results are the
+    /// committed reference; same per-station sums either way, and the same for any W).
+    /// Returns the number of candidates evaluated.
     #[inline(always)]
     fn pass<const F: bool, const W: usize>(&mut self, j0: usize, wide: bool, modal: bool) -> u64 {
         let (tt, pp) = (self.tt, self.pp);
         let (a_ur, a_vr, a_w) = (self.a_ur, self.a_vr, self.a_w);
         let (c1, s1) = (&tt[pp..2 * pp], &tt[2 * pp..3 * pp]);
-        let (u, v, wv) = if F && wide {
+        if F && !wide {
+            // AVX2: trig values from the table, 8 stations at a time straight into their lane
+            // loop (no pass's results held in registers across the next one)
+            let mut evaluated = 0;
+            for h in 0..W / kern::LANES {
+                let j = j0 + h * kern::LANES;
+                let (u, v, wv) = kern::trig_tab8::<F>(self.tr, pp, j, a_ur, a_vr, a_w);
+                evaluated += self.loads::<F, { kern::LANES }, true>(j, &u, &v, &wv, modal);
+            }
+            return evaluated;
+        }
+        let (u, v, wv) = if F {
             kern::trig_eval_wide::<F, W>(c1, s1, j0, a_ur, a_vr, a_w)
-        } else if F {
-            kern::trig_eval_narrow::<F, W>(c1, s1, j0, a_ur, a_vr, a_w)
         } else {
             let (mut u, mut v, mut wv) = ([0.0; W], [0.0; W], [0.0; W]);
             for h in 0..W / kern::LANES {
@@ -579,6 +593,20 @@ impl Stations<'_> {
             }
             (u, v, wv)
         };
+        self.loads::<F, W, false>(j0, &u, &v, &wv, modal)
+    }
+
+    /// The lane loop at the W stations j0..j0 + W given u_r, u̇_r and w there (`S`: tanh in a
+    /// loop of its own, see [`lanes`]).
+    #[inline(always)]
+    fn loads<const F: bool, const W: usize, const S: bool>(
+        &mut self,
+        j0: usize,
+        u: &[f64; W],
+        v: &[f64; W],
+        wv: &[f64; W],
+        modal: bool,
+    ) -> u64 {
         // fixed-length views (no bounds checks in the lane loop, which vectorises)
         let s = j0..j0 + W;
         let dl: &mut [f64; W] = (&mut self.delta[s.clone()]).try_into().unwrap();
@@ -594,10 +622,32 @@ impl Stations<'_> {
         let sp: &[f64; W] = self.sinp[s.clone()].try_into().unwrap();
         let cp: &[f64; W] = self.cosp[s.clone()].try_into().unwrap();
         let ww: &[f64; W] = self.wt[s].try_into().unwrap();
-        lanes::<F, W>(
-            &u, &v, &wv, dl, pr, ul, da, qr, qt, en, g, dh, is, sp, cp, ww, self.law, modal,
+        lanes::<F, W, S>(
+            u, v, wv, dl, pr, ul, da, qr, qt, en, g, dh, is, sp, cp, ww, self.law, modal,
         )
     }
+}
+
+/// First index and last index + 1 of the entries > 0 of `d` (length a multiple of 8; None if
+/// there are none): whole 8-entry chunks skipped by a vectorised max, a scalar search only
+/// inside the first and the last chunk that holds one.
+#[inline(always)]
+fn positive_range(d: &[f64]) -> Option<(usize, usize)> {
+    // max by select (`maxpd`; a NaN entry is skipped, not positive)
+    let any = |ch: &[f64]| {
+        let mut m = [f64::NEG_INFINITY; kern::LANES];
+        for (i, x) in ch.iter().enumerate() {
+            let k = i % kern::LANES;
+            m[k] = if *x > m[k] { *x } else { m[k] };
+        }
+        m.iter().any(|&x| x > 0.0)
+    };
+    let l = kern::LANES;
+    let cf = d.chunks_exact(l).position(any)?;
+    let lo = l * cf + d[l * cf..].iter().position(|&x| x > 0.0)?;
+    let cb = d.chunks_exact(l).rposition(any)?;
+    let hi = l * cb + 1 + d[l * cb..l * cb + l].iter().rposition(|&x| x > 0.0)?;
+    Some((lo, hi))
 }
 
 /// The lane loop of [`Stations::pass`]. A function of its own so that the arrays are
@@ -606,7 +656,7 @@ impl Stations<'_> {
 /// (~8 % of the sub-step).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn lanes<const F: bool, const W: usize>(
+fn lanes<const F: bool, const W: usize, const S: bool>(
     u: &[f64; W],
     v: &[f64; W],
     wv: &[f64; W],
@@ -638,7 +688,8 @@ fn lanes<const F: bool, const W: usize>(
     } = law;
     let mut evaluated = 0u64;
     // baseline: tanh and the loads in lane loops of their own (only then does its
-    // tanh vectorise); vector compilations: all in one loop (measured faster)
+    // tanh vectorise); AVX-512: all in one loop (measured faster); AVX2 (`S`, 8 stations):
+    // split as the baseline (measured slightly faster: the short tanh loop's chains overlap)
     let (mut xs, mut ps) = ([0.0; W], [0.0; W]);
     for i in 0..W {
         let c = dl[i] > 0.0;
@@ -663,7 +714,7 @@ fn lanes<const F: bool, const W: usize>(
         let dp = d.max(0.0);
         en[i] = 0.5 * kt * dp * dp * ww[i];
         let vslip = vframe - sp[i] * (om * (r + ur) + wv[i]) + cp[i] * vr;
-        if F {
+        if F && !S {
             // friction saturation tanh(v_slip/v_reg) and the loads
             let fr = -mu * p * kern::tanh::<F>(vslip * ireg);
             qr[i] = (-p + fr * cp[i]) * ww[i];
@@ -672,7 +723,7 @@ fn lanes<const F: bool, const W: usize>(
             (xs[i], ps[i]) = (vslip * ireg, p);
         }
     }
-    if !F {
+    if !F || S {
         let mut th = [0.0; W];
         for i in 0..W {
             th[i] = kern::tanh::<F>(xs[i]);
@@ -963,6 +1014,12 @@ impl TireSlave {
             w,
             trig: Aligned::from_slice(&trig),
             tt: Aligned::from_slice(&tt),
+            tr: Aligned::from_slice(&kern::trig_rec_rows(
+                &tt[pp..2 * pp],
+                &tt[2 * pp..3 * pp],
+                kc,
+                pp,
+            )),
             pp,
             sens_tt,
             load_trig,
@@ -1914,7 +1971,7 @@ impl TireSlave {
         // Station arrays are pp long; the padding stations j ≥ np have gap = δ = −∞.
         let pp = self.pp;
         let dr = self.drift;
-        // 32 vector registers (AVX-512): one 16-station trig pass; AVX2: four of 4
+        // 32 vector registers (AVX-512): one 16-station trig pass; AVX2: blocks of 8
         let wide = self.kernels == Kernels::Avx512;
         let delta = &mut self.delta[..pp];
         let press = &mut self.press[..pp];
@@ -1942,14 +1999,9 @@ impl TireSlave {
             delta[np..].fill(f64::NEG_INFINITY);
         }
         press.fill(0.0);
-        let (lo, hi) = match delta[..np].iter().position(|&d| d > 0.0) {
-            Some(l) => (
-                l,
-                np - delta[..np].iter().rev().position(|&d| d > 0.0).unwrap_or(0),
-            ),
-            None => (np, np),
-        };
-        let tt = self.tt.get();
+        // (δ at the padding stations np.. is −∞)
+        let (lo, hi) = positive_range(&delta[..kern::padded(np)]).unwrap_or((np, np));
+        let (tt, tr) = (self.tt.get(), self.tr.get());
         let (a_ur, a_vr, a_w) = (&self.a_ur[..kc], &self.a_vr[..kc], &self.a_w[..kc]);
         let mut st = Stations {
             delta,
@@ -1966,6 +2018,7 @@ impl TireSlave {
             cosp,
             wt,
             tt,
+            tr,
             pp,
             a_ur,
             a_vr,
@@ -1996,25 +2049,22 @@ impl TireSlave {
         }
         let (delta, c_qr, c_qt, c_en) = (st.delta, st.c_qr, st.c_qt, st.c_en);
         self.station_eval_count += evaluated;
-        // contact stations: δ > 0 (an excluded station's δ is its bound ≤ 0)
-        let (clo, chi) = match delta[lo..hi].iter().position(|&d| d > 0.0) {
-            Some(l) => (
-                lo + l,
-                hi - delta[lo..hi]
-                    .iter()
-                    .rev()
-                    .position(|&d| d > 0.0)
-                    .unwrap_or(0),
-            ),
+        // contact stations: δ > 0 (an excluded station's δ is its bound ≤ 0, and so is every
+        // station from hi on up to the padding's −∞)
+        let (clo, chi) = match positive_range(&delta[lo..lo + kern::padded(hi - lo)]) {
+            Some((l, h)) => (lo + l, lo + h),
             None => (np, 0),
         };
         if clo < chi {
-            // in station order (exact zeros between contact stations)
-            let mut e = 0.0;
-            for x in &c_en[clo..chi] {
-                e += x;
+            // in station order (exact zeros between contact stations); only the outputs read
+            // it, and they evaluate the contact off the hot path
+            if !modal {
+                let mut e = 0.0;
+                for x in &c_en[clo..chi] {
+                    e += x;
+                }
+                self.contact_energy = e;
             }
-            self.contact_energy = e;
             kern::project::<F>(
                 self.trig.get(),
                 kp,
@@ -2023,6 +2073,7 @@ impl TireSlave {
                 c_qt,
                 &mut self.q_r,
                 &mut self.q_t,
+                wide,
             );
         } else {
             // (the projection overwrites all kp coefficients)
@@ -2834,5 +2885,28 @@ impl DMatrixExt {
         let y = l.solve_lower_triangular(&ks)?;
         let z = l.solve_lower_triangular(&y.transpose())?;
         Some((&z + z.transpose()) * 0.5)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn positive_range_matches_a_search_from_both_ends() {
+        // patterns of 24 entries: each bit set → positive, else 0, −∞ or NaN in turn
+        for pat in [
+            0u32, 1, 0x80_0000, 0x81, 0x100, 0xff00, 0x0f_f0f0, 0xff_ffff, 0x1_0001,
+        ] {
+            let d: Vec<f64> = (0..24)
+                .map(|i| match (pat >> i & 1, i % 3) {
+                    (1, _) => 1e-9 * (i + 1) as f64,
+                    (_, 0) => 0.0,
+                    (_, 1) => f64::NEG_INFINITY,
+                    _ => f64::NAN,
+                })
+                .collect();
+            let lo = d.iter().position(|&x| x > 0.0);
+            let e = lo.map(|l| (l, 24 - d.iter().rev().position(|&x| x > 0.0).unwrap()));
+            assert_eq!(super::positive_range(&d), e, "{pat:x}");
+        }
     }
 }
