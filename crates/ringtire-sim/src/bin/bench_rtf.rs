@@ -46,7 +46,8 @@ fn roll(s: &mut TireSlave, t: f64, v: f64, z: f64) {
 /// the 6 belt rows of V giving u_r, u̇_r, w (n = 0: 3), the 2×2 rotations (3 per state) and
 /// V⁻¹Γ0 f; the contact: the skip drift (3 K), the bound (3 per station), u_r, u̇_r and w at the
 /// evaluated stations (2 flops per coefficient each, + 2 per coefficient for the Chebyshev trig
-/// recurrence; vector compilations), ~60 for pressure, slip and tanh at the contact stations,
+/// recurrence in the AVX-512 compilation; AVX2 reads the recurrence's values from a table and
+/// the baseline from its sin/cos table), ~60 for pressure, slip and tanh at the contact stations,
 /// and the projection of q_r, q_t.
 fn flops(s: &mut TireSlave, n: usize, evaluated: f64) -> (f64, usize) {
     let mut f = 0.0;
@@ -61,7 +62,12 @@ fn flops(s: &mut TireSlave, n: usize, evaluated: f64) -> (f64, usize) {
     let p = s.station_angles().len() as f64;
     let pc = s.station_pressures().iter().filter(|&&x| x > 0.0).count();
     let c = pc as f64;
-    f += 3.0 * kc + 3.0 * p + 8.0 * evaluated * kc + 60.0 * c + 4.0 * c * kc;
+    let per_coef = if s.kernels() == Kernels::Avx512 {
+        8.0
+    } else {
+        6.0
+    };
+    f += 3.0 * kc + 3.0 * p + per_coef * evaluated * kc + 60.0 * c + 4.0 * c * kc;
     (f, pc)
 }
 
