@@ -173,7 +173,7 @@ pub fn trig_rec_rows(c1: &[f64], s1: &[f64], kc: usize, pp: usize) -> Vec<f64> {
 /// dependent FMA chain, and the 16 ymm registers allowed it only 4 stations per coefficient
 /// broadcast; here 8, the 12 sums in registers). Per harmonic the cos row feeds the three cos
 /// sums, then the sin row the sin sums. The same values and the same sums in the same order:
-/// bit-identical to [`trig_eval_w`].
+/// bit-identical to [`trig_eval_w`]. Requires j + 8 ≤ pp (a window inside one table row).
 #[inline(always)]
 pub fn trig_tab8<const F: bool>(
     tr: &[f64],
@@ -191,7 +191,7 @@ pub fn trig_tab8<const F: bool>(
     // rows 2n − 1 and 2n from station j on, as one window of 2·pp per harmonic (the checks
     // below are then loop-invariant; a window per harmonic by `split_at` measured worse:
     // register moves and spills in the loop)
-    assert!(pp >= P);
+    assert!(j + P <= pp, "stations {j}..{} outside a row of {pp}", j + P);
     let rows = tr[pp + j..pp + j + m * pp].chunks_exact(2 * pp);
     for (((ak, bk), ck), rw) in a2
         .chunks_exact(2)
@@ -381,8 +381,8 @@ pub fn col8x2<const F: bool>(
 /// harmonics in lanes, the station sum in registers: chunks of 32 harmonics per pass over the
 /// stations (eight independent FMA chains) while more than 48 are left, then the rest (8..48)
 /// in one pass (a separate 8-wide pass would be two FMA chains, latency-bound); each lane sums
-/// the stations in order (the result does not depend on the chunking). `!wide` (AVX2, 16 ymm
-/// registers: a 40-harmonic pass keeps its 20 sums on the stack): chunks of at most 24
+/// the stations in order (the result does not depend on the chunking). `!wide` (AVX2 and the
+/// baseline; on AVX2's 16 ymm registers a 40-harmonic pass keeps its 20 sums on the stack): chunks of at most 24
 /// harmonics (12 sums). Overwrites `q_r`, `q_t` (length kp).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]

@@ -466,6 +466,8 @@ pub struct TireSlave {
     rk: Vec<f64>,
     aug: Vec<f64>,
     scratch: ExpmScratch,
+    /// tread energy ½k_t δ² of the last contact evaluation off the hot path (J; 0 after a
+    /// hot-path one): read only by the detail outputs, which evaluate the contact first
     contact_energy: f64,
     station_eval_count: u64,
     /// use the contact skip bound on the hot path (switchable for the equivalence test)
@@ -633,15 +635,18 @@ impl Stations<'_> {
 /// inside the first and the last chunk that holds one.
 #[inline(always)]
 fn positive_range(d: &[f64]) -> Option<(usize, usize)> {
-    // max by select (`maxpd`; a NaN entry is skipped, not positive)
-    let any = |ch: &[f64]| {
+    // max by select (`maxpd`; a NaN entry is skipped, not positive); a fn, not a closure, as
+    // the kernels' rule is
+    #[inline(always)]
+    fn any(ch: &[f64]) -> bool {
         let mut m = [f64::NEG_INFINITY; kern::LANES];
         for (i, x) in ch.iter().enumerate() {
             let k = i % kern::LANES;
             m[k] = if *x > m[k] { *x } else { m[k] };
         }
         m.iter().any(|&x| x > 0.0)
-    };
+    }
+    debug_assert!(d.len().is_multiple_of(kern::LANES), "length {} not padded", d.len());
     let l = kern::LANES;
     let cf = d.chunks_exact(l).position(any)?;
     let lo = l * cf + d[l * cf..].iter().position(|&x| x > 0.0)?;
@@ -2056,8 +2061,8 @@ impl TireSlave {
             None => (np, 0),
         };
         if clo < chi {
-            // in station order (exact zeros between contact stations); only the outputs read
-            // it, and they evaluate the contact off the hot path
+            // in station order (exact zeros between contact stations); only the detail outputs
+            // read it, after their own evaluation off the hot path
             if !modal {
                 let mut e = 0.0;
                 for x in &c_en[clo..chi] {
@@ -2892,11 +2897,23 @@ impl DMatrixExt {
 mod tests {
     #[test]
     fn positive_range_matches_a_search_from_both_ends() {
-        // patterns of 24 entries: each bit set → positive, else 0, −∞ or NaN in turn
-        for pat in [
-            0u32, 1, 0x80_0000, 0x81, 0x100, 0xff00, 0x0f_f0f0, 0xff_ffff, 0x1_0001,
-        ] {
-            let d: Vec<f64> = (0..24)
+        // patterns of n entries: each bit set → positive, else 0, −∞ or NaN in turn
+        for (n, pat) in [8usize, 16, 24, 32].into_iter().flat_map(|n| {
+            [
+                0u32,
+                1,
+                0x80_0000,
+                0x81,
+                0x100,
+                0xff00,
+                0x0f_f0f0,
+                0xff_ffff,
+                0x1_0001,
+                1 << 31,
+            ]
+            .map(|p| (n, if n < 32 { p & ((1 << n) - 1) } else { p }))
+        }) {
+            let d: Vec<f64> = (0..n)
                 .map(|i| match (pat >> i & 1, i % 3) {
                     (1, _) => 1e-9 * (i + 1) as f64,
                     (_, 0) => 0.0,
@@ -2905,8 +2922,8 @@ mod tests {
                 })
                 .collect();
             let lo = d.iter().position(|&x| x > 0.0);
-            let e = lo.map(|l| (l, 24 - d.iter().rev().position(|&x| x > 0.0).unwrap()));
-            assert_eq!(super::positive_range(&d), e, "{pat:x}");
+            let e = lo.map(|l| (l, n - d.iter().rev().position(|&x| x > 0.0).unwrap()));
+            assert_eq!(super::positive_range(&d), e, "{n} {pat:x}");
         }
     }
 }
