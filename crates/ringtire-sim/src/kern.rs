@@ -10,8 +10,9 @@
 //! operation order). The baseline never calls `mul_add`: without hardware FMA that is a libm
 //! call. Why `unsafe` appears in this crate (beside the FMI layer's FFI): calling a
 //! `#[target_feature]` function is `unsafe`; the dispatch points in `slave.rs` (step, reference
-//! step, deferred outputs, x = V z) and [`fma_peak_gflops`] call them only below [`crate::Kernels::available`] (runtime CPUID), which
-//! is the whole soundness argument. No intrinsics with pointers, no raw memory access.
+//! step, deferred outputs, x = V z) and [`fma_peak_gflops`] call them only below
+//! [`crate::Kernels::available`] (runtime CPUID), which is the whole soundness argument. No
+//! intrinsics with pointers, no raw memory access.
 //!
 //! Patterns that keep LLVM's vectoriser at full width (checked on the generated code): partial
 //! sums as separately named `[f64; 8]` arrays (indexed nested arrays or a reference picked at
@@ -257,11 +258,11 @@ pub fn trig_eval_wide<const F: bool, const W: usize>(
 /// `cos(n+1)φ = 2cos φ·cos nφ − cos(n−1)φ` (the same for sin) from `c1 = cos φ_j`,
 /// `s1 = sin φ_j`: no table streamed, one FMA per value, so the recurrence chain is one FMA
 /// per harmonic. Its round-off grows like n·ε/|sin φ| (≈ 1e-13 for sin 256φ on the widest
-/// contact window, |sin φ| ≥ 0.07; see the test). Cos and sin terms go to separate sums (one FMA per chain and
-/// harmonic: these values sit on the sub-step's critical path). `a.len() = b.len() =
-/// c.len() = 2N + 1`; `c1`, `s1` at least j0 + W long. Used by AVX-512 (AVX2 reads the same
-/// values from [`trig_rec_rows`]; the baseline keeps the table: its results are the committed
-/// reference).
+/// contact window, |sin φ| ≥ 0.07; see the test). Cos and sin terms go to separate sums
+/// (one FMA per chain and harmonic: these values sit on the sub-step's critical path).
+/// `a.len() = b.len() = c.len() = 2N + 1`; `c1`, `s1` at least j0 + W long. Used by AVX-512
+/// (AVX2 reads the same values from [`trig_rec_rows`]; the baseline keeps the table: its
+/// results are the committed reference).
 #[inline(always)]
 pub fn trig_eval_w<const F: bool, const W: usize>(
     c1: &[f64],
@@ -382,8 +383,8 @@ pub fn col8x2<const F: bool>(
 /// stations (eight independent FMA chains) while more than 48 are left, then the rest (8..48)
 /// in one pass (a separate 8-wide pass would be two FMA chains, latency-bound); each lane sums
 /// the stations in order (the result does not depend on the chunking). `!wide` (AVX2 and the
-/// baseline; on AVX2's 16 ymm registers a 40-harmonic pass keeps its 20 sums on the stack): chunks of at most 24
-/// harmonics (12 sums). Overwrites `q_r`, `q_t` (length kp).
+/// baseline; on AVX2's 16 ymm registers a 40-harmonic pass keeps its 20 sums on the stack):
+/// chunks of at most 24 harmonics (12 sums). Overwrites `q_r`, `q_t` (length kp).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn project<const F: bool>(
@@ -397,35 +398,29 @@ pub fn project<const F: bool>(
     wide: bool,
 ) {
     let (qr, qt) = (&qr[js.clone()], &qt[js.clone()]);
+    let j0 = js.start;
     let mut c = 0;
-    if !wide {
-        // 24 while more than 32 are left, then 32 as 16 + 16 (an 8-wide pass is latency-bound)
+    // wide: 32 while more than 48 are left; AVX2 and baseline: 24 while more than 32 are left
+    if wide {
+        while kp - c > 6 * LANES {
+            project_w::<F, { 4 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t);
+            c += 4 * LANES;
+        }
+    } else {
         while kp - c > 4 * LANES {
-            project_w::<F, { 3 * LANES }>(trig, kp, js.start, c, qr, qt, q_r, q_t);
+            project_w::<F, { 3 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t);
             c += 3 * LANES;
         }
-        let j0 = js.start;
-        match (kp - c) / LANES {
-            4 => {
-                project_w::<F, { 2 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t);
-                project_w::<F, { 2 * LANES }>(trig, kp, j0, c + 2 * LANES, qr, qt, q_r, q_t);
-            }
-            3 => project_w::<F, { 3 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t),
-            2 => project_w::<F, { 2 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t),
-            1 => project_w::<F, LANES>(trig, kp, j0, c, qr, qt, q_r, q_t),
-            _ => {}
-        }
-        return;
     }
-    while kp - c > 6 * LANES {
-        project_w::<F, { 4 * LANES }>(trig, kp, js.start, c, qr, qt, q_r, q_t);
-        c += 4 * LANES;
-    }
-    let j0 = js.start;
+    // the rest in one pass (5, 6 chunks: wide only), 32 as 16 + 16 when not wide
     match (kp - c) / LANES {
         6 => project_w::<F, { 6 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t),
         5 => project_w::<F, { 5 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t),
-        4 => project_w::<F, { 4 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t),
+        4 if wide => project_w::<F, { 4 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t),
+        4 => {
+            project_w::<F, { 2 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t);
+            project_w::<F, { 2 * LANES }>(trig, kp, j0, c + 2 * LANES, qr, qt, q_r, q_t);
+        }
         3 => project_w::<F, { 3 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t),
         2 => project_w::<F, { 2 * LANES }>(trig, kp, j0, c, qr, qt, q_r, q_t),
         1 => project_w::<F, LANES>(trig, kp, j0, c, qr, qt, q_r, q_t),

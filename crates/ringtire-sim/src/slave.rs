@@ -646,7 +646,11 @@ fn positive_range(d: &[f64]) -> Option<(usize, usize)> {
         }
         m.iter().any(|&x| x > 0.0)
     }
-    debug_assert!(d.len().is_multiple_of(kern::LANES), "length {} not padded", d.len());
+    debug_assert!(
+        d.len().is_multiple_of(kern::LANES),
+        "length {} not padded",
+        d.len()
+    );
     let l = kern::LANES;
     let cf = d.chunks_exact(l).position(any)?;
     let lo = l * cf + d[l * cf..].iter().position(|&x| x > 0.0)?;
