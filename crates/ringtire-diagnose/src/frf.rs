@@ -12,7 +12,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::error::DiagnoseError;
 use crate::model::TireModel;
-use crate::table::{Frf, Measured, ModalRow, same};
+use crate::table::{Frf, Measured, ModalRow};
 
 /// Damping ratio used for the FRF: the median of the finite measured ones, else 0.03.
 pub fn damping_for(rows: &[ModalRow]) -> f64 {
@@ -118,24 +118,44 @@ pub fn compare(
 pub struct FrfIdentification {
     /// Operating points (pressure, speed) identified separately.
     pub operating_points: usize,
-    /// Poles selected by the stabilisation diagram.
+    /// Modes identified (selected by the stabilisation and significant).
     pub poles: usize,
     /// Labelled (n, family known) modes kept for the diagnosis.
     pub labelled: usize,
-    /// Poles dropped because their shape could not be labelled.
+    /// Modes dropped because their shape could not be labelled (n or family unknown).
     pub unlabelled: usize,
+    /// Pole chains the selection rejected (too few orders, replaced, out of band, duplicate,
+    /// insignificant), summed over the operating points.
+    pub dropped_chains: usize,
+    /// Relative 1-σ identification uncertainty of the kept frequencies: the rms over the
+    /// labelled modes of freq_std_hz / freq_hz (scatter of each mode's poles over the model
+    /// orders, `ringtire_ident::stabilization::SelectedPole::freq_std_hz`).
+    pub freq_rel_std: f64,
+    /// Per operating point: found / labelled / dropped (`ringtire_ident::ema::EmaSummary`).
+    pub summaries: Vec<ringtire_ident::ema::EmaSummary>,
+}
+
+impl FrfIdentification {
+    /// Relative frequency noise of the FRF-derived table: the test-to-test `repeatability`
+    /// (independent of the identification) and the identification uncertainty
+    /// [`Self::freq_rel_std`] added in quadrature.
+    pub fn table_noise(&self, repeatability: f64) -> f64 {
+        repeatability.hypot(self.freq_rel_std)
+    }
 }
 
 /// FRF input: every operating point of `sets` through the identification module
-/// (`ringtire_ident::ema::identify`: LSCE / LSCF / pLSCF poles, stabilisation, LSFD shapes,
+/// (`ringtire_ident::ema::identify_all`: LSCE / LSCF / pLSCF poles, stabilisation, LSFD shapes,
 /// labels) into a modal table, plus the belt-radial drive-point FRF of each standing operating
 /// point (converted to receptance |H|/ω^k, m/N) for the measured-vs-model overlays. Unlabelled
-/// poles are dropped and counted (the diagnosis compares labelled modes).
+/// modes are dropped and counted (the diagnosis compares labelled modes). Rows are sorted by
+/// pressure, speed and frequency, the FRFs by pressure: the result does not depend on how the
+/// operating points are spread over files (one file per pressure or one file with all).
 pub fn measured_from_frfs(
     sets: &[ringtire_ident::frf::FrfSet],
     opts: &ringtire_ident::ema::EmaOptions,
 ) -> Result<(Measured, FrfIdentification), DiagnoseError> {
-    use ringtire_ident::frf::{Direction, FrfSet, Ring};
+    use ringtire_ident::frf::{Direction, Ring};
     let bad = |reason: String| DiagnoseError::Parse {
         file: "FRF set".into(),
         line: 0,
@@ -148,42 +168,30 @@ pub fn measured_from_frfs(
         poles: 0,
         labelled: 0,
         unlabelled: 0,
+        dropped_chains: 0,
+        freq_rel_std: 0.0,
+        summaries: Vec::new(),
     };
+    let mut rel_var_sum = 0.0;
     for set in sets {
         set.validate().map_err(bad)?;
-        // One identification per operating point.
-        let mut ops: Vec<(f64, f64)> = Vec::new();
-        for c in &set.channels {
-            if !ops
-                .iter()
-                .any(|&(p, v)| same(p, c.pressure_pa) && same(v, c.speed_mps))
-            {
-                ops.push((c.pressure_pa, c.speed_mps));
-            }
-        }
-        for (p, v) in ops {
-            let idx: Vec<usize> = (0..set.channels.len())
-                .filter(|&i| {
-                    same(set.channels[i].pressure_pa, p) && same(set.channels[i].speed_mps, v)
-                })
-                .collect();
-            let sub = FrfSet {
-                freq_hz: set.freq_hz.clone(),
-                channels: idx.iter().map(|&i| set.channels[i].clone()).collect(),
-                data: idx.iter().map(|&i| set.data[i].clone()).collect(),
-            };
+        for sub in ringtire_ident::ema::split_operating_points(set) {
+            let (p, v) = (sub.channels[0].pressure_pa, sub.channels[0].speed_mps);
             let r = ringtire_ident::ema::identify(&sub, opts)
                 .map_err(|e| bad(format!("identification at {p} Pa, {v} m/s failed: {e}")))?;
             info.operating_points += 1;
             info.poles += r.table.rows.len();
-            for row in r.table.rows {
+            info.dropped_chains += r.dropped.len();
+            for (row, sp) in r.table.rows.iter().zip(&r.selected) {
                 if row.n.is_some() && row.family.is_some() {
                     info.labelled += 1;
-                    table.rows.push(row);
+                    rel_var_sum += (sp.freq_std_hz / sp.pole.freq_hz).powi(2);
+                    table.rows.push(row.clone());
                 } else {
                     info.unlabelled += 1;
                 }
             }
+            info.summaries.push(r.summary.clone());
             let drive = sub.channels.iter().position(|c| {
                 c.response == c.reference
                     && c.response.ring == Ring::Belt
@@ -206,6 +214,16 @@ pub fn measured_from_frfs(
             }
         }
     }
+    if info.labelled > 0 {
+        info.freq_rel_std = (rel_var_sum / info.labelled as f64).sqrt();
+    }
+    table.rows.sort_by(|a, b| {
+        a.pressure_pa
+            .total_cmp(&b.pressure_pa)
+            .then(a.speed_mps.total_cmp(&b.speed_mps))
+            .then(a.freq_hz.total_cmp(&b.freq_hz))
+    });
+    frfs.sort_by(|a, b| a.pressure_pa.total_cmp(&b.pressure_pa));
     let mut measured = Measured::from_table(&table, "FRF identification", "")?;
     measured.frfs = frfs;
     Ok((measured, info))

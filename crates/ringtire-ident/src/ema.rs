@@ -1,15 +1,33 @@
 //! The experimental-modal-analysis pipeline: FRF set → poles (LSCE or LSCF) → stabilisation →
 //! automatic selection → LSFD residues and shapes → labels → modal table.
+//!
+//! Selection ([`crate::stabilization::select_modes`]) tracks poles over the model orders with
+//! their shapes: per order, the LSFD residues of that order's poles, compared by MAC. After
+//! the LSFD residue fit of the selected poles, a mode whose receptance at its own frequency
+//! does not stand `min_significance` times above the fit residual there is dropped (a pole
+//! that models noise or leakage, not a resonance) and the residues are fitted again.
+//!
+//! Families: where both rings are measured the belt-sidewall phase decides
+//! ([`crate::label`]). With one ring only, two modes of the same n and direction are family 1
+//! (the lower) and family 2 (the higher); a lone mode takes the family whose frequencies it
+//! continues monotonically in n (both families rise with n in the model, D§7.1), and stays
+//! unlabelled when both or neither fit ([`assign_families_by_frequency`]).
 
 use crate::error::IdentError;
-use crate::frf::FrfSet;
+use crate::frf::{FrfSet, Ring};
 use crate::label::{LabelOptions, ModeLabel, label_shape};
 use crate::lsce::{LsceOptions, OrderPoles, Pole, impulse_response, lsce_poles};
 use crate::lscf::{lscf_poles, plscf_poles};
 use crate::lsfd::{Residues, Shape, lsfd, shapes};
-use crate::stabilization::{DiagramPoint, SelectedPole, StabilityOptions, diagram, select_poles};
+use crate::stabilization::{
+    DiagramPoint, DropReason, DroppedPole, OrderShapes, SelectedPole, StabilityOptions, diagram,
+    no_poles, select_modes,
+};
+use num_complex::Complex64;
+use rayon::prelude::*;
 use ringtire::modal_table::{ModalRow, ModalTable};
 use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
 
 /// Pole estimator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -25,27 +43,100 @@ pub enum Estimator {
 }
 
 /// Options of [`identify`].
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EmaOptions {
     pub estimator: Estimator,
     pub poles: LsceOptions,
     pub stability: StabilityOptions,
     pub label: LabelOptions,
+    /// A mode's receptance at its own frequency must exceed the LSFD fit residual in its
+    /// half-power band by this factor (default 3, see `significance`): a pole fitted to noise
+    /// stands at about 1-3 times the residual it leaves, a resonance far above.
+    #[serde(default = "default_min_significance")]
+    pub min_significance: f64,
+    /// A mode's receptance at its own frequency must be at least this fraction of the measured
+    /// one there (default 0.05, see `significance`).
+    #[serde(default = "default_min_contribution")]
+    pub min_contribution: f64,
 }
 
-/// Everything the pipeline found.
+fn default_min_contribution() -> f64 {
+    0.05
+}
+
+fn default_min_significance() -> f64 {
+    3.0
+}
+
+impl Default for EmaOptions {
+    fn default() -> Self {
+        Self {
+            estimator: Estimator::default(),
+            poles: LsceOptions::default(),
+            stability: StabilityOptions::default(),
+            label: LabelOptions::default(),
+            min_significance: default_min_significance(),
+            min_contribution: default_min_contribution(),
+        }
+    }
+}
+
+/// Why an identified mode has no complete label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UnlabelledReason {
+    /// No wave number explains the shape well enough (below `min_quality`).
+    WaveNumber,
+    /// n is known but the family is not (one ring measured and the frequency order ambiguous,
+    /// or the travelling direction unresolved at speed).
+    Family,
+}
+
+/// Counts of one operating point: what was found, labelled and dropped.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct EmaSummary {
+    #[serde(rename = "pressure_Pa")]
+    pub pressure_pa: f64,
+    pub speed_mps: f64,
+    /// Modes in the table (selected and significant).
+    pub found: usize,
+    /// Modes with n and family.
+    pub labelled: usize,
+    /// Modes with n only / without n.
+    pub unlabelled_family: usize,
+    pub unlabelled_wave_number: usize,
+    /// Pole chains dropped, by reason (chains shorter than the minimum are counted apart).
+    pub dropped_too_few_orders: usize,
+    pub dropped_not_in_top_orders: usize,
+    pub dropped_out_of_band: usize,
+    pub dropped_duplicate: usize,
+    pub dropped_insignificant: usize,
+    pub short_chains: usize,
+    /// Model orders whose root finding failed.
+    pub failed_orders: usize,
+}
+
+/// Everything the pipeline found at one operating point.
 #[derive(Debug, Clone)]
 pub struct EmaResult {
     pub orders: Vec<OrderPoles>,
     pub diagram: Vec<DiagramPoint>,
     pub selected: Vec<SelectedPole>,
+    /// (contribution, signal-to-residual ratio) of each selected mode (see
+    /// [`EmaOptions::min_significance`], [`EmaOptions::min_contribution`]).
+    pub significance: Vec<(f64, f64)>,
+    /// Chains not taken, with the reason.
+    pub dropped: Vec<DroppedPole>,
     pub residues: Residues,
     pub shapes: Vec<Shape>,
     /// Label per selected pole (from its dominant shape).
     pub labels: Vec<ModeLabel>,
+    /// Why a selected pole's row lacks n or family (None when fully labelled).
+    pub unlabelled: Vec<Option<UnlabelledReason>>,
     /// Number of significant shapes per pole (2 = double mode).
     pub multiplicity: Vec<usize>,
     pub table: ModalTable,
+    pub summary: EmaSummary,
 }
 
 /// Poles of all orders with the chosen estimator.
@@ -57,7 +148,172 @@ pub fn poles(set: &FrfSet, opts: &EmaOptions) -> Result<Vec<OrderPoles>, IdentEr
     }
 }
 
-/// Runs the whole pipeline on one operating point (all channels must share pressure and speed).
+/// Shapes of every order's poles: LSFD residues (receptance, all channels) of that order's
+/// poles over the analysis band, on every k-th line so that about four lines per unknown remain
+/// ([`decimated`]; a half-power bandwidth 2ζf of 1 % at 100 Hz still spans several lines). The frequency-domain fit is used rather than the IRF's Eq. 29
+/// because an accelerance IRF carries a non-modal impulse at t = 0 that the time-domain fit
+/// spreads over the poles; an order whose fit fails has no shapes (no MAC check there).
+fn order_shapes(set: &FrfSet, orders: &[OrderPoles], f_lo: f64, f_hi: f64) -> OrderShapes {
+    orders
+        .par_iter()
+        .map(|o| {
+            if o.poles.is_empty() {
+                return vec![];
+            }
+            match lsfd(
+                &decimated(set, 4 * (2 * o.poles.len() + 4)),
+                &o.poles,
+                f_lo,
+                f_hi,
+            ) {
+                Ok(res) => (0..o.poles.len())
+                    .map(|r| res.a.iter().map(|c| c[r]).collect())
+                    .collect(),
+                Err(_) => vec![],
+            }
+        })
+        .collect()
+}
+
+/// Every k-th line of a set, k such that at least `min_lines` lines remain.
+fn decimated(set: &FrfSet, min_lines: usize) -> FrfSet {
+    let k = (set.freq_hz.len() / min_lines.max(1)).max(1);
+    if k == 1 {
+        return set.clone();
+    }
+    FrfSet {
+        freq_hz: set.freq_hz.iter().step_by(k).copied().collect(),
+        channels: set.channels.clone(),
+        data: set
+            .data
+            .iter()
+            .map(|row| row.iter().step_by(k).copied().collect())
+            .collect(),
+    }
+}
+
+/// (contribution, signal-to-residual ratio) of each pole. Signal: ‖A_r/(iω_r−s_r) +
+/// Ā_r/(iω_r−s̄_r)‖ over the channels, the mode's receptance at its own frequency.
+/// Contribution: signal / ‖H(ω_r)‖, the measured receptance at the nearest line (≈ 1 for a
+/// resonance, ≈ 0.5 for each of a close pair; a pole fitting leakage or the band edge of clean
+/// data contributes almost nothing). Ratio: signal / rms over the channels of the LSFD fit
+/// residual H − H_fit within the half-power band f_r(1 ± ζ_r) (at least ±3 lines): a resonance
+/// stands far above what the fit leaves, a pole fitted to noise does not.
+fn significance(set: &FrfSet, res: &Residues, f_lo: f64, f_hi: f64) -> Vec<(f64, f64)> {
+    let lines: Vec<usize> = (0..set.freq_hz.len())
+        .filter(|&k| set.freq_hz[k] > 0.0 && set.freq_hz[k] >= f_lo && set.freq_hz[k] <= f_hi)
+        .collect();
+    let df = set.df();
+    res.poles
+        .iter()
+        .enumerate()
+        .map(|(r, p)| {
+            let w = 2.0 * PI * p.freq_hz;
+            let iw = Complex64::new(0.0, w);
+            let signal: f64 = res
+                .a
+                .iter()
+                .map(|a| {
+                    let a = a[r];
+                    (a / (iw - p.s()) + a.conj() / (iw - p.s().conj())).norm_sqr()
+                })
+                .sum::<f64>()
+                .sqrt();
+            // The measured receptance at the line nearest f_r.
+            let k0 = lines
+                .iter()
+                .copied()
+                .min_by(|&a, &b| {
+                    (set.freq_hz[a] - p.freq_hz)
+                        .abs()
+                        .total_cmp(&(set.freq_hz[b] - p.freq_hz).abs())
+                })
+                .unwrap_or(0);
+            let iw0 = Complex64::new(0.0, 2.0 * PI * set.freq_hz[k0]);
+            let measured: f64 = set
+                .channels
+                .iter()
+                .enumerate()
+                .map(|(c, ch)| (set.data[c][k0] / iw0.powi(ch.quantity.power())).norm_sqr())
+                .sum::<f64>()
+                .sqrt();
+            let fraction = if measured > 0.0 {
+                signal / measured
+            } else {
+                0.0
+            };
+            let half = (p.damping_ratio * p.freq_hz).max(3.0 * df);
+            let (mut ss, mut m) = (0.0, 0usize);
+            for &k in lines
+                .iter()
+                .filter(|&&k| (set.freq_hz[k] - p.freq_hz).abs() <= half)
+            {
+                let f = set.freq_hz[k];
+                let iwk = Complex64::new(0.0, 2.0 * PI * f);
+                for (c, ch) in set.channels.iter().enumerate() {
+                    let kp = ch.quantity.power();
+                    let fit = crate::lsfd::reconstruct(res, c, 0, f);
+                    let meas = set.data[c][k] / iwk.powi(kp);
+                    ss += (meas - fit).norm_sqr();
+                }
+                m += 1;
+            }
+            let noise = (ss / m.max(1) as f64).sqrt();
+            let snr = if noise > 0.0 {
+                signal / noise
+            } else {
+                f64::INFINITY
+            };
+            (fraction, snr)
+        })
+        .collect()
+}
+
+/// Splits a set into one set per operating point (pressure, speed), in order of appearance.
+pub fn split_operating_points(set: &FrfSet) -> Vec<FrfSet> {
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
+    let mut ops: Vec<(f64, f64)> = Vec::new();
+    for c in &set.channels {
+        if !ops
+            .iter()
+            .any(|&(p, v)| same(p, c.pressure_pa) && same(v, c.speed_mps))
+        {
+            ops.push((c.pressure_pa, c.speed_mps));
+        }
+    }
+    ops.into_iter()
+        .map(|(p, v)| {
+            let idx: Vec<usize> = (0..set.channels.len())
+                .filter(|&i| {
+                    same(set.channels[i].pressure_pa, p) && same(set.channels[i].speed_mps, v)
+                })
+                .collect();
+            FrfSet {
+                freq_hz: set.freq_hz.clone(),
+                channels: idx.iter().map(|&i| set.channels[i].clone()).collect(),
+                data: idx.iter().map(|&i| set.data[i].clone()).collect(),
+            }
+        })
+        .collect()
+}
+
+/// Identifies every operating point of `set` ([`split_operating_points`], then [`identify`]).
+pub fn identify_all(set: &FrfSet, opts: &EmaOptions) -> Result<Vec<EmaResult>, IdentError> {
+    set.validate().map_err(IdentError::Input)?;
+    split_operating_points(set)
+        .iter()
+        .map(|s| {
+            let (p, v) = (s.channels[0].pressure_pa, s.channels[0].speed_mps);
+            identify(s, opts).map_err(|e| match e {
+                IdentError::NoPoles(m) => IdentError::NoPoles(format!("at {p} Pa, {v} m/s: {m}")),
+                other => other,
+            })
+        })
+        .collect()
+}
+
+/// Runs the whole pipeline on one operating point (all channels must share pressure and speed;
+/// [`identify_all`] splits a set that holds several).
 pub fn identify(set: &FrfSet, opts: &EmaOptions) -> Result<EmaResult, IdentError> {
     set.validate().map_err(IdentError::Input)?;
     let (p, v) = (set.channels[0].pressure_pa, set.channels[0].speed_mps);
@@ -67,16 +323,53 @@ pub fn identify(set: &FrfSet, opts: &EmaOptions) -> Result<EmaResult, IdentError
         .find(|c| c.pressure_pa != p || c.speed_mps != v)
     {
         return Err(IdentError::Input(format!(
-            "channel {} is at {} Pa, {} m/s but channel {} at {p} Pa, {v} m/s: split by operating point",
+            "channel {} is at {} Pa, {} m/s but channel {} at {p} Pa, {v} m/s: use identify_all (one identification per operating point)",
             c.name, c.pressure_pa, c.speed_mps, set.channels[0].name
         )));
     }
     let orders = poles(set, opts)?;
     let diagram = diagram(&orders, &opts.stability);
-    let selected = select_poles(&orders, &opts.stability)?;
-    let pl: Vec<Pole> = selected.iter().map(|s| s.pole).collect();
-    let f_hi = opts.poles.f_upper.unwrap_or(f64::INFINITY);
-    let residues = lsfd(set, &pl, opts.poles.f_lower, f_hi)?;
+    let f_last = set.freq_hz[set.freq_hz.len() - 1];
+    let f_hi = opts.poles.f_upper.unwrap_or(f_last).min(f_last);
+    let f_lo = opts.poles.f_lower.max(set.freq_hz[0]);
+    let shapes_by_order = (opts.stability.mac_min > 0.0)
+        .then(|| order_shapes(set, &orders, opts.poles.f_lower, f_hi));
+    let mut sel = select_modes(
+        &orders,
+        shapes_by_order.as_ref(),
+        (f_lo, f_hi),
+        &opts.stability,
+    );
+    if sel.selected.is_empty() {
+        return Err(no_poles(&orders, &sel));
+    }
+    // Residues; drop the insignificant modes and refit until all are significant.
+    let mut selected = sel.selected.clone();
+    let fit_hi = opts.poles.f_upper.unwrap_or(f64::INFINITY);
+    let (residues, signif) = loop {
+        let pl: Vec<Pole> = selected.iter().map(|s| s.pole).collect();
+        let res = lsfd(set, &pl, opts.poles.f_lower, fit_hi)?;
+        let sig = significance(set, &res, opts.poles.f_lower, fit_hi);
+        let weak: Vec<usize> = (0..sig.len())
+            .filter(|&r| sig[r].0 < opts.min_contribution || sig[r].1 < opts.min_significance)
+            .collect();
+        if weak.is_empty() || weak.len() == selected.len() {
+            break (res, sig);
+        }
+        for &r in weak.iter().rev() {
+            let s = selected.remove(r);
+            sel.dropped.push(DroppedPole {
+                pole: s.pole,
+                orders: s.orders,
+                orders_needed: 0,
+                first_order: s.first_order,
+                last_order: s.last_order,
+                reason: DropReason::Insignificant,
+            });
+        }
+    };
+    sel.dropped
+        .sort_by(|a, b| a.pole.freq_hz.total_cmp(&b.pole.freq_hz));
     let shapes = shapes(set, &residues, opts.label.double_mode_ratio);
     let mut labels = Vec::new();
     let mut multiplicity = Vec::new();
@@ -84,20 +377,14 @@ pub fn identify(set: &FrfSet, opts: &EmaOptions) -> Result<EmaResult, IdentError
     for (r, sp) in selected.iter().enumerate() {
         let mine: Vec<&Shape> = shapes.iter().filter(|s| s.pole == r).collect();
         multiplicity.push(mine.len());
-        let lab = match mine.first() {
-            Some(s) => label_shape(s, v, &opts.label),
-            None => label_shape(
-                &Shape {
-                    pole: r,
-                    index: 0,
-                    relative_sv: 0.0,
-                    points: vec![],
-                    values: vec![],
-                },
-                v,
-                &opts.label,
-            ),
+        let empty = Shape {
+            pole: r,
+            index: 0,
+            relative_sv: 0.0,
+            points: vec![],
+            values: vec![],
         };
+        let lab = label_shape(mine.first().copied().unwrap_or(&empty), v, &opts.label);
         rows.push(ModalRow {
             pressure_pa: p,
             speed_mps: v,
@@ -109,14 +396,173 @@ pub fn identify(set: &FrfSet, opts: &EmaOptions) -> Result<EmaResult, IdentError
         });
         labels.push(lab);
     }
+    let both_rings = [Ring::Belt, Ring::Sidewall]
+        .iter()
+        .all(|ring| set.channels.iter().any(|c| c.response.ring == *ring));
+    if !both_rings {
+        assign_families_by_frequency(&mut rows, v != 0.0);
+        for (row, lab) in rows.iter().zip(labels.iter_mut()) {
+            lab.family = row.family;
+        }
+    }
+    let unlabelled: Vec<Option<UnlabelledReason>> = rows
+        .iter()
+        .map(|r| match (r.n, r.family) {
+            (None, _) => Some(UnlabelledReason::WaveNumber),
+            (Some(_), None) => Some(UnlabelledReason::Family),
+            _ => None,
+        })
+        .collect();
+    let count = |why: DropReason| sel.dropped.iter().filter(|d| d.reason == why).count();
+    let summary = EmaSummary {
+        pressure_pa: p,
+        speed_mps: v,
+        found: rows.len(),
+        labelled: unlabelled.iter().filter(|u| u.is_none()).count(),
+        unlabelled_family: unlabelled
+            .iter()
+            .filter(|u| **u == Some(UnlabelledReason::Family))
+            .count(),
+        unlabelled_wave_number: unlabelled
+            .iter()
+            .filter(|u| **u == Some(UnlabelledReason::WaveNumber))
+            .count(),
+        dropped_too_few_orders: count(DropReason::TooFewOrders),
+        dropped_not_in_top_orders: count(DropReason::NotInTopOrders),
+        dropped_out_of_band: count(DropReason::OutOfBand),
+        dropped_duplicate: count(DropReason::Duplicate),
+        dropped_insignificant: count(DropReason::Insignificant),
+        short_chains: sel.short_chains,
+        failed_orders: orders.iter().filter(|o| !o.converged).count(),
+    };
     Ok(EmaResult {
         orders,
         diagram,
         selected,
+        significance: signif,
+        dropped: sel.dropped,
         residues,
         shapes,
         labels,
+        unlabelled,
         multiplicity,
         table: ModalTable { rows },
+        summary,
     })
+}
+
+/// Relative slack of the monotonicity test: family-2 frequencies of neighbouring n can lie
+/// within 0.1 % of each other (sidewall-dominated, nearly n-independent), so a lone mode may
+/// sit up to 1 % below its lower-n neighbour and still continue the family.
+const MONOTONE_SLACK: f64 = 0.01;
+
+/// Families from frequency order where only one ring is measured (see the module docs):
+/// rows with n and without family get one when the evidence is unambiguous. `rotating`: rows
+/// are grouped by direction; a standing n = 1 row (the degenerate pair) belongs to both
+/// sequences, a row of n > 1 with direction 0 (unresolved, e.g. n = N/2 on N sensors) gets no
+/// family: the sequence it continues is unknown.
+///
+/// 1. Exactly two rows of the same n and direction (resolved, or n = 1): the lower is family
+///    1, the higher family 2.
+/// 2. Anchor: the lowest row of the lowest n is family 1 (in the model the anti-phase family
+///    lies above the whole lower in-phase range).
+/// 3. Repeatedly, a lone row takes the family whose sequence in its direction it continues
+///    monotonically in n (within [`MONOTONE_SLACK`]), with at least one row of that family on
+///    another n as support, and whose order against the other family at the same n holds;
+///    rows for which both or neither family fit stay unlabelled.
+pub fn assign_families_by_frequency(rows: &mut [ModalRow], rotating: bool) {
+    let open = |r: &ModalRow| r.n.is_some() && r.family.is_none();
+    let idx: Vec<usize> = (0..rows.len()).filter(|&i| open(&rows[i])).collect();
+    let mut fixed: Vec<(usize, u8)> = Vec::new();
+    for &i in &idx {
+        let (n, d) = (rows[i].n, rows[i].direction);
+        if rotating && d == 0 && n != Some(1) {
+            continue; // direction unresolved: up to four modes share (n, 0)
+        }
+        let group: Vec<usize> = idx
+            .iter()
+            .copied()
+            .filter(|&j| rows[j].n == n && rows[j].direction == d)
+            .collect();
+        if group.len() == 2 {
+            let (a, b) = (group[0], group[1]);
+            let lower = if rows[a].freq_hz <= rows[b].freq_hz {
+                a
+            } else {
+                b
+            };
+            fixed.push((i, if i == lower { 1 } else { 2 }));
+        }
+    }
+    for (i, f) in &fixed {
+        rows[*i].family = Some(*f);
+    }
+    if let Some(nmin) = rows.iter().filter_map(|r| r.n).min() {
+        let lowest = (0..rows.len())
+            .filter(|&i| rows[i].n == Some(nmin))
+            .min_by(|&a, &b| rows[a].freq_hz.total_cmp(&rows[b].freq_hz));
+        if let Some(i) = lowest.filter(|&i| rows[i].family.is_none()) {
+            rows[i].family = Some(1);
+        }
+    }
+    for _ in 0..rows.len() {
+        let known: Vec<(u32, i8, u8, f64)> = rows
+            .iter()
+            .filter_map(|r| Some((r.n?, r.direction, r.family?, r.freq_hz)))
+            .collect();
+        // Known rows in the sequence of direction `dd`.
+        let seq = |kd: i8, dd: i8| !rotating || kd == dd || kd == 0;
+        let fits = |n: u32, dd: i8, f: f64, fam: u8| -> bool {
+            let mut support = false;
+            for &(kn, kd, kf, kfreq) in &known {
+                if !seq(kd, dd) {
+                    continue;
+                }
+                if kf == fam {
+                    if kn < n {
+                        if kfreq > f * (1.0 + MONOTONE_SLACK) {
+                            return false;
+                        }
+                        support = true;
+                    } else if kn > n {
+                        if kfreq < f * (1.0 - MONOTONE_SLACK) {
+                            return false;
+                        }
+                        support = true;
+                    }
+                } else if kn == n
+                    && kd == dd
+                    && ((fam == 1 && kfreq < f) || (fam == 2 && kfreq > f))
+                {
+                    return false;
+                }
+            }
+            support
+        };
+        let consistent = |n: u32, d: i8, f: f64, fam: u8| -> bool {
+            if rotating && d == 0 {
+                [-1, 1].iter().any(|&dd| fits(n, dd, f, fam))
+            } else {
+                fits(n, d, f, fam)
+            }
+        };
+        let mut assign = Vec::new();
+        for i in (0..rows.len()).filter(|&i| open(&rows[i])) {
+            let (n, d, f) = (rows[i].n.unwrap_or(0), rows[i].direction, rows[i].freq_hz);
+            if rotating && d == 0 && n > 1 {
+                continue; // unresolved direction: the sequence it continues is unknown
+            }
+            match (consistent(n, d, f, 1), consistent(n, d, f, 2)) {
+                (true, false) => assign.push((i, 1)),
+                (false, true) => assign.push((i, 2)),
+                _ => {}
+            }
+        }
+        if assign.is_empty() {
+            break;
+        }
+        for (i, f) in assign {
+            rows[i].family = Some(f);
+        }
+    }
 }

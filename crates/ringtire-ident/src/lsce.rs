@@ -78,6 +78,13 @@ pub struct OrderPoles {
     pub order: usize,
     /// Poles with Im s > 0, inside the band and the damping limits, sorted by frequency.
     pub poles: Vec<Pole>,
+    /// False when this order's least squares or root finding failed (no poles then).
+    #[serde(default = "yes")]
+    pub converged: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// Options of [`lsce_poles`] and [`crate::lscf::lscf_poles`].
@@ -184,14 +191,20 @@ impl LagSums {
 
 /// Solves the symmetric positive (semi-)definite system G x = b: Cholesky, or a pseudo-inverse
 /// from the symmetric eigendecomposition (relative cut 1e-14) when G is numerically singular.
+/// None when G or b holds a non-finite entry or the eigen-iteration does not converge within
+/// its bound.
 pub(crate) fn solve_spd(g: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
+    if g.iter().chain(b.iter()).any(|v| !v.is_finite()) {
+        return None;
+    }
     if let Some(ch) = g.clone().cholesky() {
         let x = ch.solve(b);
         if x.iter().all(|v| v.is_finite()) {
             return Some(x);
         }
     }
-    let eig = g.symmetric_eigen();
+    let cap = SCHUR_SWEEPS_PER_DIM * g.nrows().max(1);
+    let eig = g.try_symmetric_eigen(f64::EPSILON, cap)?;
     let lmax = eig.eigenvalues.amax();
     if !(lmax > 0.0) {
         return None;
@@ -204,11 +217,86 @@ pub(crate) fn solve_spd(g: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64
     Some(&eig.eigenvectors * scaled)
 }
 
-/// Roots of the monic polynomial z^m + c[m−1] z^{m−1} + … + c[0] (companion eigenvalues).
-pub(crate) fn monic_roots(c: &[f64]) -> Vec<Complex64> {
+/// Iteration cap of the companion Schur iteration, per matrix dimension. nalgebra's Francis
+/// double-shift QR converges in about 2-4 sweeps per eigenvalue on balanced matrices; 60 per
+/// dimension is far beyond that and still bounds the work on an input that never converges.
+const SCHUR_SWEEPS_PER_DIM: usize = 60;
+
+/// Balances a square matrix in place by diagonal similarity D⁻¹ A D with powers of two
+/// (Parlett & Reinsch, 1969): row and column norms of every index are made comparable, which
+/// keeps the eigenvalues and lets the QR iteration converge when the AR coefficients span many
+/// decades (an outlier sample, a huge dynamic range). At most 100 sweeps.
+pub(crate) fn balance(a: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    for _ in 0..100 {
+        let mut converged = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    c += a[(j, i)].abs();
+                    r += a[(i, j)].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 || !c.is_finite() || !r.is_finite() {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            let (mut cc, mut rr) = (c, r);
+            while cc < rr / 2.0 {
+                cc *= 2.0;
+                rr /= 2.0;
+                f *= 2.0;
+            }
+            while cc >= rr * 2.0 {
+                cc /= 2.0;
+                rr *= 2.0;
+                f /= 2.0;
+            }
+            if (cc + rr) < 0.95 * s {
+                converged = false;
+                for j in 0..n {
+                    a[(i, j)] /= f;
+                    a[(j, i)] *= f;
+                }
+            }
+        }
+        if converged {
+            break;
+        }
+    }
+}
+
+/// Eigenvalues of a real square matrix with bounded work: balanced ([`balance`]), then a real
+/// Schur decomposition capped at `SCHUR_SWEEPS_PER_DIM` · n iterations; if that does not
+/// converge, the unbalanced matrix once more with the same cap. None when the matrix holds a
+/// non-finite entry or neither converges.
+pub(crate) fn bounded_eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex64>> {
+    if m.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let cap = SCHUR_SWEEPS_PER_DIM * m.nrows().max(1);
+    let mut b = m.clone();
+    balance(&mut b);
+    for cand in [b, m.clone()] {
+        if let Some(schur) = cand.try_schur(f64::EPSILON, cap) {
+            let ev: Vec<Complex64> = schur.complex_eigenvalues().iter().copied().collect();
+            if ev.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+                return Some(ev);
+            }
+        }
+    }
+    None
+}
+
+/// Roots of the monic polynomial z^m + c[m−1] z^{m−1} + … + c[0] (companion eigenvalues,
+/// [`bounded_eigenvalues`]). None when the root finding does not converge or a coefficient is
+/// not finite.
+pub(crate) fn monic_roots(c: &[f64]) -> Option<Vec<Complex64>> {
     let m = c.len();
     if m == 0 {
-        return vec![];
+        return Some(vec![]);
     }
     let mut comp = DMatrix::<f64>::zeros(m, m);
     for j in 0..m {
@@ -217,7 +305,7 @@ pub(crate) fn monic_roots(c: &[f64]) -> Vec<Complex64> {
     for i in 1..m {
         comp[(i, i - 1)] = 1.0;
     }
-    comp.complex_eigenvalues().iter().copied().collect()
+    bounded_eigenvalues(&comp)
 }
 
 /// Keeps Im s > 0 poles inside the band and damping limits, sorted by frequency.
@@ -269,19 +357,21 @@ pub fn lsce_poles(irf: &Irf, opts: &LsceOptions) -> Result<Vec<OrderPoles>, Iden
             let rows = l - nq - 1; // sdypy-EMA: nt = L − 2n − 1 rows per channel
             let g = DMatrix::from_fn(nq, nq, |i, j| lags.gram(i, j, rows));
             let b = DVector::from_fn(nq, |i, _| -lags.gram(i, nq, rows));
-            let poles = match solve_spd(g, &b) {
-                Some(beta) => {
-                    let z = monic_roots(beta.as_slice());
-                    filter_poles(
-                        z.into_iter().map(|z| z.ln() / irf.dt),
-                        opts.f_lower,
-                        f_upper,
-                        opts.max_damping,
-                    )
-                }
-                None => vec![],
-            };
-            OrderPoles { order: n, poles }
+            let roots = solve_spd(g, &b).and_then(|beta| monic_roots(beta.as_slice()));
+            let converged = roots.is_some();
+            let poles = roots.map_or_else(Vec::new, |z| {
+                filter_poles(
+                    z.into_iter().map(|z| z.ln() / irf.dt),
+                    opts.f_lower,
+                    f_upper,
+                    opts.max_damping,
+                )
+            });
+            OrderPoles {
+                order: n,
+                poles,
+                converged,
+            }
         })
         .collect();
     Ok(res)
@@ -433,6 +523,39 @@ mod tests {
             // and the phase of the residue is the synthesised one (up to the real IRF scale)
             let ph = (a[0][r] / res[r]).arg();
             assert!(ph.abs() < 2e-2, "pole {r}: phase error {ph}");
+        }
+    }
+
+    #[test]
+    fn bounded_root_finding_is_exact_on_wide_range_and_refuses_nan() {
+        // (z − 1e-6)(z − 1)(z − 1e6) = z³ − (1e6 + 1 + 1e-6) z² + (1e6 + 1 + 1e-6) z − 1:
+        // roots twelve decades apart; balancing keeps each to its own relative accuracy.
+        let e = 1e6 + 1.0 + 1e-6;
+        let mut z = monic_roots(&[-1.0, e, -e]).unwrap();
+        z.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+        for (got, want) in z.iter().zip([1e-6, 1.0, 1e6]) {
+            assert!((got - want).norm() < 1e-6 * want, "{got} vs {want}");
+        }
+        assert!(monic_roots(&[1.0, f64::NAN]).is_none());
+        assert!(monic_roots(&[1.0, f64::INFINITY]).is_none());
+        // The balanced matrix has the same eigenvalues as the original (similarity).
+        let m = DMatrix::from_row_slice(3, 3, &[1.0, 1e8, 0.0, 1e-8, 2.0, 1e8, 0.0, 1e-8, 3.0]);
+        let mut b = m.clone();
+        balance(&mut b);
+        let mut ev: Vec<f64> = bounded_eigenvalues(&m)
+            .unwrap()
+            .iter()
+            .map(|z| z.re)
+            .collect();
+        ev.sort_by(f64::total_cmp);
+        let mut eb: Vec<f64> = bounded_eigenvalues(&b)
+            .unwrap()
+            .iter()
+            .map(|z| z.re)
+            .collect();
+        eb.sort_by(f64::total_cmp);
+        for (x, y) in ev.iter().zip(&eb) {
+            assert!((x - y).abs() < 1e-9, "{ev:?} vs {eb:?}");
         }
     }
 

@@ -11,7 +11,9 @@
 
 use crate::error::IdentError;
 use crate::frf::FrfSet;
-use crate::lsce::{LsceOptions, OrderPoles, filter_poles, monic_roots, solve_spd};
+use crate::lsce::{
+    LsceOptions, OrderPoles, bounded_eigenvalues, filter_poles, monic_roots, solve_spd,
+};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -128,6 +130,7 @@ pub fn lscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, I
                 return OrderPoles {
                     order: n,
                     poles: vec![],
+                    converged: false,
                 };
             };
             let mut mm = DMatrix::from_fn(m, m, |i, j| tsum[i.abs_diff(j)]);
@@ -146,18 +149,21 @@ pub fn lscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, I
             }
             let a = mm.view((0, 0), (m - 1, m - 1)).into_owned();
             let b = DVector::from_fn(m - 1, |i, _| -mm[(i, m - 1)]);
-            let poles = match solve_spd(a, &b) {
-                Some(alpha) => filter_poles(
-                    monic_roots(alpha.as_slice())
-                        .into_iter()
-                        .map(|z| -z.ln() / dt),
+            let roots = solve_spd(a, &b).and_then(|alpha| monic_roots(alpha.as_slice()));
+            let converged = roots.is_some();
+            let poles = roots.map_or_else(Vec::new, |z| {
+                filter_poles(
+                    z.into_iter().map(|z| -z.ln() / dt),
                     opts.f_lower,
                     f_upper,
                     opts.max_damping,
-                ),
-                None => vec![],
-            };
-            OrderPoles { order: n, poles }
+                )
+            });
+            OrderPoles {
+                order: n,
+                poles,
+                converged,
+            }
         })
         .collect();
     Ok(out)
@@ -252,6 +258,7 @@ pub fn plscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, 
                 return OrderPoles {
                     order: n,
                     poles: vec![],
+                    converged: false,
                 };
             };
             let sz = m * ni;
@@ -281,6 +288,7 @@ pub fn plscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, 
                 return OrderPoles {
                     order: n,
                     poles: vec![],
+                    converged: false,
                 };
             };
             let alpha = chm.solve(&b);
@@ -297,14 +305,21 @@ pub fn plscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, 
             for i in ni..k {
                 comp[(i, i - ni)] = 1.0;
             }
-            let z: Vec<Complex64> = comp.complex_eigenvalues().iter().copied().collect();
-            let poles = filter_poles(
-                z.into_iter().map(|z| -z.ln() / dt),
-                opts.f_lower,
-                f_upper,
-                opts.max_damping,
-            );
-            OrderPoles { order: n, poles }
+            let roots = bounded_eigenvalues(&comp);
+            let converged = roots.is_some();
+            let poles = roots.map_or_else(Vec::new, |z| {
+                filter_poles(
+                    z.into_iter().map(|z| -z.ln() / dt),
+                    opts.f_lower,
+                    f_upper,
+                    opts.max_damping,
+                )
+            });
+            OrderPoles {
+                order: n,
+                poles,
+                converged,
+            }
         })
         .collect();
     Ok(out)

@@ -170,7 +170,12 @@ pub fn shapes(set: &FrfSet, res: &Residues, second_sv_ratio: f64) -> Vec<Shape> 
             });
             continue;
         }
-        let svd = mat.svd(true, false);
+        if mat.iter().any(|v| !v.re.is_finite() || !v.im.is_finite()) {
+            continue;
+        }
+        let Some(svd) = mat.try_svd(true, false, f64::EPSILON, 200 * refs.len().max(1)) else {
+            continue;
+        };
         let (Some(u), sv) = (svd.u, svd.singular_values) else {
             continue;
         };
@@ -218,7 +223,13 @@ pub fn reconstruct(res: &Residues, c: usize, quantity_power: i32, f: f64) -> Com
 }
 
 /// Solves a small dense real least-squares problem (used by labelling).
+/// None for non-finite input or when the SVD does not converge within its iteration bound.
 pub(crate) fn lstsq(a: &DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
-    let svd = a.clone().svd(true, true);
+    if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
+        return None;
+    }
+    let svd = a
+        .clone()
+        .try_svd(true, true, f64::EPSILON, 200 * a.ncols().max(1))?;
     svd.solve(b, 1e-12).ok()
 }

@@ -47,8 +47,9 @@ fn frf_files(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(v)
 }
 
-/// FRF sets through the identification module (LSCE, poles above 20 Hz) into a modal table.
-fn from_frfs(paths: &[PathBuf]) -> Result<Measured> {
+/// FRF sets through the identification module (LSCE, poles above 20 Hz) into a modal table,
+/// with the table's relative frequency noise (`FrfIdentification::table_noise`).
+fn from_frfs(paths: &[PathBuf]) -> Result<(Measured, f64)> {
     let sets = paths
         .iter()
         .map(|p| crate::cmd::ema::load(p).with_context(|| format!("reading FRFs {}", p.display())))
@@ -60,27 +61,28 @@ fn from_frfs(paths: &[PathBuf]) -> Result<Measured> {
     sp.finish_and_clear();
     let (m, info) = r.context("modal identification of the FRF input")?;
     eprintln!(
-        "identified {} labelled modes ({} unlabelled poles dropped) at {} operating point(s)",
-        info.labelled, info.unlabelled, info.operating_points
+        "identified {} labelled modes ({} unlabelled modes and {} pole chains dropped) at {} operating point(s)",
+        info.labelled, info.unlabelled, info.dropped_chains, info.operating_points
     );
-    Ok(m)
+    Ok((m, info.table_noise(FRF_DEFAULT_NOISE)))
 }
 
 /// Relative 1-σ frequency noise assumed for FRF input when `--noise` is not given.
 const FRF_DEFAULT_NOISE: f64 = 0.002;
 
-/// The measured data: a modal-table CSV, one FRF file, or a directory of FRF files; `true` when
-/// the data came from FRFs.
-fn load_measured(path: &Path) -> Result<(Measured, bool)> {
+/// The measured data: a modal-table CSV, one FRF file, or a directory of FRF files; with the
+/// FRF-derived table's noise when the data came from FRFs.
+fn load_measured(path: &Path) -> Result<(Measured, Option<f64>)> {
     if path.is_dir() {
-        return Ok((from_frfs(&frf_files(path)?)?, true));
+        let (m, s) = from_frfs(&frf_files(path)?)?;
+        return Ok((m, Some(s)));
     }
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     match Measured::from_csv_str(&text, &path.display().to_string()) {
-        Ok(m) => Ok((m, false)),
+        Ok(m) => Ok((m, None)),
         Err(table_err) => from_frfs(&[path.to_path_buf()])
-            .map(|m| (m, true))
+            .map(|(m, s)| (m, Some(s)))
             .map_err(|frf_err| {
                 anyhow::anyhow!(
                     "{} is neither a modal table ({table_err}) nor an FRF file ({frf_err:#})",
@@ -99,13 +101,13 @@ pub fn run(a: &DiagnoseArgs) -> Result<()> {
     // --noise, FRF input is judged against FRF_DEFAULT_NOISE, a test-to-test repeatability.
     let noise = match (a.noise, from_frf) {
         (Some(s), _) => Some(s),
-        (None, true) => {
+        (None, Some(s)) => {
             eprintln!(
-                "FRF input without --noise: judging against {FRF_DEFAULT_NOISE} relative frequency noise"
+                "FRF input without --noise: judging against {s:.4} relative frequency noise ({FRF_DEFAULT_NOISE} repeatability and the identification scatter in quadrature)"
             );
-            Some(FRF_DEFAULT_NOISE)
+            Some(s)
         }
-        (None, false) => None,
+        (None, None) => None,
     };
     let opts = DiagnoseOptions {
         noise,

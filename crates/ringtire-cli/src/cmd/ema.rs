@@ -1,20 +1,23 @@
 //! `ringtire ema`: experimental modal analysis of measured FRFs with `ringtire_ident::ema`
-//! (LSCE or LSCF poles → stabilisation → LSFD shapes → labels) into the modal-table CSV.
+//! (LSCE or LSCF poles → stabilisation → LSFD shapes → labels) into the modal-table CSV, one
+//! identification per operating point of the file, one table over all of them.
 
+use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use ringtire_ident::ema::{EmaOptions, EmaResult, Estimator, identify};
+use ringtire::modal_table::ModalTable;
+use ringtire_ident::ema::{EmaOptions, EmaResult, Estimator, identify_all};
 use ringtire_ident::frf::FrfSet;
-use ringtire_ident::io::{read_frf_csv, read_uff};
+use ringtire_ident::io::{read_frf_csv, read_uff_with_notes};
 use ringtire_ident::stabilization::Stability;
 use ringtire_plot::{Chart, Series, Style};
 
 use crate::args::{EmaArgs, EstimatorArg};
-use crate::cmd::modes::rows_json;
 use crate::common;
 
-/// Reads UFF58 (any extension but .csv) or the CSV FRF format.
+/// Reads UFF58 (any extension but .csv) or the CSV FRF format; reader notes (datasets not used)
+/// go to stderr as warnings.
 pub fn load(path: &Path) -> Result<FrfSet> {
     let ext = path
         .extension()
@@ -24,7 +27,11 @@ pub fn load(path: &Path) -> Result<FrfSet> {
     let set = if ext == "csv" {
         read_frf_csv(path)?
     } else {
-        read_uff(path)?
+        let (set, notes) = read_uff_with_notes(path)?;
+        for n in notes {
+            eprintln!("warning: {n}");
+        }
+        set
     };
     Ok(set)
 }
@@ -55,6 +62,136 @@ pub fn stabilisation_chart(r: &EmaResult, title: &str) -> Chart {
     c
 }
 
+/// One line per operating point: found, labelled, dropped with reasons.
+pub fn summary_lines(rs: &[EmaResult]) -> String {
+    let mut s = String::new();
+    for r in rs {
+        let m = &r.summary;
+        let dropped = m.dropped_too_few_orders
+            + m.dropped_not_in_top_orders
+            + m.dropped_out_of_band
+            + m.dropped_duplicate
+            + m.dropped_insignificant;
+        let _ = writeln!(
+            s,
+            "{} Pa, {} m/s: {} modes found, {} labelled ({} without family, {} without n); {} pole chains dropped ({} too few orders, {} absent from the top orders, {} out of band, {} duplicate, {} insignificant), {} chains shorter than {} orders{}",
+            m.pressure_pa,
+            m.speed_mps,
+            m.found,
+            m.labelled,
+            m.unlabelled_family,
+            m.unlabelled_wave_number,
+            dropped,
+            m.dropped_too_few_orders,
+            m.dropped_not_in_top_orders,
+            m.dropped_out_of_band,
+            m.dropped_duplicate,
+            m.dropped_insignificant,
+            m.short_chains,
+            ringtire_ident::stabilization::MIN_ORDERS,
+            if m.failed_orders > 0 {
+                format!(", {} model orders failed", m.failed_orders)
+            } else {
+                String::new()
+            }
+        );
+    }
+    s
+}
+
+fn opt_num(v: Option<impl std::fmt::Display>) -> String {
+    v.map_or(String::new(), |x| x.to_string())
+}
+
+/// Every identified mode and every dropped pole chain with its status and reason
+/// (`ema_modes.csv`).
+pub fn modes_csv(rs: &[EmaResult]) -> String {
+    let mut s = String::from(
+        "pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio,freq_std_Hz,damping_std,orders,significance,status,reason\n",
+    );
+    for r in rs {
+        let (p, v) = (r.summary.pressure_pa, r.summary.speed_mps);
+        for (i, (sp, row)) in r.selected.iter().zip(&r.table.rows).enumerate() {
+            let (status, reason) = match r.unlabelled[i] {
+                None => ("labelled", ""),
+                Some(ringtire_ident::ema::UnlabelledReason::Family) => {
+                    ("unlabelled", "family not determined")
+                }
+                Some(ringtire_ident::ema::UnlabelledReason::WaveNumber) => {
+                    ("unlabelled", "no wave number fits the shape")
+                }
+            };
+            let _ = writeln!(
+                s,
+                "{p},{v},{},{},{},{},{},{},{},{},{},{status},{reason}",
+                opt_num(row.n),
+                opt_num(row.family),
+                row.direction,
+                sp.pole.freq_hz,
+                sp.pole.damping_ratio,
+                sp.freq_std_hz,
+                sp.damping_std,
+                sp.orders,
+                r.significance[i].1,
+            );
+        }
+        for d in &r.dropped {
+            let _ = writeln!(
+                s,
+                "{p},{v},,,,{},{},,,{},,dropped,{}",
+                d.pole.freq_hz,
+                d.pole.damping_ratio,
+                d.orders,
+                d.reason.describe()
+            );
+        }
+    }
+    s
+}
+
+/// The JSON document of `ema --json`.
+pub fn ema_json(set: &FrfSet, rs: &[EmaResult]) -> serde_json::Value {
+    let mut modes = Vec::new();
+    let mut dropped = Vec::new();
+    for r in rs {
+        for (i, (sp, row)) in r.selected.iter().zip(&r.table.rows).enumerate() {
+            modes.push(serde_json::json!({
+                "pressure_Pa": row.pressure_pa, "speed_mps": row.speed_mps, "n": row.n,
+                "family": row.family, "direction": row.direction, "freq_Hz": row.freq_hz,
+                "damping_ratio": row.damping_ratio, "freq_std_hz": sp.freq_std_hz,
+                "damping_std": sp.damping_std, "orders": sp.orders,
+                "contribution": r.significance[i].0, "significance": r.significance[i].1, "multiplicity": r.multiplicity[i],
+                "unlabelled": r.unlabelled[i],
+            }));
+        }
+        for d in &r.dropped {
+            dropped.push(serde_json::json!({
+                "pressure_Pa": r.summary.pressure_pa, "speed_mps": r.summary.speed_mps,
+                "freq_Hz": d.pole.freq_hz, "damping_ratio": d.pole.damping_ratio,
+                "orders": d.orders, "first_order": d.first_order, "last_order": d.last_order,
+                "reason": d.reason, "why": d.reason.describe(),
+            }));
+        }
+    }
+    serde_json::json!({
+        "channels": set.channels.len(), "lines": set.freq_hz.len(),
+        "operating_points": rs.iter().map(|r| &r.summary).collect::<Vec<_>>(),
+        "modes": modes,
+        "dropped": dropped,
+    })
+}
+
+/// The modal table over all operating points, marked as fixed-frame measurement.
+pub fn table_csv(rs: &[EmaResult]) -> String {
+    let table = ModalTable {
+        rows: rs
+            .iter()
+            .flat_map(|r| r.table.rows.iter().cloned())
+            .collect(),
+    };
+    format!("# frame: fixed\n{}", table.to_csv_string())
+}
+
 pub fn run(a: &EmaArgs) -> Result<()> {
     let set = load(&a.data)?;
     common::check_range("--fmin-hz", a.fmin_hz, 0.0, 1e5)?;
@@ -75,34 +212,55 @@ pub fn run(a: &EmaArgs) -> Result<()> {
     o.poles.f_lower = a.fmin_hz;
     o.poles.f_upper = a.fmax_hz;
     let sp = common::spinner("identifying modes");
-    let r = identify(&set, &o);
+    let rs = identify_all(&set, &o);
     sp.finish_and_clear();
-    let r = r.with_context(|| format!("modal identification of {}", a.data.display()))?;
+    let rs = rs.with_context(|| format!("modal identification of {}", a.data.display()))?;
+    let summary = summary_lines(&rs);
     if let Some(dir) = &a.out {
         common::ensure_dir(dir)?;
-        common::write_file(&dir.join("modal_table.csv"), &r.table.to_csv_string())?;
-        let title = format!(
-            "stabilisation diagram: {}",
-            a.data
-                .file_name()
-                .map_or(String::new(), |f| f.to_string_lossy().into_owned())
-        );
-        ringtire_plot::save(&stabilisation_chart(&r, &title), &dir.join("stabilisation"))?;
+        common::write_file(&dir.join("modal_table.csv"), &table_csv(&rs))?;
+        common::write_file(&dir.join("ema_modes.csv"), &modes_csv(&rs))?;
+        let file = a
+            .data
+            .file_name()
+            .map_or(String::new(), |f| f.to_string_lossy().into_owned());
+        let mut charts = Vec::new();
+        for r in &rs {
+            let (stem, title) = if rs.len() == 1 {
+                (
+                    "stabilisation".to_string(),
+                    format!("stabilisation diagram: {file}"),
+                )
+            } else {
+                let (p, v) = (r.summary.pressure_pa, r.summary.speed_mps);
+                (
+                    format!("stabilisation_{}kPa_{}mps", p / 1e3, v),
+                    format!("stabilisation diagram: {file}, {} kPa, {v} m/s", p / 1e3),
+                )
+            };
+            ringtire_plot::save(&stabilisation_chart(r, &title), &dir.join(&stem))?;
+            charts.push(stem);
+        }
         eprintln!(
-            "wrote {}/modal_table.csv, stabilisation.png, stabilisation.svg",
-            dir.display()
+            "wrote {}/modal_table.csv, ema_modes.csv, {}",
+            dir.display(),
+            charts
+                .iter()
+                .map(|c| format!("{c}.png/svg"))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
     }
     if a.json {
-        common::print_json(&serde_json::json!({
-            "channels": set.channels.len(), "lines": set.freq_hz.len(),
-            "modes": rows_json(&r.table.rows),
-            "multiplicity": r.multiplicity,
-        }))
+        eprint!("{summary}");
+        common::print_json(&ema_json(&set, &rs))
     } else if a.out.is_none() {
-        print!("{}", r.table.to_csv_string());
+        // stdout carries the table: the summary goes to stderr.
+        eprint!("{summary}");
+        print!("{}", table_csv(&rs));
         Ok(())
     } else {
+        print!("{summary}");
         Ok(())
     }
 }

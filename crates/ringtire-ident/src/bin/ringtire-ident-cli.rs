@@ -4,6 +4,7 @@
 //! ringtire-ident-cli read  <file.uff|file.unv|file.csv>
 //! ringtire-ident-cli poles <file> [--max-order N] [--f-lower HZ] [--estimator lsce|lscf|plscf]
 //! ringtire-ident-cli ema   <file> [--max-order N] [--f-lower HZ] [--f-upper HZ] [--estimator lsce|lscf|plscf]
+//!                          [--mac-min MAC] [--min-significance FRACTION]
 //! ringtire-ident-cli fit   <modal_table.csv> [--method ga|delm] [--seed S]
 //! ringtire-ident-cli synth <out-prefix> [--lines N] [--fmax HZ] [--pressure PA] [--speed MPS]
 //!                          [--noise REL] [--seed S] [--sensors K] [--sidewall]
@@ -15,7 +16,7 @@
 
 use ringtire::modal_table::ModalTable;
 use ringtire::params::TireParams;
-use ringtire_ident::ema::{EmaOptions, Estimator, identify, poles};
+use ringtire_ident::ema::{EmaOptions, Estimator, identify_all, poles};
 use ringtire_ident::fit::{FitSpec, Method, fit};
 use ringtire_ident::frf::FrfSet;
 use ringtire_ident::io::{read_frf_csv, read_uff};
@@ -60,6 +61,12 @@ fn ema_options(args: &[String]) -> Result<EmaOptions, String> {
         o.poles.f_lower = f;
     }
     o.poles.f_upper = num_opt(args, "--f-upper")?;
+    if let Some(m) = num_opt(args, "--mac-min")? {
+        o.stability.mac_min = m;
+    }
+    if let Some(m) = num_opt(args, "--min-significance")? {
+        o.min_significance = m;
+    }
     o.estimator = match opt(args, "--estimator").unwrap_or("lsce") {
         "lsce" => Estimator::Lsce,
         "lscf" => Estimator::Lscf,
@@ -97,14 +104,30 @@ fn run(args: &[String]) -> Result<Value, String> {
             let s = load(file)?;
             let o = ema_options(args)?;
             let t = std::time::Instant::now();
-            let r = identify(&s, &o).map_err(|e| e.to_string())?;
+            let rs = identify_all(&s, &o).map_err(|e| e.to_string())?;
+            let secs = t.elapsed().as_secs_f64();
+            let mut modes = Vec::new();
+            let mut table = ModalTable { rows: vec![] };
+            for r in &rs {
+                for (i, (p, l)) in r.selected.iter().zip(&r.labels).enumerate() {
+                    let row = &r.table.rows[i];
+                    modes.push(json!({
+                        "pressure_Pa": row.pressure_pa, "speed_mps": row.speed_mps,
+                        "freq_hz": p.pole.freq_hz, "damping_ratio": p.pole.damping_ratio,
+                        "freq_std_hz": p.freq_std_hz, "damping_std": p.damping_std,
+                        "orders": p.orders, "contribution": r.significance[i].0, "significance": r.significance[i].1,
+                        "n": row.n, "family": row.family, "direction": row.direction,
+                        "label": l,
+                    }));
+                }
+                table.rows.extend(r.table.rows.iter().cloned());
+            }
             Ok(json!({
-                "seconds": t.elapsed().as_secs_f64(),
-                "modes": r.selected.iter().zip(&r.labels).map(|(p, l)| json!({
-                    "freq_hz": p.pole.freq_hz, "damping_ratio": p.pole.damping_ratio,
-                    "orders": p.orders, "label": l,
-                })).collect::<Vec<_>>(),
-                "table_csv": r.table.to_csv_string(),
+                "seconds": secs,
+                "modes": modes,
+                "dropped": rs.iter().flat_map(|r| r.dropped.iter()).collect::<Vec<_>>(),
+                "summary": rs.iter().map(|r| &r.summary).collect::<Vec<_>>(),
+                "table_csv": table.to_csv_string(),
             }))
         }
         "fit" => {

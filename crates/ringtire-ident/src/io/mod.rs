@@ -11,4 +11,4 @@ pub use sidecar::Sidecar;
 pub use timeseries::{
     H1Options, TimeSeries, Window, h1, parse_timeseries_csv, read_timeseries_csv,
 };
-pub use uff::{parse_uff, read_uff, write_uff_ascii};
+pub use uff::{parse_uff, parse_uff_with_notes, read_uff, read_uff_with_notes, write_uff_ascii};

@@ -40,6 +40,17 @@ pub struct NodeSpec {
     pub angle_deg: f64,
 }
 
+/// UFF load case entry `[load_cases.<id>]`: the operating point of every dataset 58 whose
+/// record 6 load case is `<id>`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LoadCaseSpec {
+    #[serde(rename = "pressure_Pa")]
+    pub pressure_pa: f64,
+    #[serde(default)]
+    pub speed_mps: f64,
+}
+
 /// The sidecar file. Top-level keys are defaults for every channel.
 #[derive(Debug, Clone, Deserialize, PartialEq, Default)]
 #[serde(deny_unknown_fields)]
@@ -53,6 +64,18 @@ pub struct Sidecar {
     pub channels: BTreeMap<String, ChannelSpec>,
     #[serde(default)]
     pub nodes: BTreeMap<String, NodeSpec>,
+    /// UFF only: operating point per load case.
+    #[serde(default)]
+    pub load_cases: BTreeMap<String, LoadCaseSpec>,
+    /// UFF only: `cylindrical` (code 1 radial, 2 tangential per node) or `cartesian` (1 X,
+    /// 2 Y, 3 Z of the global frame, tire plane X-Z); default: cartesian when a code ±3
+    /// occurs, else cylindrical.
+    pub uff_directions: Option<String>,
+    /// UFF only: meaning of each direction code, overriding `uff_directions`:
+    /// `"<code>" = "radial" | "tangential" | "x" | "y" | "z" | "ignore"` (a negative code
+    /// flips the sign of the mapped direction).
+    #[serde(default)]
+    pub uff_direction_codes: BTreeMap<String, String>,
     /// Source text and file name, for error lines.
     #[serde(skip)]
     pub(crate) text: String,
@@ -83,6 +106,17 @@ impl Sidecar {
         for (key, v) in [("pressure_Pa", s.pressure_pa), ("speed_mps", s.speed_mps)] {
             if let Some(v) = v {
                 check_value(&s, key, key, v, key == "pressure_Pa")?;
+            }
+        }
+        for (id, lc) in &s.load_cases {
+            for (key, v) in [("pressure_Pa", lc.pressure_pa), ("speed_mps", lc.speed_mps)] {
+                check_value(
+                    &s,
+                    &format!("[load_cases.{id}]"),
+                    &format!("load_cases.{id}.{key}"),
+                    v,
+                    key == "pressure_Pa",
+                )?;
             }
         }
         for (name, c) in &s.channels {

@@ -11,7 +11,7 @@
 //! tokens on the ID lines, else the sidecar.
 
 use super::csv::{check_axis, num};
-use super::sidecar::{Sidecar, parse_ring};
+use super::sidecar::{Sidecar, line_of, parse_ring};
 use crate::error::ReadError;
 use crate::frf::{ChannelMeta, Direction, FrfSet, Point, Quantity, Ring};
 use num_complex::Complex64;
@@ -31,6 +31,8 @@ pub struct Uff58 {
     pub rsp_dir: i64,
     pub ref_node: i64,
     pub ref_dir: i64,
+    /// Record 6 load case identification number.
+    pub load_case: i64,
     pub ord_data_type: i64,
     pub ordinate_spec_data_type: i64,
     pub x: Vec<f64>,
@@ -244,6 +246,7 @@ fn read58(
     let id: [String; 5] = std::array::from_fn(|i| lines[i].trim().to_string());
     let r6 = &lines[5];
     let func_type = int(file, ln(5), "func_type", field(r6, 0, 5))?;
+    let load_case = int(file, ln(5), "load_case", field(r6, 20, 10))?;
     let rsp_node = int(file, ln(5), "rsp_node", field(r6, 41, 10))?;
     let rsp_dir = int(file, ln(5), "rsp_dir", field(r6, 51, 4))?;
     let ref_node = int(file, ln(5), "ref_node", field(r6, 66, 10))?;
@@ -417,6 +420,7 @@ fn read58(
         rsp_dir,
         ref_node,
         ref_dir,
+        load_case,
         ord_data_type: ord,
         ordinate_spec_data_type: ord_spec,
         x,
@@ -425,36 +429,153 @@ fn read58(
     })
 }
 
-fn id_value(id: &[String; 5], key: &str) -> Option<f64> {
+/// Tokens `key=value` of the ID lines (separated by blanks, commas, semicolons or tabs).
+fn id_tokens(id: &[String; 5]) -> impl Iterator<Item = (&str, &str)> {
     id.iter()
         .flat_map(|l| l.split([' ', ',', ';', '\t']))
         .filter_map(|t| t.split_once('='))
-        .find(|(k, _)| k.eq_ignore_ascii_case(key))
-        .and_then(|(_, v)| v.parse().ok())
 }
 
-fn node_point(
-    node: i64,
-    dir: i64,
-    nodes: &BTreeMap<i64, [f64; 3]>,
+/// Splits `0.8MPa` into (0.8, "mpa").
+fn number_unit(v: &str) -> Option<(f64, String)> {
+    let v = v.trim();
+    let cut = v
+        .char_indices()
+        .find(|(_, c)| !(c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E')))
+        .map_or(v.len(), |(i, _)| i);
+    // `1e5Pa` splits at `P`; `5e` alone is not a number.
+    let (num, unit) = v.split_at(cut);
+    num.parse::<f64>()
+        .ok()
+        .map(|x| (x, unit.trim().to_ascii_lowercase()))
+}
+
+/// Pressure (Pa) and speed (m/s) tokens of the ID lines, each with the token's text:
+/// `pressure_Pa=…`, `speed_mps=…`, `speed_kmh=…`, or `p=` / `pressure=` with a unit `Pa`,
+/// `kPa`, `MPa`, `bar` (a bare number of at least 1000 is Pa) and `v=` / `speed=` with `m/s`,
+/// `mps`, `km/h`, `kmh` (a bare number is m/s).
+fn id_operating_point(
+    id: &[String; 5],
+    file: &str,
+    line: usize,
+) -> Result<(Option<f64>, Option<f64>), ReadError> {
+    let (mut p, mut v) = (None, None);
+    for (k, val) in id_tokens(id) {
+        let key = k.to_ascii_lowercase();
+        let bad = |what: &str| ReadError::parse(file, line, k, format!("`{k}={val}`: {what}"));
+        match key.as_str() {
+            "pressure_pa" | "p" | "pressure" => {
+                let (x, unit) = number_unit(val).ok_or_else(|| bad("not a number"))?;
+                let unit = if key == "pressure_pa" && unit.is_empty() {
+                    "pa".to_string()
+                } else {
+                    unit
+                };
+                let pa = match unit.as_str() {
+                    "pa" => x,
+                    "kpa" => x * 1e3,
+                    "mpa" => x * 1e6,
+                    "bar" => x * 1e5,
+                    "" if x >= 1e3 => x,
+                    "" => return Err(bad("no unit (Pa, kPa, MPa, bar)")),
+                    u => return Err(bad(&format!("unknown pressure unit `{u}`"))),
+                };
+                p = Some(pa);
+            }
+            "speed_mps" | "speed_kmh" | "v" | "speed" => {
+                let (x, unit) = number_unit(val).ok_or_else(|| bad("not a number"))?;
+                let unit = match (key.as_str(), unit.as_str()) {
+                    ("speed_kmh", "") => "km/h".to_string(),
+                    (_, u) => u.to_string(),
+                };
+                let mps = match unit.as_str() {
+                    "" | "m/s" | "mps" => x,
+                    "km/h" | "kmh" | "kph" => x / 3.6,
+                    u => return Err(bad(&format!("unknown speed unit `{u}`"))),
+                };
+                v = Some(mps);
+            }
+            _ => {}
+        }
+    }
+    Ok((p, v))
+}
+
+/// What a UFF direction code measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Axis {
+    Radial,
+    Tangential,
+    /// Global X and Z: the tire plane.
+    X,
+    Z,
+    /// Out of the tire plane, or declared `ignore`: not used by the planar model.
+    Skip,
+}
+
+/// The direction-code convention of a file (see [`Sidecar::uff_directions`]).
+fn direction_axis(
+    code: i64,
+    cartesian: bool,
     sc: Option<&Sidecar>,
     file: &str,
     line: usize,
     field: &str,
-) -> Result<(Point, f64), ReadError> {
-    let direction = match dir.abs() {
-        1 => Direction::Radial,
-        2 => Direction::Tangential,
+) -> Result<(Axis, f64), ReadError> {
+    let sign = if code < 0 { -1.0 } else { 1.0 };
+    if let Some(m) = sc.and_then(|s| s.uff_direction_codes.get(&code.abs().to_string())) {
+        let axis = match m.trim().to_ascii_lowercase().as_str() {
+            "radial" => Axis::Radial,
+            "tangential" => Axis::Tangential,
+            "x" => Axis::X,
+            "z" => Axis::Z,
+            "y" | "ignore" => Axis::Skip,
+            other => {
+                return Err(ReadError::parse(
+                    file,
+                    line,
+                    field,
+                    format!(
+                        "sidecar uff_direction_codes.{}: `{other}` is not radial|tangential|x|y|z|ignore",
+                        code.abs()
+                    ),
+                ));
+            }
+        };
+        return Ok((axis, sign));
+    }
+    let axis = match (cartesian, code.abs()) {
+        (false, 1) => Axis::Radial,
+        (false, 2) => Axis::Tangential,
+        (true, 1) => Axis::X,
+        (true, 2) => Axis::Skip,
+        (true, 3) => Axis::Z,
+        // Rotations (4-6) carry no planar translation.
+        (true, 4..=6) => Axis::Skip,
         _ => {
             return Err(ReadError::parse(
                 file,
                 line,
                 field,
-                format!("direction {dir} is not ±1 (radial) or ±2 (tangential)"),
+                format!(
+                    "direction {code} is not ±1 (radial) or ±2 (tangential) of the cylindrical convention; give `uff_directions = \"cartesian\"` or `[uff_direction_codes]` in the sidecar"
+                ),
             ));
         }
     };
-    let sign = if dir < 0 { -1.0 } else { 1.0 };
+    Ok((axis, sign))
+}
+
+/// Ring and angle (degrees) of a node: sidecar `[nodes.N]`, else its dataset 15/2411
+/// coordinates in the tire plane X-Z.
+fn node_geometry(
+    node: i64,
+    nodes: &NodeMap,
+    sc: Option<&Sidecar>,
+    file: &str,
+    line: usize,
+    field: &str,
+) -> Result<(Ring, f64), ReadError> {
     if let Some(ns) = sc.and_then(|s| s.nodes.get(&node.to_string())) {
         let ring = parse_ring(&ns.ring).ok_or_else(|| {
             ReadError::parse(
@@ -464,14 +585,7 @@ fn node_point(
                 format!("sidecar node {node}: unknown ring `{}`", ns.ring),
             )
         })?;
-        return Ok((
-            Point {
-                ring,
-                direction,
-                angle_deg: ns.angle_deg,
-            },
-            sign,
-        ));
+        return Ok((ring, ns.angle_deg));
     }
     if let Some(xyz) = nodes.get(&node) {
         let rmax = nodes.values().map(|p| p[0].hypot(p[2])).fold(0.0, f64::max);
@@ -481,14 +595,7 @@ fn node_point(
         } else {
             Ring::Sidewall
         };
-        return Ok((
-            Point {
-                ring,
-                direction,
-                angle_deg: xyz[2].atan2(xyz[0]).to_degrees(),
-            },
-            sign,
-        ));
+        return Ok((ring, xyz[2].atan2(xyz[0]).to_degrees()));
     }
     Err(ReadError::parse(
         file,
@@ -500,8 +607,59 @@ fn node_point(
     ))
 }
 
+/// A global direction counts as radial or tangential at angle φ when its other component is
+/// below this (0.06°): a sensor along X at φ = 0 is radial.
+const ALIGNED: f64 = 1e-3;
+
+/// (radial, tangential) components of the unit vector along `axis` at angle φ (degrees):
+/// e_r = (cos φ, sin φ), e_θ = (−sin φ, cos φ) in (X, Z).
+fn cyl_components(axis: Axis, angle_deg: f64) -> (f64, f64) {
+    let (sn, cs) = angle_deg.to_radians().sin_cos();
+    match axis {
+        Axis::X => (cs, -sn),
+        Axis::Z => (sn, cs),
+        Axis::Radial => (1.0, 0.0),
+        Axis::Tangential => (0.0, 1.0),
+        Axis::Skip => (0.0, 0.0),
+    }
+}
+
 /// Parses a UFF file's bytes into an FRF set (all datasets 58 on one frequency axis).
 pub fn parse_uff(bytes: &[u8], file: &str, sc: Option<&Sidecar>) -> Result<FrfSet, ReadError> {
+    parse_uff_with_notes(bytes, file, sc).map(|(s, _)| s)
+}
+
+/// One dataset 58 after decoding, before the Cartesian components are combined.
+struct Decoded {
+    line: usize,
+    rsp_node: i64,
+    rsp_ring: Ring,
+    rsp_angle: f64,
+    rsp_axis: Axis,
+    ref_point: Point,
+    /// (node, direction code) of the reference.
+    ref_key: (i64, i64),
+    rsp_dir: i64,
+    quantity: Quantity,
+    pressure_pa: f64,
+    speed_mps: f64,
+    data: Vec<Complex64>,
+}
+
+/// [`parse_uff`], plus notes on what was not used (datasets out of the tire plane).
+///
+/// Operating point per dataset: ID-line tokens ([`id_operating_point`]), else the sidecar
+/// `[load_cases.<record 6 load case>]`, else the sidecar defaults; several load cases without
+/// a per-case operating point are an error (they would be merged silently). Directions: see
+/// [`Sidecar::uff_directions`]; global X/Z responses at a node are resolved into radial and
+/// tangential with the node angle (u_r = cos φ u_x + sin φ u_z, u_θ = −sin φ u_x + cos φ u_z),
+/// which needs both X and Z unless the one given is aligned with e_r or e_θ; a global
+/// reference must be aligned.
+pub fn parse_uff_with_notes(
+    bytes: &[u8],
+    file: &str,
+    sc: Option<&Sidecar>,
+) -> Result<(FrfSet, Vec<String>), ReadError> {
     let (recs, nodes) = parse_uff_records(bytes, file)?;
     if recs.is_empty() {
         return Err(ReadError::parse(
@@ -511,14 +669,35 @@ pub fn parse_uff(bytes: &[u8], file: &str, sc: Option<&Sidecar>) -> Result<FrfSe
             "no dataset 58 in the file",
         ));
     }
-    let mut channels = Vec::new();
-    let mut data = Vec::new();
+    let cartesian = match sc.and_then(|s| s.uff_directions.as_deref()) {
+        Some(m) => match m.trim().to_ascii_lowercase().as_str() {
+            "cartesian" | "global" => true,
+            "cylindrical" => false,
+            other => {
+                let f = sc.map_or(file.to_string(), |s| s.file.clone());
+                let line = sc.map_or(0, |s| line_of(&s.text, "uff_directions"));
+                return Err(ReadError::parse(
+                    &f,
+                    line,
+                    "uff_directions",
+                    format!("`{other}` is not cylindrical|cartesian"),
+                ));
+            }
+        },
+        None => recs
+            .iter()
+            .any(|r| r.rsp_dir.abs() == 3 || r.ref_dir.abs() == 3),
+    };
+    let load_cases: std::collections::BTreeSet<i64> = recs.iter().map(|r| r.load_case).collect();
+    let mut notes = Vec::new();
     let freq = recs[0].x.clone();
     let mut prev = Vec::new();
     for f in &freq {
         check_axis(file, recs[0].line + 6, "abscissa", *f, &prev)?;
         prev.push(*f);
     }
+    let mut dec: Vec<Decoded> = Vec::new();
+    let mut skipped = 0usize;
     for r in &recs {
         let l6 = r.line + 6;
         if r.x.len() != freq.len()
@@ -534,24 +713,36 @@ pub fn parse_uff(bytes: &[u8], file: &str, sc: Option<&Sidecar>) -> Result<FrfSe
                 "frequency axis differs from the first dataset 58",
             ));
         }
-        let (response, s1) = node_point(
-            r.rsp_node,
-            r.rsp_dir,
-            &nodes,
-            sc,
-            file,
-            l6,
-            "rsp_node/rsp_dir",
-        )?;
-        let (reference, s2) = node_point(
-            r.ref_node,
-            r.ref_dir,
-            &nodes,
-            sc,
-            file,
-            l6,
-            "ref_node/ref_dir",
-        )?;
+        let (rsp_axis, s1) = direction_axis(r.rsp_dir, cartesian, sc, file, l6, "rsp_dir")?;
+        let (ref_axis, s2) = direction_axis(r.ref_dir, cartesian, sc, file, l6, "ref_dir")?;
+        if rsp_axis == Axis::Skip || ref_axis == Axis::Skip {
+            skipped += 1;
+            continue;
+        }
+        let (rsp_ring, rsp_angle) = node_geometry(r.rsp_node, &nodes, sc, file, l6, "rsp_node")?;
+        let (ref_ring, ref_angle) = node_geometry(r.ref_node, &nodes, sc, file, l6, "ref_node")?;
+        // The reference must be along e_r or e_θ at its node.
+        let (cr, ct) = cyl_components(ref_axis, ref_angle);
+        let (ref_dir, s3) = if ct.abs() < ALIGNED {
+            (Direction::Radial, cr.signum())
+        } else if cr.abs() < ALIGNED {
+            (Direction::Tangential, ct.signum())
+        } else {
+            return Err(ReadError::parse(
+                file,
+                l6,
+                "ref_dir",
+                format!(
+                    "reference node {} at {ref_angle:.3}° along a global axis that is neither radial nor tangential there",
+                    r.ref_node
+                ),
+            ));
+        };
+        let ref_point = Point {
+            ring: ref_ring,
+            direction: ref_dir,
+            angle_deg: ref_angle,
+        };
         let quantity = match r.ordinate_spec_data_type {
             8 => Quantity::Receptance,
             11 => Quantity::Mobility,
@@ -575,16 +766,32 @@ pub fn parse_uff(bytes: &[u8], file: &str, sc: Option<&Sidecar>) -> Result<FrfSe
                 }
             },
         };
-        let pressure_pa = id_value(&r.id, "pressure_Pa")
-            .or(sc.and_then(|s| s.pressure_pa))
-            .ok_or_else(|| {
+        let (tok_p, tok_v) = id_operating_point(&r.id, file, r.line + 1)?;
+        let lc = sc.and_then(|s| s.load_cases.get(&r.load_case.to_string()));
+        let pressure_pa = match tok_p.or(lc.map(|l| l.pressure_pa)) {
+            Some(p) => p,
+            None if load_cases.len() > 1 => {
+                return Err(ReadError::parse(
+                    file,
+                    l6,
+                    "load_case",
+                    format!(
+                        "{} load cases in the file but no pressure for load case {}: give p=… on the ID lines or [load_cases.{}] in the sidecar",
+                        load_cases.len(),
+                        r.load_case,
+                        r.load_case
+                    ),
+                ));
+            }
+            None => sc.and_then(|s| s.pressure_pa).ok_or_else(|| {
                 ReadError::parse(
                     file,
                     r.line + 1,
                     "pressure_Pa",
-                    "no pressure_Pa=… on the ID lines nor in the sidecar",
+                    "no pressure (pressure_Pa=… or p=…MPa) on the ID lines, nor in the sidecar",
                 )
-            })?;
+            })?,
+        };
         if !(pressure_pa >= 0.0) || !pressure_pa.is_finite() {
             return Err(ReadError::parse(
                 file,
@@ -593,7 +800,8 @@ pub fn parse_uff(bytes: &[u8], file: &str, sc: Option<&Sidecar>) -> Result<FrfSe
                 format!("{pressure_pa} is not a non-negative number"),
             ));
         }
-        let speed_mps = id_value(&r.id, "speed_mps")
+        let speed_mps = tok_v
+            .or(lc.map(|l| l.speed_mps))
             .or(sc.and_then(|s| s.speed_mps))
             .unwrap_or(0.0);
         if !speed_mps.is_finite() {
@@ -616,29 +824,151 @@ pub fn parse_uff(bytes: &[u8], file: &str, sc: Option<&Sidecar>) -> Result<FrfSe
                 format!("value {k} is not finite"),
             ));
         }
-        let sign = s1 * s2;
-        channels.push(ChannelMeta {
-            name: format!(
-                "n{}d{}_n{}d{}",
-                r.rsp_node, r.rsp_dir, r.ref_node, r.ref_dir
-            ),
-            response,
-            reference,
+        let sign = s1 * s2 * s3;
+        dec.push(Decoded {
+            line: l6,
+            rsp_node: r.rsp_node,
+            rsp_ring,
+            rsp_angle,
+            rsp_axis,
+            ref_point,
+            ref_key: (r.ref_node, r.ref_dir),
+            rsp_dir: r.rsp_dir,
             quantity,
             pressure_pa,
             speed_mps,
+            data: r.data.iter().map(|v| v * sign).collect(),
         });
-        data.push(r.data.iter().map(|v| v * sign).collect());
     }
-    Ok(FrfSet {
-        freq_hz: freq,
-        channels,
-        data,
-    })
+    if skipped > 0 {
+        notes.push(format!(
+            "{file}: {skipped} dataset(s) 58 out of the tire plane (global Y, rotations, or mapped to `ignore`) not used"
+        ));
+    }
+    let mut channels = Vec::new();
+    let mut data = Vec::new();
+    let mut done = vec![false; dec.len()];
+    for i in 0..dec.len() {
+        if done[i] {
+            continue;
+        }
+        let d = &dec[i];
+        let name = |dir: &str| format!("n{}{dir}_n{}d{}", d.rsp_node, d.ref_key.0, d.ref_key.1);
+        let meta = |direction: Direction, name: String| ChannelMeta {
+            name,
+            response: Point {
+                ring: d.rsp_ring,
+                direction,
+                angle_deg: d.rsp_angle,
+            },
+            reference: d.ref_point,
+            quantity: d.quantity,
+            pressure_pa: d.pressure_pa,
+            speed_mps: d.speed_mps,
+        };
+        match d.rsp_axis {
+            Axis::Radial | Axis::Tangential => {
+                done[i] = true;
+                let dir = if d.rsp_axis == Axis::Radial {
+                    Direction::Radial
+                } else {
+                    Direction::Tangential
+                };
+                channels.push(meta(dir, name(&format!("d{}", d.rsp_dir))));
+                data.push(d.data.clone());
+            }
+            Axis::X | Axis::Z => {
+                // The partner component of the same response, reference and operating point.
+                let group: Vec<usize> = (i..dec.len())
+                    .filter(|&j| {
+                        let e = &dec[j];
+                        !done[j]
+                            && matches!(e.rsp_axis, Axis::X | Axis::Z)
+                            && e.rsp_node == d.rsp_node
+                            && e.ref_key == d.ref_key
+                            && e.quantity == d.quantity
+                            && e.pressure_pa == d.pressure_pa
+                            && e.speed_mps == d.speed_mps
+                    })
+                    .collect();
+                let x = group.iter().copied().find(|&j| dec[j].rsp_axis == Axis::X);
+                let z = group.iter().copied().find(|&j| dec[j].rsp_axis == Axis::Z);
+                for j in [x, z].into_iter().flatten() {
+                    done[j] = true;
+                }
+                let (sn, cs) = d.rsp_angle.to_radians().sin_cos();
+                let mut made = false;
+                for (dir, cx, cz, tag) in [
+                    (Direction::Radial, cs, sn, "r"),
+                    (Direction::Tangential, -sn, cs, "t"),
+                ] {
+                    // H_dir = cx H_x + cz H_z; a component whose weight is below ALIGNED
+                    // is not needed.
+                    let hx = if cx.abs() < ALIGNED {
+                        Some(None)
+                    } else {
+                        x.map(Some)
+                    };
+                    let hz = if cz.abs() < ALIGNED {
+                        Some(None)
+                    } else {
+                        z.map(Some)
+                    };
+                    let (Some(hx), Some(hz)) = (hx, hz) else {
+                        continue;
+                    };
+                    let v: Vec<Complex64> = (0..freq.len())
+                        .map(|k| {
+                            hx.map_or(Complex64::default(), |j| dec[j].data[k] * cx)
+                                + hz.map_or(Complex64::default(), |j| dec[j].data[k] * cz)
+                        })
+                        .collect();
+                    channels.push(meta(dir, name(tag)));
+                    data.push(v);
+                    made = true;
+                }
+                if !made {
+                    return Err(ReadError::parse(
+                        file,
+                        d.line,
+                        "rsp_dir",
+                        format!(
+                            "node {} at {:.3}° measured along global {} only: radial and tangential need both X and Z there",
+                            d.rsp_node,
+                            d.rsp_angle,
+                            if x.is_some() { "X" } else { "Z" }
+                        ),
+                    ));
+                }
+            }
+            Axis::Skip => unreachable!("skipped above"),
+        }
+    }
+    if channels.is_empty() {
+        return Err(ReadError::parse(
+            file,
+            0,
+            "dataset 58",
+            "no dataset 58 in the tire plane",
+        ));
+    }
+    Ok((
+        FrfSet {
+            freq_hz: freq,
+            channels,
+            data,
+        },
+        notes,
+    ))
 }
 
 /// Reads a UFF file, with its sidecar if one exists ([`Sidecar::locate`]).
 pub fn read_uff(path: &Path) -> Result<FrfSet, ReadError> {
+    read_uff_with_notes(path).map(|(s, _)| s)
+}
+
+/// [`read_uff`] with the notes of [`parse_uff_with_notes`].
+pub fn read_uff_with_notes(path: &Path) -> Result<(FrfSet, Vec<String>), ReadError> {
     let file = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| ReadError::Io {
         file: file.clone(),
@@ -648,7 +978,7 @@ pub fn read_uff(path: &Path) -> Result<FrfSet, ReadError> {
         Some(p) => Some(Sidecar::from_file(&p)?),
         None => None,
     };
-    parse_uff(&bytes, &file, sc.as_ref())
+    parse_uff_with_notes(&bytes, &file, sc.as_ref())
 }
 
 /// Writes an ASCII UFF file: dataset 2411 nodes (belt at radius 1, sidewall at 0.8, tire plane
