@@ -66,3 +66,40 @@ def test_ours_written_read_by_pyuff(tmp_path):
     for s, ch in zip(s58, ours["channels"]):
         z = np.array(ch["re"]) + 1j * np.array(ch["im"])
         assert np.allclose(s["data"], z, rtol=1e-10)
+
+
+def test_pyuff_global_frame_resolved_to_radial_tangential(tmp_path):
+    """Nodes (dataset 2411, written by pyuff) on the belt in the tire plane X-Z; responses along
+    global X (dir 1) and Z (dir 3), force along Z at the node at 90 deg (radial there). Our reader
+    resolves u_r = cos(phi) u_x + sin(phi) u_z, u_t = -sin(phi) u_x + cos(phi) u_z."""
+    freq = np.arange(0, 257) * 1.0
+    path = tmp_path / "global.uff"
+    phis = {1: 30.0, 2: 135.0, 3: 90.0}
+    rad = np.radians(np.array(list(phis.values())))
+    pyuff.UFF(str(path)).write_sets([pyuff.prepare_2411(
+        node_nums=np.array(list(phis)), def_cs=np.zeros(3, dtype=int), disp_cs=np.zeros(3, dtype=int),
+        color=np.zeros(3, dtype=int),
+        x=np.cos(rad), y=np.zeros(3), z=np.sin(rad))], mode="overwrite")
+    hx = (1.0 + 1j * freq / 10) / (1 + freq / 40)
+    hz = (-0.5 + 1j * freq / 7) / (1 + freq / 60)
+    for node in (1, 2):
+        for d, h in ((1, hx), (3, hz)):
+            pyuff.UFF(str(path)).write_sets([pyuff.prepare_58(
+                binary=0, func_type=4, rsp_node=node, rsp_dir=d, ref_node=3, ref_dir=3, data=h * node, x=freq,
+                id1=f"n{node}d{d}", id4="p=0.8MPa v=0", ordinate_spec_data_type=12,
+                orddenom_spec_data_type=13, abscissa_spec_data_type=18, abscissa_spacing=1)], mode="add")
+    got = run("read", path)
+    assert len(got["channels"]) == 4
+    for ch in got["channels"]:
+        meta = ch["meta"]
+        assert meta["pressure_pa"] == 800000.0 and meta["speed_mps"] == 0.0
+        assert meta["reference"]["direction"] == "radial"
+        assert abs(meta["reference"]["angle_deg"] - 90.0) < 1e-9
+        node = 1 if abs(meta["response"]["angle_deg"] - 30.0) < 1e-9 else 2
+        phi = np.radians(phis[node])
+        wx, wz = ((np.cos(phi), np.sin(phi)) if meta["response"]["direction"] == "radial"
+                  else (-np.sin(phi), np.cos(phi)))
+        z = np.array(ch["re"]) + 1j * np.array(ch["im"])
+        want = node * (wx * hx + wz * hz)
+        # ASCII E20.11: 12 significant digits per value.
+        assert np.allclose(z, want, rtol=1e-10, atol=1e-10 * np.abs(want).max())
