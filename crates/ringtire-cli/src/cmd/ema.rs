@@ -181,7 +181,7 @@ pub fn ema_json(set: &FrfSet, rs: &[EmaResult]) -> serde_json::Value {
     })
 }
 
-/// The modal table over all operating points, marked as fixed-frame measurement.
+/// The modal table over all operating points (the core CSV; measured in the fixed frame).
 pub fn table_csv(rs: &[EmaResult]) -> String {
     let table = ModalTable {
         rows: rs
@@ -189,7 +189,7 @@ pub fn table_csv(rs: &[EmaResult]) -> String {
             .flat_map(|r| r.table.rows.iter().cloned())
             .collect(),
     };
-    format!("# frame: fixed\n{}", table.to_csv_string())
+    table.to_csv_string()
 }
 
 pub fn run(a: &EmaArgs) -> Result<()> {
