@@ -8,11 +8,10 @@
 //! with `F = true` (`mul_add`, one rounding); the best one the CPU reports at construction is
 //! used. They differ at round-off level only (AVX2 and AVX-512 agree bit for bit: same
 //! operation order). The baseline never calls `mul_add`: without hardware FMA that is a libm
-//! call. Why `unsafe` appears in this crate (beside the FMI layer's FFI): calling a
-//! `#[target_feature]` function is `unsafe`; the dispatch points in `slave.rs` (step, reference
-//! step, deferred outputs, x = V z) and [`fma_peak_gflops`] call them only below
-//! [`crate::Kernels::available`] (runtime CPUID), which is the whole soundness argument. No
-//! intrinsics with pointers, no raw memory access.
+//! call. Why `unsafe` appears in this crate: calling a `#[target_feature]` function is
+//! `unsafe`; the one dispatch macro of [`crate::slave`] (step, reference step, deferred outputs,
+//! x = V z) calls them only below [`crate::Kernels::available`] (runtime CPUID), which is the
+//! whole soundness argument. No intrinsics with pointers, no raw memory access.
 //!
 //! Patterns that keep LLVM's vectoriser at full width (checked on the generated code): partial
 //! sums as separately named `[f64; 8]` arrays (indexed nested arrays or a reference picked at
@@ -523,67 +522,6 @@ pub fn tanh<const F: bool>(x: f64) -> f64 {
     // NaN propagates (the clamp above maps it to 20): a diverged slip must not read as ±1. A
     // select, not a branch, so the batched loops still vectorise.
     if x.is_nan() { x } else { t }
-}
-
-/// Measured multiply-add throughput of this core (GFLOP/s, 2 flops per FMA) for compilation
-/// `k`: 12 independent register chains of `_mm256/_mm512_fmadd_pd` (baseline: scalar
-/// `a·b + c` chains), `n` iterations. The reference the benchmark's efficiency is quoted
-/// against.
-pub fn fma_peak_gflops(k: crate::Kernels, n: usize) -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn avx2(n: usize, x: f64) -> f64 {
-        use std::arch::x86_64::*;
-        let (m, c) = (_mm256_set1_pd(x), _mm256_set1_pd(1e-9));
-        let mut a = [_mm256_set1_pd(0.1); 12];
-        for _ in 0..n {
-            for v in a.iter_mut() {
-                *v = _mm256_fmadd_pd(*v, m, c);
-            }
-        }
-        let s = a
-            .iter()
-            .fold(_mm256_setzero_pd(), |s, v| _mm256_add_pd(s, *v));
-        _mm256_cvtsd_f64(s)
-    }
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,avx2,fma")]
-    fn avx512(n: usize, x: f64) -> f64 {
-        use std::arch::x86_64::*;
-        let (m, c) = (_mm512_set1_pd(x), _mm512_set1_pd(1e-9));
-        let mut a = [_mm512_set1_pd(0.1); 12];
-        for _ in 0..n {
-            for v in a.iter_mut() {
-                *v = _mm512_fmadd_pd(*v, m, c);
-            }
-        }
-        let s = a
-            .iter()
-            .fold(_mm512_setzero_pd(), |s, v| _mm512_add_pd(s, *v));
-        _mm512_reduce_add_pd(s)
-    }
-    fn scalar(n: usize, x: f64) -> f64 {
-        let mut a = [0.1; 12];
-        for _ in 0..n {
-            for v in a.iter_mut() {
-                *v = *v * x + 1e-9;
-            }
-        }
-        a.iter().sum()
-    }
-    let x = std::hint::black_box(0.999_999);
-    let k = k.min(crate::Kernels::available());
-    let t0 = std::time::Instant::now();
-    let (r, lanes) = match k {
-        // SAFETY: `k` is capped at what the CPU reports.
-        #[cfg(target_arch = "x86_64")]
-        crate::Kernels::Avx512 => (unsafe { avx512(n, x) }, 8),
-        #[cfg(target_arch = "x86_64")]
-        crate::Kernels::Avx2Fma => (unsafe { avx2(n, x) }, 4),
-        _ => (scalar(n, x), 1),
-    };
-    std::hint::black_box(r);
-    (n * 12 * lanes * 2) as f64 / t0.elapsed().as_secs_f64() * 1e-9
 }
 
 #[cfg(test)]

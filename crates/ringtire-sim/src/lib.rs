@@ -11,6 +11,10 @@
 //! - [`slave`]: [`TireSlave`], the engine the FMU wraps;
 //! - [`scenarios`]: hammer, static deflection, rolling, cleat, pressure step.
 
+// `unsafe` only where a `// SAFETY:` comment says why it is sound (the kernel dispatch of
+// `slave`, the benchmark's peak-rate probe), and every unsafe operation in its own block.
+#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(clippy::undocumented_unsafe_blocks)]
 // Dense small-matrix kernels index several arrays with one loop variable on purpose.
 #![allow(clippy::needless_range_loop)]
 
@@ -26,7 +30,6 @@ pub mod slave;
 
 pub use contact::{ContactParams, Road, RoadProfile};
 pub use error::SimError;
-pub use kern::fma_peak_gflops;
 pub use slave::{
     BlockMatrices, HubCoupling, HubOutputs, Kernels, SensorOutputs, SlaveConfig, SlaveInputs,
     SlaveOutputs, TireSlave,

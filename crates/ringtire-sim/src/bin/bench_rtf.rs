@@ -97,7 +97,7 @@ fn main() {
     let v = 30.0 / 3.6;
     let used = setup(8, kernels).kernels();
     let peak = (0..20)
-        .map(|_| ringtire_sim::fma_peak_gflops(used, 200_000))
+        .map(|_| fma_peak_gflops(used, 200_000))
         .fold(0.0, f64::max);
     println!(
         "kernels: {used:?} (CPU supports up to {:?}); FMA throughput of this core in that compilation: {peak:.1} GFLOP/s",
@@ -275,4 +275,66 @@ fn station_study() {
             100.0 * d / r256[0]
         );
     }
+}
+
+/// Measured multiply-add throughput of this core (GFLOP/s, 2 flops per FMA) for compilation
+/// `k`: 12 independent register chains of `_mm256/_mm512_fmadd_pd` (baseline: scalar
+/// `a·b + c` chains), `n` iterations. The reference the benchmark's efficiency is quoted
+/// against.
+fn fma_peak_gflops(k: Kernels, n: usize) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn avx2(n: usize, x: f64) -> f64 {
+        use std::arch::x86_64::*;
+        let (m, c) = (_mm256_set1_pd(x), _mm256_set1_pd(1e-9));
+        let mut a = [_mm256_set1_pd(0.1); 12];
+        for _ in 0..n {
+            for v in a.iter_mut() {
+                *v = _mm256_fmadd_pd(*v, m, c);
+            }
+        }
+        let s = a
+            .iter()
+            .fold(_mm256_setzero_pd(), |s, v| _mm256_add_pd(s, *v));
+        _mm256_cvtsd_f64(s)
+    }
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn avx512(n: usize, x: f64) -> f64 {
+        use std::arch::x86_64::*;
+        let (m, c) = (_mm512_set1_pd(x), _mm512_set1_pd(1e-9));
+        let mut a = [_mm512_set1_pd(0.1); 12];
+        for _ in 0..n {
+            for v in a.iter_mut() {
+                *v = _mm512_fmadd_pd(*v, m, c);
+            }
+        }
+        let s = a
+            .iter()
+            .fold(_mm512_setzero_pd(), |s, v| _mm512_add_pd(s, *v));
+        _mm512_reduce_add_pd(s)
+    }
+    fn scalar(n: usize, x: f64) -> f64 {
+        let mut a = [0.1; 12];
+        for _ in 0..n {
+            for v in a.iter_mut() {
+                *v = *v * x + 1e-9;
+            }
+        }
+        a.iter().sum()
+    }
+    let x = std::hint::black_box(0.999_999);
+    let k = k.min(Kernels::available());
+    let t0 = std::time::Instant::now();
+    let (r, lanes) = match k {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `k` is capped at what the CPU reports (`Kernels::available`).
+        Kernels::Avx512 => (unsafe { avx512(n, x) }, 8),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        Kernels::Avx2Fma => (unsafe { avx2(n, x) }, 4),
+        _ => (scalar(n, x), 1),
+    };
+    std::hint::black_box(r);
+    (n * 12 * lanes * 2) as f64 / t0.elapsed().as_secs_f64() * 1e-9
 }

@@ -1,0 +1,508 @@
+//! contact pass
+
+use super::*;
+use crate::contact::Road;
+use crate::kern;
+
+/// Constants of the station law for one contact evaluation (SI units; `om` = −wheel spin,
+/// `dr` = the drift bound at this evaluation).
+#[derive(Clone, Copy)]
+pub(super) struct Law {
+    kt: f64,
+    ct: f64,
+    mu: f64,
+    ireg: f64,
+    om: f64,
+    vframe: f64,
+    r: f64,
+    dr: f64,
+}
+
+/// Disjoint borrows of the per-station vectors (pp long) and the belt coefficients (kc long)
+/// for the station passes of `contact_forces`.
+pub(super) struct Stations<'a> {
+    penetration_m: &'a mut [f64],
+    pressure_n_per_m: &'a mut [f64],
+    ur_last_m: &'a mut [f64],
+    drift_at_m: &'a mut [f64],
+    station_load_r_n: &'a mut [f64],
+    station_load_t_n: &'a mut [f64],
+    station_energy_j: &'a mut [f64],
+    gap_m: &'a [f64],
+    road_slope: &'a [f64],
+    station_inv_sin: &'a [f64],
+    station_sin: &'a [f64],
+    station_cos: &'a [f64],
+    wt: &'a [f64],
+    trig_by_harmonic: &'a [f64],
+    trig_recurrence: &'a [f64],
+    station_stride: usize,
+    a_ur: &'a [f64],
+    a_vr: &'a [f64],
+    a_w: &'a [f64],
+    law: Law,
+}
+
+impl Stations<'_> {
+    /// One branch-free pass over the W stations j0..j0 + W (W a multiple of 8, j0 + W ≤ pp):
+    /// u_r, u̇_r and w, then the bound cache, δ, pressure, slip, tanh and the station loads
+    /// (selects, no branches; lanes that are not candidates keep their state). AVX-512: trig
+    /// values by recurrence from the table's cos φ, sin φ rows; AVX2: the same values from
+    /// `tr`, 8 stations per lane loop; baseline: from the table (its results are the
+    /// committed reference; same per-station sums either way, and the same for any W).
+    /// Returns the number of candidates evaluated.
+    #[inline(always)]
+    fn pass<const F: bool, const W: usize>(&mut self, j0: usize, wide: bool, modal: bool) -> u64 {
+        let (tt, pp) = (self.trig_by_harmonic, self.station_stride);
+        let (a_ur, a_vr, a_w) = (self.a_ur, self.a_vr, self.a_w);
+        let (c1, s1) = (&tt[pp..2 * pp], &tt[2 * pp..3 * pp]);
+        if F && !wide {
+            // AVX2: trig values from the table, 8 stations at a time straight into their lane
+            // loop (no pass's results held in registers across the next one)
+            let mut evaluated = 0;
+            for h in 0..W / kern::LANES {
+                let j = j0 + h * kern::LANES;
+                let (u, v, wv) = kern::trig_tab8::<F>(self.trig_recurrence, pp, j, a_ur, a_vr, a_w);
+                evaluated += self.loads::<F, { kern::LANES }, true>(j, &u, &v, &wv, modal);
+            }
+            return evaluated;
+        }
+        let (u, v, wv) = if F {
+            kern::trig_eval_wide::<F, W>(c1, s1, j0, a_ur, a_vr, a_w)
+        } else {
+            let (mut u, mut v, mut wv) = ([0.0; W], [0.0; W], [0.0; W]);
+            for h in 0..W / kern::LANES {
+                let (o, s) = (j0 + h * kern::LANES, h * kern::LANES..(h + 1) * kern::LANES);
+                u[s.clone()].copy_from_slice(&kern::col8::<F>(tt, pp, o, a_ur));
+                let (vh, wh) = kern::col8x2::<F>(tt, pp, o, a_vr, a_w);
+                v[s.clone()].copy_from_slice(&vh);
+                wv[s].copy_from_slice(&wh);
+            }
+            (u, v, wv)
+        };
+        self.loads::<F, W, false>(j0, &u, &v, &wv, modal)
+    }
+
+    /// The lane loop at the W stations j0..j0 + W given u_r, u̇_r and w there (`S`: tanh in a
+    /// loop of its own, see [`lanes`]).
+    #[inline(always)]
+    fn loads<const F: bool, const W: usize, const S: bool>(
+        &mut self,
+        j0: usize,
+        u: &[f64; W],
+        v: &[f64; W],
+        wv: &[f64; W],
+        modal: bool,
+    ) -> u64 {
+        // fixed-length views (no bounds checks in the lane loop, which vectorises)
+        let s = j0..j0 + W;
+        let dl: &mut [f64; W] = (&mut self.penetration_m[s.clone()]).try_into().unwrap();
+        let pr: &mut [f64; W] = (&mut self.pressure_n_per_m[s.clone()]).try_into().unwrap();
+        let ul: &mut [f64; W] = (&mut self.ur_last_m[s.clone()]).try_into().unwrap();
+        let da: &mut [f64; W] = (&mut self.drift_at_m[s.clone()]).try_into().unwrap();
+        let qr: &mut [f64; W] = (&mut self.station_load_r_n[s.clone()]).try_into().unwrap();
+        let qt: &mut [f64; W] = (&mut self.station_load_t_n[s.clone()]).try_into().unwrap();
+        let en: &mut [f64; W] = (&mut self.station_energy_j[s.clone()]).try_into().unwrap();
+        let g: &[f64; W] = self.gap_m[s.clone()].try_into().unwrap();
+        let dh: &[f64; W] = self.road_slope[s.clone()].try_into().unwrap();
+        let is: &[f64; W] = self.station_inv_sin[s.clone()].try_into().unwrap();
+        let sp: &[f64; W] = self.station_sin[s.clone()].try_into().unwrap();
+        let cp: &[f64; W] = self.station_cos[s.clone()].try_into().unwrap();
+        let ww: &[f64; W] = self.wt[s].try_into().unwrap();
+        lanes::<F, W, S>(
+            u, v, wv, dl, pr, ul, da, qr, qt, en, g, dh, is, sp, cp, ww, self.law, modal,
+        )
+    }
+}
+
+/// First index and last index + 1 of the entries > 0 of `d` (length a multiple of 8; None if
+/// there are none): whole 8-entry chunks skipped by a vectorised max, a scalar search only
+/// inside the first and the last chunk that holds one.
+#[inline(always)]
+fn positive_range(d: &[f64]) -> Option<(usize, usize)> {
+    // max by select (`maxpd`; a NaN entry is skipped, not positive); a fn, not a closure, as
+    // the kernels' rule is
+    #[inline(always)]
+    fn any(ch: &[f64]) -> bool {
+        let mut m = [f64::NEG_INFINITY; kern::LANES];
+        for (i, x) in ch.iter().enumerate() {
+            let k = i % kern::LANES;
+            m[k] = if *x > m[k] { *x } else { m[k] };
+        }
+        m.iter().any(|&x| x > 0.0)
+    }
+    debug_assert!(
+        d.len().is_multiple_of(kern::LANES),
+        "length {} not padded",
+        d.len()
+    );
+    let l = kern::LANES;
+    let cf = d.chunks_exact(l).position(any)?;
+    let lo = l * cf + d[l * cf..].iter().position(|&x| x > 0.0)?;
+    let cb = d.chunks_exact(l).rposition(any)?;
+    let hi = l * cb + 1 + d[l * cb..l * cb + l].iter().rposition(|&x| x > 0.0)?;
+    Some((lo, hi))
+}
+
+/// The lane loop of [`Stations::pass`]. A function of its own so that the arrays are
+/// parameters: `&mut` parameters are `noalias` for LLVM (struct fields are not), otherwise
+/// the vectorised loop starts with runtime overlap checks of every pair of its 16 arrays
+/// (~8 % of the sub-step).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn lanes<const F: bool, const W: usize, const S: bool>(
+    u: &[f64; W],
+    v: &[f64; W],
+    wv: &[f64; W],
+    dl: &mut [f64; W],
+    pr: &mut [f64; W],
+    ul: &mut [f64; W],
+    da: &mut [f64; W],
+    qr: &mut [f64; W],
+    qt: &mut [f64; W],
+    en: &mut [f64; W],
+    g: &[f64; W],
+    dh: &[f64; W],
+    is: &[f64; W],
+    sp: &[f64; W],
+    cp: &[f64; W],
+    ww: &[f64; W],
+    law: Law,
+    modal: bool,
+) -> u64 {
+    let Law {
+        kt,
+        ct,
+        mu,
+        ireg,
+        om,
+        vframe,
+        r,
+        dr,
+    } = law;
+    let mut evaluated = 0u64;
+    // baseline: tanh and the loads in lane loops of their own (only then does its
+    // tanh vectorise); AVX-512: all in one loop (measured faster); AVX2 (`S`, 8 stations):
+    // split as the baseline (measured slightly faster: the short tanh loop's chains overlap)
+    let (mut xs, mut ps) = ([0.0; W], [0.0; W]);
+    for i in 0..W {
+        let c = dl[i] > 0.0;
+        evaluated += c as u64;
+        let ur = u[i];
+        if modal {
+            // the bound chains along hot-path states only (a_ur_prev is one of them)
+            ul[i] = if c { ur } else { ul[i] };
+            da[i] = if c { dr } else { da[i] };
+        }
+        let d = if c { ur + g[i] } else { dl[i] };
+        dl[i] = d;
+        // no `if` around the expensive parts (LLVM would turn it into a branch and
+        // the loop would stay scalar): off-contact stations get p = 0 by a 0/1
+        // factor (exact for the others), hence zero loads; δ⁺ zeroes the energy
+        let on = (d > 0.0) as u8 as f64;
+        let vr = v[i];
+        // δ̇ at the fixed station: u̇_r − ḣ/sinφ, ḣ = h'(X)·v (road moving under the tyre)
+        let ddelta = vr - dh[i] * vframe * is[i];
+        let p = (kt * d + ct * ddelta).max(0.0) * on;
+        pr[i] = p;
+        let dp = d.max(0.0);
+        en[i] = 0.5 * kt * dp * dp * ww[i];
+        let vslip = vframe - sp[i] * (om * (r + ur) + wv[i]) + cp[i] * vr;
+        if F && !S {
+            // friction saturation tanh(v_slip/v_reg) and the loads
+            let fr = -mu * p * kern::tanh::<F>(vslip * ireg);
+            qr[i] = (-p + fr * cp[i]) * ww[i];
+            qt[i] = (-fr * sp[i]) * ww[i];
+        } else {
+            (xs[i], ps[i]) = (vslip * ireg, p);
+        }
+    }
+    if !F || S {
+        let mut th = [0.0; W];
+        for i in 0..W {
+            th[i] = kern::tanh::<F>(xs[i]);
+        }
+        for i in 0..W {
+            let (p, fr) = (ps[i], -mu * ps[i] * th[i]);
+            qr[i] = (-p + fr * cp[i]) * ww[i];
+            qt[i] = (-fr * sp[i]) * ww[i];
+        }
+    }
+    evaluated
+}
+
+impl TireSlave {
+    /// Station loop: fills q_r, q_t (generalised coefficients), δ and the pressure. In
+    /// phases, each a straight loop that vectorises: gather the belt coefficients; road gap per
+    /// station; skip bound; one pass per 16 stations (24 for a 17..24 remainder) over the range
+    /// the bound leaves (u_r, u̇_r, w, δ, pressure, slip, tanh, station loads); projection of
+    /// the contact range.
+    #[inline(always)]
+    pub(super) fn contact_forces<const F: bool>(&mut self, modal: bool) {
+        self.contact_energy_j = 0.0;
+        if !self.cfg.contact.enabled {
+            self.q_r.fill(0.0);
+            self.q_t.fill(0.0);
+            self.penetration_m.fill(f64::NEG_INFINITY);
+            self.pressure_n_per_m.fill(0.0);
+            return;
+        }
+        if modal {
+            self.gather_modal::<F>();
+        } else {
+            self.gather();
+        }
+        let (kc, kp) = (self.n_coeffs, self.coeff_stride);
+        let c = &self.cfg.contact;
+        let r = self.cfg.params.geometry.belt_radius_m;
+        let inp = &self.inputs;
+        let om = -inp.wheel_omega_radps;
+        let vframe = inp.hub_vx_mps;
+        // tan only where it is used (the profile road's gaps; the flat road's are from begin_step)
+        let slope = if matches!(self.cfg.road, Road::Profile(_)) {
+            inp.road_slope_rad.tan()
+        } else {
+            0.0
+        };
+        let cell = r * 2.0 * c.window_half_angle_rad / (c.points - 1) as f64;
+        let (kt, ct, mu, ireg) = (
+            c.tread_stiffness_n_per_m2,
+            c.tread_damping_ns_per_m2,
+            c.friction_mu,
+            1.0 / c.slip_regularisation_mps,
+        );
+        let base = self.hub_x0_m + self.travel_m;
+        // slip needs u̇_t + Ω ∂u_t/∂φ = Σ t_k (a_vt + Ω D a_ut)_k: one dot per station (the
+        // modal gather filled a_w itself, from rows of V that include Ω D)
+        if !modal {
+            self.a_w[0] = self.a_vt[0];
+            for n in 1..=self.cfg.harmonics {
+                let nf = n as f64;
+                self.a_w[2 * n - 1] = self.a_vt[2 * n - 1] + om * nf * self.a_ut[2 * n];
+                self.a_w[2 * n] = self.a_vt[2 * n] - om * nf * self.a_ut[2 * n - 1];
+            }
+        }
+        // Skip test (hot path): |u_r(φ) now − u_r(φ) then| ≤ Σ_k |Δa_ur,k| since |trig| ≤ 1, so
+        // a station whose bound R + u_r,then + drift + (R − h)/sinφ is ≤ 0 cannot touch and
+        // contributes exactly nothing; only it skips the projection. Off the hot path
+        // (outputs, RK4) every station is evaluated (exact δ for the patch edges).
+        if modal {
+            // 8 partial sums (no serial add chain), a_ur_prev updated in the same pass; the
+            // padding beyond kc is 0 in both
+            // chunks start where the groups' scatter stores start (index 2·b0 − 1): a load
+            // spanning two stores (a_ur[0] and a group's first) cannot be forwarded and waits
+            let o = if self.groups.nb > 0 {
+                (2 * self.groups.b0 - 1) % kern::LANES
+            } else {
+                0
+            };
+            let mut acc = [0.0; kern::LANES];
+            let (a, b) = (&self.a_ur[..kp], &mut self.a_ur_prev[..kp]);
+            for i in 0..o {
+                acc[i] = (a[i] - b[i]).abs();
+                b[i] = a[i];
+            }
+            let (mut ca, mut cb) = (
+                a[o..].chunks_exact(kern::LANES),
+                b[o..].chunks_exact_mut(kern::LANES),
+            );
+            for (a, b) in (&mut ca).zip(&mut cb) {
+                for i in 0..kern::LANES {
+                    acc[i] += (a[i] - b[i]).abs();
+                }
+                b.copy_from_slice(a);
+            }
+            // the rest up to kc (beyond it both are padding zeros)
+            let m = kc.saturating_sub(kp - ca.remainder().len());
+            for (i, (a, b)) in ca.remainder()[..m]
+                .iter()
+                .zip(cb.into_remainder())
+                .enumerate()
+            {
+                acc[i] += (a - *b).abs();
+                *b = *a;
+            }
+            // pairwise: the bound below waits for this sum
+            let dd =
+                ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+            // + 1 nm for the round-off of the station dot products
+            self.drift_m += dd + 1e-9;
+        }
+        let np = self.station_angle_rad.len();
+        // road height h_j = road_height + tan(slope)·x_j (+ profile cell mean) and the gap; a
+        // flat road's gaps are constant over a communication step: on the hot path they were
+        // computed by `begin_step`
+        match &self.cfg.road {
+            Road::Flat => {
+                if !modal {
+                    self.flat_gaps();
+                }
+            }
+            Road::Profile(prof) => {
+                // stations are ordered by x_j = R cos φ_j (increasing): a monotone cursor
+                let mut hint = self.road_hint;
+                for j in 0..np {
+                    let xj = r * self.station_cos[j];
+                    let (ph, pd) = prof.cell_mean_from(base + xj, cell, &mut hint);
+                    let h = inp.road_height_m + slope * xj + ph;
+                    self.gap_m[j] = r + (r - h) * self.station_inv_sin[j];
+                    self.road_slope[j] = pd;
+                }
+                self.road_hint = hint;
+            }
+        }
+        // From here on only disjoint field borrows (pointers and lengths stay in registers).
+        // Station arrays are pp long; the padding stations j ≥ np have gap = δ = −∞.
+        let pp = self.station_stride;
+        let dr = self.drift_m;
+        // 32 vector registers (AVX-512): one 16-station trig pass; AVX2: blocks of 8
+        let wide = self.kernels == Kernels::Avx512;
+        let delta = &mut self.penetration_m[..pp];
+        let press = &mut self.pressure_n_per_m[..pp];
+        let (ur_last, drift_at) = (&mut self.ur_last_m[..pp], &mut self.drift_at_m[..pp]);
+        let (gap, dhs) = (&self.gap_m[..pp], &self.road_slope[..pp]);
+        let (sinp, cosp) = (&self.station_sin[..pp], &self.station_cos[..pp]);
+        let (inv_sinp, wt) = (&self.station_inv_sin[..pp], &self.station_weight_m[..pp]);
+        let (c_qr, c_qt, c_en) = (
+            &mut self.station_load_r_n[..pp],
+            &mut self.station_load_t_n[..pp],
+            &mut self.station_energy_j[..pp],
+        );
+        // candidates: δ > 0 before the station pass. Hot path: δ = the bound (an excluded
+        // station keeps it, ≤ 0); otherwise δ = +∞ at every station. Both loops vectorise.
+        if modal && self.skip_enabled {
+            for ((d, &g), (&ul, &da)) in delta
+                .iter_mut()
+                .zip(gap)
+                .zip(ur_last.iter().zip(drift_at.iter()))
+            {
+                *d = g + ul + (dr - da);
+            }
+        } else {
+            delta[..np].fill(f64::INFINITY);
+            delta[np..].fill(f64::NEG_INFINITY);
+        }
+        press.fill(0.0);
+        // (δ at the padding stations np.. is −∞)
+        let (lo, hi) = positive_range(&delta[..kern::padded(np)]).unwrap_or((np, np));
+        let (tt, tr) = (self.trig_by_harmonic.get(), self.trig_recurrence.get());
+        let (a_ur, a_vr, a_w) = (&self.a_ur[..kc], &self.a_vr[..kc], &self.a_w[..kc]);
+        let mut st = Stations {
+            penetration_m: delta,
+            pressure_n_per_m: press,
+            ur_last_m: ur_last,
+            drift_at_m: drift_at,
+            station_load_r_n: c_qr,
+            station_load_t_n: c_qt,
+            station_energy_j: c_en,
+            gap_m: gap,
+            road_slope: dhs,
+            station_inv_sin: inv_sinp,
+            station_sin: sinp,
+            station_cos: cosp,
+            wt,
+            trig_by_harmonic: tt,
+            trig_recurrence: tr,
+            station_stride: pp,
+            a_ur,
+            a_vr,
+            a_w,
+            law: Law {
+                kt,
+                ct,
+                mu,
+                ireg,
+                om,
+                vframe,
+                r,
+                dr,
+            },
+        };
+        // passes of 16 stations; one of 24 where 17..24 are left (the usual ~20-station patch:
+        // 24 lanes instead of 32)
+        let mut evaluated = 0u64;
+        let mut j0 = lo;
+        while j0 < hi {
+            if hi - j0 > 16 && hi - j0 <= 24 {
+                evaluated += st.pass::<F, 24>(j0, wide, modal);
+                j0 += 24;
+            } else {
+                evaluated += st.pass::<F, 16>(j0, wide, modal);
+                j0 += 16;
+            }
+        }
+        let (delta, c_qr, c_qt, c_en) = (
+            st.penetration_m,
+            st.station_load_r_n,
+            st.station_load_t_n,
+            st.station_energy_j,
+        );
+        self.station_eval_count += evaluated;
+        // contact stations: δ > 0 (an excluded station's δ is its bound ≤ 0, and so is every
+        // station from hi on up to the padding's −∞)
+        let (clo, chi) = match positive_range(&delta[lo..lo + kern::padded(hi - lo)]) {
+            Some((l, h)) => (lo + l, lo + h),
+            None => (np, 0),
+        };
+        if clo < chi {
+            // in station order (exact zeros between contact stations); only the detail outputs
+            // read it, after their own evaluation off the hot path
+            if !modal {
+                let mut e = 0.0;
+                for x in &c_en[clo..chi] {
+                    e += x;
+                }
+                self.contact_energy_j = e;
+            }
+            kern::project::<F>(
+                self.trig_by_station.get(),
+                kp,
+                clo..chi,
+                c_qr,
+                c_qt,
+                &mut self.q_r,
+                &mut self.q_t,
+                wide,
+            );
+        } else {
+            // (the projection overwrites all kp coefficients)
+            self.q_r.fill(0.0);
+            self.q_t.fill(0.0);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn positive_range_matches_a_search_from_both_ends() {
+        // patterns of n entries: each bit set → positive, else 0, −∞ or NaN in turn
+        for (n, pat) in [8usize, 16, 24, 32].into_iter().flat_map(|n| {
+            [
+                0u32,
+                1,
+                0x80_0000,
+                0x81,
+                0x100,
+                0xff00,
+                0x0f_f0f0,
+                0xff_ffff,
+                0x1_0001,
+                1 << 31,
+            ]
+            .map(|p| (n, if n < 32 { p & ((1 << n) - 1) } else { p }))
+        }) {
+            let d: Vec<f64> = (0..n)
+                .map(|i| match (pat >> i & 1, i % 3) {
+                    (1, _) => 1e-9 * (i + 1) as f64,
+                    (_, 0) => 0.0,
+                    (_, 1) => f64::NEG_INFINITY,
+                    _ => f64::NAN,
+                })
+                .collect();
+            let lo = d.iter().position(|&x| x > 0.0);
+            let e = lo.map(|l| (l, n - d.iter().rev().position(|&x| x > 0.0).unwrap()));
+            assert_eq!(super::positive_range(&d), e, "{n} {pat:x}");
+        }
+    }
+}

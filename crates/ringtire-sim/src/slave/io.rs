@@ -1,0 +1,182 @@
+//! I/O types
+
+use crate::blocks::Coord;
+use crate::contact::{ContactParams, Road};
+use ringtire::params::TireParams;
+use std::f64::consts::PI;
+
+/// How the wheel centre is coupled to the vehicle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HubCoupling {
+    /// Inputs hub_x, hub_z, hub_vx, hub_vz, wheel_omega → outputs Fx, Fz, My (STI/TYDEX style).
+    MotionIn,
+    /// Inputs hub_fx, hub_fz, hub_my act on the wheel mass (Eq. 17e-g) → outputs hub motion.
+    ForceIn,
+}
+
+/// Complete configuration of a [`TireSlave`].
+#[derive(Clone, Debug)]
+pub struct SlaveConfig {
+    /// Tyre parameters (core crate).
+    pub params: TireParams,
+    /// Highest harmonic N (blocks n = 0..=N).
+    pub harmonics: usize,
+    /// Upper bound of the internal sub-step (s); default 1e-4.
+    pub internal_step_s: f64,
+    /// Hub coupling convention.
+    pub coupling: HubCoupling,
+    /// Road contact.
+    pub contact: ContactParams,
+    /// Road.
+    pub road: Road,
+    /// Fixed-frame angles of the 16 sensors (rad).
+    pub sensor_angles_rad: [f64; 16],
+    /// Fixed-frame angle of the belt point load (rad).
+    pub belt_load_angle_rad: f64,
+    /// Use `params.damping` (false: undamped ring).
+    pub damping_enabled: bool,
+    /// Half-width of the belt load patch (rad); 0 = point load. A patch load weights harmonic n
+    /// by sinc(nα) (D§6), which makes hammer responses converge in N.
+    pub belt_load_half_width_rad: f64,
+    /// Rebuild the matrices when the pressure input moves by more than this (Pa).
+    pub pressure_tolerance_pa: f64,
+    /// Rebuild the matrices when the spin input moves by more than this (rad/s).
+    pub spin_tolerance_radps: f64,
+}
+
+impl SlaveConfig {
+    /// N = 16, h_int = 1e-4 s, motion-in, default contact, flat road, sensors every 22.5° from
+    /// φ = −π/2, load at φ = 0 (point), damping on.
+    pub fn default_for(params: TireParams) -> Self {
+        let mut s = [0.0; 16];
+        for (i, a) in s.iter_mut().enumerate() {
+            *a = -0.5 * PI + i as f64 * PI / 8.0;
+        }
+        Self {
+            params,
+            harmonics: 16,
+            internal_step_s: 1e-4,
+            coupling: HubCoupling::MotionIn,
+            contact: ContactParams::default(),
+            road: Road::Flat,
+            sensor_angles_rad: s,
+            belt_load_angle_rad: 0.0,
+            damping_enabled: true,
+            belt_load_half_width_rad: 0.0,
+            pressure_tolerance_pa: 100.0,
+            spin_tolerance_radps: 1e-2,
+        }
+    }
+}
+
+/// Inputs, SI. Which ones are read depends on [`HubCoupling`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SlaveInputs {
+    /// Wheel-centre forward position (m) (motion-in).
+    pub hub_x_m: f64,
+    /// Wheel-centre height above the touching position (m) (motion-in).
+    pub hub_z_m: f64,
+    /// Forward speed of the wheel centre (m/s); in force-in the speed of the carrier frame.
+    pub hub_vx_mps: f64,
+    /// Vertical wheel-centre speed (m/s) (motion-in).
+    pub hub_vz_mps: f64,
+    /// Spin about +Y (rad/s), > 0 rolling forward.
+    pub wheel_omega_radps: f64,
+    /// Force on the wheel mass along X (N) (force-in).
+    pub hub_fx_n: f64,
+    /// Force on the wheel mass along Z (N) (force-in).
+    pub hub_fz_n: f64,
+    /// Moment on the wheel about +Y (N·m) (force-in).
+    pub hub_my_nm: f64,
+    /// Belt point load, radial (outward +) (N).
+    pub belt_load_radial_n: f64,
+    /// Belt point load, tangential (counter-clockwise +) (N).
+    pub belt_load_tangential_n: f64,
+    /// Flat-road height (m).
+    pub road_height_m: f64,
+    /// Flat-road slope (rad), road rising forward.
+    pub road_slope_rad: f64,
+    /// Inflation pressure (Pa); changes Eq. 47 and the belt pre-tension.
+    pub inflation_pressure_pa: f64,
+}
+
+/// One sensor's readings at its fixed-frame angle.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SensorOutputs {
+    /// Belt radial displacement (m).
+    pub belt_ur_m: f64,
+    /// Belt tangential displacement (m).
+    pub belt_ut_m: f64,
+    /// Belt radial velocity (fixed-frame ∂/∂t) (m/s).
+    pub belt_vr_mps: f64,
+    /// Belt radial acceleration (m/s²).
+    pub belt_ar_mps2: f64,
+    /// Sidewall radial displacement (m).
+    pub side_ur_m: f64,
+    /// Sidewall tangential displacement (m).
+    pub side_ut_m: f64,
+}
+
+/// The hub part of [`SlaveOutputs`] (same fields, same meaning), see
+/// [`TireSlave::hub_outputs`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HubOutputs {
+    /// Force of the tyre on the wheel centre along X (N).
+    pub fx_hub_n: f64,
+    /// Force of the tyre on the wheel centre along Z (N); > 0 under static load.
+    pub fz_hub_n: f64,
+    /// Moment of the tyre on the wheel about +Y (N·m).
+    pub my_hub_nm: f64,
+    /// Wheel-centre X (m).
+    pub hub_x_m: f64,
+    /// Wheel-centre Z (m).
+    pub hub_z_m: f64,
+    /// Wheel-centre X speed (m/s).
+    pub hub_vx_mps: f64,
+    /// Wheel-centre Z speed (m/s).
+    pub hub_vz_mps: f64,
+    /// Tyre deflection: road height under the centre minus hub z (m).
+    pub deflection_m: f64,
+}
+
+/// Outputs at the end of the last step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SlaveOutputs {
+    /// Force of the tyre on the wheel centre along X (N).
+    pub fx_hub_n: f64,
+    /// Force of the tyre on the wheel centre along Z (N); > 0 under static load.
+    pub fz_hub_n: f64,
+    /// Moment of the tyre on the wheel about +Y (N·m).
+    pub my_hub_nm: f64,
+    /// Wheel-centre X (m).
+    pub hub_x_m: f64,
+    /// Wheel-centre Z (m).
+    pub hub_z_m: f64,
+    /// Wheel-centre X speed (m/s).
+    pub hub_vx_mps: f64,
+    /// Wheel-centre Z speed (m/s).
+    pub hub_vz_mps: f64,
+    /// Contact patch length along the belt (m), edges interpolated between stations.
+    pub contact_length_m: f64,
+    /// Pressure centroid X of the patch, forward of the wheel centre (m).
+    pub contact_center_m: f64,
+    /// Tyre deflection: road height under the centre minus hub z (m).
+    pub deflection_m: f64,
+    /// Ring kinetic + elastic energy (fixed-frame Hamiltonian ½q̇ᵀMq̇ + ½qᵀK̃q) + tread energy (J).
+    pub total_energy_j: f64,
+    /// The 16 sensors.
+    pub sensors: [SensorOutputs; 16],
+}
+
+/// Borrowed view of one harmonic's matrices, see [`TireSlave::block_matrices`].
+#[derive(Clone, Copy, Debug)]
+pub struct BlockMatrices<'a> {
+    /// Coordinate labels (kind, is-sin).
+    pub coords: &'a [(Coord, bool)],
+    /// Mass matrix, row-major.
+    pub m: &'a [f64],
+    /// Fixed-frame stiffness K̃, row-major.
+    pub k: &'a [f64],
+    /// Damping, row-major.
+    pub c: &'a [f64],
+}

@@ -1,0 +1,64 @@
+//! reference
+
+use super::*;
+
+impl TireSlave {
+    #[inline(always)]
+    pub(super) fn do_step_reference_impl<const F: bool>(
+        &mut self,
+        t_s: f64,
+        h_s: f64,
+        n_sub: usize,
+    ) -> Result<(), SimError> {
+        if !(h_s.is_finite() && h_s > 0.0) || n_sub == 0 {
+            return Err(SimError::Step {
+                message: format!("reference step h = {h_s}, n_sub = {n_sub}"),
+            });
+        }
+        self.begin_step(t_s)?;
+        if self.x_stale {
+            self.sync_physical::<F>();
+        }
+        let h = h_s / n_sub as f64;
+        let nx = self.x.len();
+        let v = self.inputs.hub_vx_mps;
+        for _ in 0..n_sub {
+            let s0 = self.travel_m;
+            self.rk4[..nx].copy_from_slice(&self.x);
+            for stage in 0..4 {
+                self.total_forces_from::<F>(false);
+                let ko = (stage + 1) * nx;
+                for b in &self.blocks {
+                    let s = 2 * b.dim;
+                    let (head, tail) = self.rk4.split_at_mut(ko);
+                    let _ = head;
+                    b.continuous.rhs(
+                        &self.x[b.state_offset..b.state_offset + s],
+                        &self.force[b.force_offset..b.force_offset + b.dim],
+                        &mut tail[b.state_offset..b.state_offset + s],
+                    );
+                }
+                let c = if stage == 2 { 1.0 } else { 0.5 };
+                if stage < 3 {
+                    for i in 0..nx {
+                        self.x[i] = self.rk4[i] + c * h * self.rk4[ko + i];
+                    }
+                    self.travel_m = s0 + c * h * v;
+                }
+            }
+            for i in 0..nx {
+                self.x[i] = self.rk4[i]
+                    + h / 6.0
+                        * (self.rk4[nx + i]
+                            + 2.0 * self.rk4[2 * nx + i]
+                            + 2.0 * self.rk4[3 * nx + i]
+                            + self.rk4[4 * nx + i]);
+            }
+            self.travel_m = s0 + h * v;
+        }
+        self.z_valid = false;
+        self.time = t_s + h_s;
+        self.update_hub_outputs();
+        Ok(())
+    }
+}
