@@ -359,6 +359,83 @@ pub enum Road {
     Profile(RoadProfile),
 }
 
+/// The belt and the road at one contact station φ_j (fixed frame, SI).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StationState {
+    /// Belt radial displacement u_r (m), outward +.
+    pub belt_ur_m: f64,
+    /// Its fixed-frame rate u̇_r (m/s).
+    pub belt_vr_mps: f64,
+    /// Tangential material rate of the belt w = u̇_t + Ω ∂u_t/∂φ (m/s).
+    pub belt_w_mps: f64,
+    /// Road gap of the undeformed belt along the radial line, R + (R − h_j)/sin φ_j (m): the
+    /// penetration is δ = u_r + gap.
+    pub road_gap_m: f64,
+    /// Road slope h'(X_j) under the station (-).
+    pub road_slope: f64,
+    /// sin φ_j and cos φ_j of the station angle (sin φ_j < 0 in the contact window).
+    pub sin_phi: f64,
+    pub cos_phi: f64,
+}
+
+/// The tyre's motion that every station shares.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StationMotion {
+    /// Belt radius R (m).
+    pub belt_radius_m: f64,
+    /// Model spin Ω (rad/s), counter-clockwise + (forward rolling is Ω < 0).
+    pub spin_radps: f64,
+    /// Forward speed of the fixed frame over the road (m/s).
+    pub frame_speed_mps: f64,
+}
+
+/// What the tread does at one station, per unit belt length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StationLoad {
+    /// Penetration δ (m); > 0 in contact.
+    pub penetration_m: f64,
+    /// Normal pressure p ≥ 0 (N/m).
+    pub pressure_n_per_m: f64,
+    /// Load on the belt along e_r, q_r = −p + f cos φ (N/m).
+    pub radial_n_per_m: f64,
+    /// Load on the belt along e_θ, q_t = −f sin φ (N/m).
+    pub tangential_n_per_m: f64,
+    /// Tread spring energy ½ k_t δ⁺² (J/m).
+    pub energy_j_per_m: f64,
+}
+
+/// The contact law at one station (module docs, "Model"): penetration δ = u_r + gap, its rate
+/// δ̇ = u̇_r − ḣ/sin φ with the road's rise under the station ḣ = h'·v; unilateral pressure
+/// p = max(0, k_t δ + c_t δ̇) where δ > 0, else 0; slip velocity of the belt against the road
+/// v_slip = v − sin φ (Ω(R + u_r) + w) + cos φ u̇_r and the regularised friction
+/// f = −μ p tanh(v_slip/v_reg); loads q_r = −p + f cos φ, q_t = −f sin φ on the belt.
+///
+/// This is the law; the engine's contact pass evaluates the same operations lane-wise
+/// (tested equal station by station).
+pub fn station_load(c: &ContactParams, m: &StationMotion, s: &StationState) -> StationLoad {
+    let penetration = s.belt_ur_m + s.road_gap_m;
+    let road_rise_rate = s.road_slope * m.frame_speed_mps;
+    let penetration_rate = s.belt_vr_mps - road_rise_rate / s.sin_phi;
+    let pressure = if penetration > 0.0 {
+        (c.tread_stiffness_n_per_m2 * penetration + c.tread_damping_ns_per_m2 * penetration_rate)
+            .max(0.0)
+    } else {
+        0.0
+    };
+    let slip = m.frame_speed_mps
+        - s.sin_phi * (m.spin_radps * (m.belt_radius_m + s.belt_ur_m) + s.belt_w_mps)
+        + s.cos_phi * s.belt_vr_mps;
+    let friction = -c.friction_mu * pressure * (slip / c.slip_regularisation_mps).tanh();
+    let compressed = penetration.max(0.0);
+    StationLoad {
+        penetration_m: penetration,
+        pressure_n_per_m: pressure,
+        radial_n_per_m: -pressure + friction * s.cos_phi,
+        tangential_n_per_m: -friction * s.sin_phi,
+        energy_j_per_m: 0.5 * c.tread_stiffness_n_per_m2 * compressed * compressed,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

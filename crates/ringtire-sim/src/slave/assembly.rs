@@ -1,4 +1,7 @@
-//! assembly
+//! Assembly: [`TireSlave::new`]'s steps (configuration checks, the harmonic blocks and their
+//! coordinate layout, the contact-station and sensor tables, the slave at rest), the step rule,
+//! the (re)build of every block's matrices for a pressure and spin (exact discretisation, modal
+//! form, gather rows) and the lane-wise groups of the hot path.
 
 use super::*;
 use crate::blocks::{BlockFrame, Coord};

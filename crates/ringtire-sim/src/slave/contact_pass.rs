@@ -1,4 +1,9 @@
-//! contact pass
+//! The contact pass of the engine: belt state at the stations → penetration, pressure,
+//! regularised friction → generalised loads q_r, q_t on the belt harmonics. The station law is
+//! evaluated lane-wise (`lanes`, 8 to 24 stations per pass, branch-free); it is the same law,
+//! operation for operation, as the plain per-station [`crate::contact::station_load`], which the
+//! tests of this file compare it against. On the hot path a conservative drift bound skips the
+//! stations that cannot touch.
 
 use super::*;
 use crate::contact::Road;
@@ -241,23 +246,100 @@ impl TireSlave {
     pub(super) fn contact_forces<const F: bool>(&mut self, modal: bool) {
         self.contact_energy_j = 0.0;
         if !self.cfg.contact.enabled {
-            self.q_r.fill(0.0);
-            self.q_t.fill(0.0);
-            self.penetration_m.fill(f64::NEG_INFINITY);
-            self.pressure_n_per_m.fill(0.0);
+            self.contact_off();
             return;
         }
         if modal {
             self.gather_modal::<F>();
         } else {
             self.gather();
+            self.slip_coefficients();
         }
+        if modal {
+            self.advance_drift_bound();
+        }
+        self.road_gaps(modal);
+        self.station_pass::<F>(modal);
+    }
+
+    /// Contact switched off: no loads, no station in contact.
+    fn contact_off(&mut self) {
+        self.q_r.fill(0.0);
+        self.q_t.fill(0.0);
+        self.penetration_m.fill(f64::NEG_INFINITY);
+        self.pressure_n_per_m.fill(0.0);
+    }
+
+    /// a_w from a_vt, a_ut of the gather from x (the modal gather fills a_w itself).
+    #[inline(always)]
+    fn slip_coefficients(&mut self) {
+        let om = -self.inputs.wheel_omega_radps;
+        // slip needs u̇_t + Ω ∂u_t/∂φ = Σ t_k (a_vt + Ω D a_ut)_k: one dot per station (the
+        // modal gather filled a_w itself, from rows of V that include Ω D)
+        self.a_w[0] = self.a_vt[0];
+        for n in 1..=self.cfg.harmonics {
+            let nf = n as f64;
+            self.a_w[2 * n - 1] = self.a_vt[2 * n - 1] + om * nf * self.a_ut[2 * n];
+            self.a_w[2 * n] = self.a_vt[2 * n] - om * nf * self.a_ut[2 * n - 1];
+        }
+    }
+
+    /// Hot path: advance the drift bound of the contact skip by Σ_k |Δa_ur,k| since the last
+    /// sub-step.
+    #[inline(always)]
+    fn advance_drift_bound(&mut self) {
         let (kc, kp) = (self.n_coeffs, self.coeff_stride);
+        // Skip test (hot path): |u_r(φ) now − u_r(φ) then| ≤ Σ_k |Δa_ur,k| since |trig| ≤ 1, so
+        // a station whose bound R + u_r,then + drift + (R − h)/sinφ is ≤ 0 cannot touch and
+        // contributes exactly nothing; only it skips the projection. Off the hot path
+        // (outputs, RK4) every station is evaluated (exact δ for the patch edges).
+        // 8 partial sums (no serial add chain), a_ur_prev updated in the same pass; the
+        // padding beyond kc is 0 in both
+        // chunks start where the groups' scatter stores start (index 2·b0 − 1): a load
+        // spanning two stores (a_ur[0] and a group's first) cannot be forwarded and waits
+        let o = if self.groups.nb > 0 {
+            (2 * self.groups.b0 - 1) % kern::LANES
+        } else {
+            0
+        };
+        let mut acc = [0.0; kern::LANES];
+        let (a, b) = (&self.a_ur[..kp], &mut self.a_ur_prev[..kp]);
+        for i in 0..o {
+            acc[i] = (a[i] - b[i]).abs();
+            b[i] = a[i];
+        }
+        let (mut ca, mut cb) = (
+            a[o..].chunks_exact(kern::LANES),
+            b[o..].chunks_exact_mut(kern::LANES),
+        );
+        for (a, b) in (&mut ca).zip(&mut cb) {
+            for i in 0..kern::LANES {
+                acc[i] += (a[i] - b[i]).abs();
+            }
+            b.copy_from_slice(a);
+        }
+        // the rest up to kc (beyond it both are padding zeros)
+        let m = kc.saturating_sub(kp - ca.remainder().len());
+        for (i, (a, b)) in ca.remainder()[..m]
+            .iter()
+            .zip(cb.into_remainder())
+            .enumerate()
+        {
+            acc[i] += (a - *b).abs();
+            *b = *a;
+        }
+        // pairwise: the bound below waits for this sum
+        let dd = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+        // + 1 nm for the round-off of the station dot products
+        self.drift_m += dd + 1e-9;
+    }
+
+    /// Road gap R + (R − h_j)/sin φ_j and road slope per station for this evaluation.
+    #[inline(always)]
+    fn road_gaps(&mut self, modal: bool) {
         let c = &self.cfg.contact;
         let r = self.cfg.params.geometry.belt_radius_m;
         let inp = &self.inputs;
-        let om = -inp.wheel_omega_radps;
-        let vframe = inp.hub_vx_mps;
         // tan only where it is used (the profile road's gaps; the flat road's are from begin_step)
         let slope = if matches!(self.cfg.road, Road::Profile(_)) {
             inp.road_slope_rad.tan()
@@ -265,69 +347,7 @@ impl TireSlave {
             0.0
         };
         let cell = r * 2.0 * c.window_half_angle_rad / (c.points - 1) as f64;
-        let (kt, ct, mu, ireg) = (
-            c.tread_stiffness_n_per_m2,
-            c.tread_damping_ns_per_m2,
-            c.friction_mu,
-            1.0 / c.slip_regularisation_mps,
-        );
         let base = self.hub_x0_m + self.travel_m;
-        // slip needs u̇_t + Ω ∂u_t/∂φ = Σ t_k (a_vt + Ω D a_ut)_k: one dot per station (the
-        // modal gather filled a_w itself, from rows of V that include Ω D)
-        if !modal {
-            self.a_w[0] = self.a_vt[0];
-            for n in 1..=self.cfg.harmonics {
-                let nf = n as f64;
-                self.a_w[2 * n - 1] = self.a_vt[2 * n - 1] + om * nf * self.a_ut[2 * n];
-                self.a_w[2 * n] = self.a_vt[2 * n] - om * nf * self.a_ut[2 * n - 1];
-            }
-        }
-        // Skip test (hot path): |u_r(φ) now − u_r(φ) then| ≤ Σ_k |Δa_ur,k| since |trig| ≤ 1, so
-        // a station whose bound R + u_r,then + drift + (R − h)/sinφ is ≤ 0 cannot touch and
-        // contributes exactly nothing; only it skips the projection. Off the hot path
-        // (outputs, RK4) every station is evaluated (exact δ for the patch edges).
-        if modal {
-            // 8 partial sums (no serial add chain), a_ur_prev updated in the same pass; the
-            // padding beyond kc is 0 in both
-            // chunks start where the groups' scatter stores start (index 2·b0 − 1): a load
-            // spanning two stores (a_ur[0] and a group's first) cannot be forwarded and waits
-            let o = if self.groups.nb > 0 {
-                (2 * self.groups.b0 - 1) % kern::LANES
-            } else {
-                0
-            };
-            let mut acc = [0.0; kern::LANES];
-            let (a, b) = (&self.a_ur[..kp], &mut self.a_ur_prev[..kp]);
-            for i in 0..o {
-                acc[i] = (a[i] - b[i]).abs();
-                b[i] = a[i];
-            }
-            let (mut ca, mut cb) = (
-                a[o..].chunks_exact(kern::LANES),
-                b[o..].chunks_exact_mut(kern::LANES),
-            );
-            for (a, b) in (&mut ca).zip(&mut cb) {
-                for i in 0..kern::LANES {
-                    acc[i] += (a[i] - b[i]).abs();
-                }
-                b.copy_from_slice(a);
-            }
-            // the rest up to kc (beyond it both are padding zeros)
-            let m = kc.saturating_sub(kp - ca.remainder().len());
-            for (i, (a, b)) in ca.remainder()[..m]
-                .iter()
-                .zip(cb.into_remainder())
-                .enumerate()
-            {
-                acc[i] += (a - *b).abs();
-                *b = *a;
-            }
-            // pairwise: the bound below waits for this sum
-            let dd =
-                ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
-            // + 1 nm for the round-off of the station dot products
-            self.drift_m += dd + 1e-9;
-        }
         let np = self.station_angle_rad.len();
         // road height h_j = road_height + tan(slope)·x_j (+ profile cell mean) and the gap; a
         // flat road's gaps are constant over a communication step: on the hot path they were
@@ -351,6 +371,24 @@ impl TireSlave {
                 self.road_hint = hint;
             }
         }
+    }
+
+    /// The station law at the candidate stations (16/24-station passes over the range the skip
+    /// bound leaves), then the projection of the station loads onto the belt harmonics q_r, q_t.
+    #[inline(always)]
+    fn station_pass<const F: bool>(&mut self, modal: bool) {
+        let (kc, kp) = (self.n_coeffs, self.coeff_stride);
+        let c = &self.cfg.contact;
+        let r = self.cfg.params.geometry.belt_radius_m;
+        let om = -self.inputs.wheel_omega_radps;
+        let vframe = self.inputs.hub_vx_mps;
+        let (kt, ct, mu, ireg) = (
+            c.tread_stiffness_n_per_m2,
+            c.tread_damping_ns_per_m2,
+            c.friction_mu,
+            1.0 / c.slip_regularisation_mps,
+        );
+        let np = self.station_angle_rad.len();
         // From here on only disjoint field borrows (pointers and lengths stay in registers).
         // Station arrays are pp long; the padding stations j ≥ np have gap = δ = −∞.
         let pp = self.station_stride;
@@ -474,6 +512,185 @@ impl TireSlave {
 
 #[cfg(test)]
 mod tests {
+
+    use super::{Law, lanes};
+    use crate::contact::{ContactParams, StationMotion, StationState, station_load};
+
+    /// xorshift64*: uniform in [lo, hi).
+    struct Rng(u64);
+    impl Rng {
+        fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            let u = (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
+            lo + (hi - lo) * u
+        }
+    }
+
+    /// The lane pass against the plain [`station_load`], station by station, for every
+    /// instantiation the engine uses (baseline W = 16, 24; AVX-512's one loop with F = true at
+    /// W = 16, 24; AVX2's split loop at W = 8), over 20 000 random stations: half in contact,
+    /// sliding and sticking, rising and falling roads, both spin signs.
+    ///
+    /// Penetration and tread energy: the same operations in the same order, so equal to the bit.
+    /// Pressure: one operation differs, ḣ·(1/sin φ) in the lanes against ḣ/sin φ (≤ 2 ulp of
+    /// that term, then carried through c_t and one sum), so the bound is 8 ε of the terms' sum
+    /// k_t|δ| + c_t(|u̇_r| + |ḣ/sin φ|). Friction: the lanes' tanh (≤ 1e-15 absolute from
+    /// libm, the kernel test) and v_slip·(1/v_reg) against v_slip/v_reg (≤ 2 ulp of the
+    /// argument, times tanh' ≤ 1): μ·p·(2e-15) + μ·|Δp| on top of a few ulp of each load.
+    #[test]
+    fn lane_pass_equals_the_plain_station_law() {
+        const N: usize = 24;
+        let eps = f64::EPSILON;
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for trial in 0..20_000 / N {
+            let c = ContactParams {
+                tread_stiffness_n_per_m2: rng.uniform(1e6, 5e7),
+                tread_damping_ns_per_m2: rng.uniform(0.0, 3e4),
+                friction_mu: rng.uniform(0.0, 1.2),
+                slip_regularisation_mps: rng.uniform(0.01, 0.2),
+                ..ContactParams::default()
+            };
+            let m = StationMotion {
+                belt_radius_m: rng.uniform(0.3, 0.8),
+                spin_radps: rng.uniform(-80.0, 80.0),
+                frame_speed_mps: rng.uniform(-30.0, 30.0),
+            };
+            let st: Vec<StationState> = (0..N)
+                .map(|_| {
+                    let phi = -0.5 * std::f64::consts::PI + rng.uniform(-0.5, 0.5);
+                    StationState {
+                        belt_ur_m: rng.uniform(-0.03, 0.03),
+                        belt_vr_mps: rng.uniform(-2.0, 2.0),
+                        belt_w_mps: rng.uniform(-2.0, 2.0),
+                        road_gap_m: rng.uniform(-0.04, 0.03),
+                        road_slope: rng.uniform(-0.3, 0.3),
+                        sin_phi: phi.sin(),
+                        cos_phi: phi.cos(),
+                    }
+                })
+                .collect();
+            let weight = rng.uniform(1e-3, 2e-2);
+            let law = Law {
+                kt: c.tread_stiffness_n_per_m2,
+                ct: c.tread_damping_ns_per_m2,
+                mu: c.friction_mu,
+                ireg: 1.0 / c.slip_regularisation_mps,
+                om: m.spin_radps,
+                vframe: m.frame_speed_mps,
+                r: m.belt_radius_m,
+                dr: 0.0,
+            };
+            let col =
+                |f: fn(&StationState) -> f64| -> [f64; N] { std::array::from_fn(|j| f(&st[j])) };
+            let (u, v, w) = (
+                col(|s| s.belt_ur_m),
+                col(|s| s.belt_vr_mps),
+                col(|s| s.belt_w_mps),
+            );
+            let (g, dh) = (col(|s| s.road_gap_m), col(|s| s.road_slope));
+            let (sp, cp) = (col(|s| s.sin_phi), col(|s| s.cos_phi));
+            let is = col(|s| 1.0 / s.sin_phi);
+            let ww = [weight; N];
+            // (F, W, S) as the engine instantiates them, at station offsets within the 24
+            for (name, run) in [
+                ("baseline W16", 0usize),
+                ("baseline W24", 1),
+                ("avx512 W16", 2),
+                ("avx512 W24", 3),
+                ("avx2 W8", 4),
+            ] {
+                let mut dl = [f64::INFINITY; N];
+                let mut pr = [0.0; N];
+                let (ul, da) = ([0.0; N], [0.0; N]);
+                let (mut qr, mut qt, mut en) = ([0.0; N], [0.0; N], [0.0; N]);
+                macro_rules! pass {
+                    ($f:expr, $w:expr, $s:expr, $j0:expr) => {{
+                        let r = $j0..$j0 + $w;
+                        let a = |x: &[f64; N]| -> [f64; $w] { x[r.clone()].try_into().unwrap() };
+                        let (mut dl8, mut pr8, mut ul8, mut da8) = (a(&dl), a(&pr), a(&ul), a(&da));
+                        let (mut qr8, mut qt8, mut en8) = (a(&qr), a(&qt), a(&en));
+                        let n = lanes::<$f, $w, $s>(
+                            &a(&u),
+                            &a(&v),
+                            &a(&w),
+                            &mut dl8,
+                            &mut pr8,
+                            &mut ul8,
+                            &mut da8,
+                            &mut qr8,
+                            &mut qt8,
+                            &mut en8,
+                            &a(&g),
+                            &a(&dh),
+                            &a(&is),
+                            &a(&sp),
+                            &a(&cp),
+                            &a(&ww),
+                            law,
+                            false,
+                        );
+                        assert_eq!(n, $w as u64, "every station is a candidate");
+                        dl[r.clone()].copy_from_slice(&dl8);
+                        pr[r.clone()].copy_from_slice(&pr8);
+                        qr[r.clone()].copy_from_slice(&qr8);
+                        qt[r.clone()].copy_from_slice(&qt8);
+                        en[r.clone()].copy_from_slice(&en8);
+                        let _ = (ul8, da8);
+                    }};
+                }
+                let covered = match run {
+                    0 => {
+                        pass!(false, 16, false, 0);
+                        16
+                    }
+                    1 => {
+                        pass!(false, 24, false, 0);
+                        24
+                    }
+                    2 => {
+                        pass!(true, 16, false, 0);
+                        16
+                    }
+                    3 => {
+                        pass!(true, 24, false, 0);
+                        24
+                    }
+                    _ => {
+                        pass!(true, 8, true, 0);
+                        pass!(true, 8, true, 8);
+                        pass!(true, 8, true, 16);
+                        24
+                    }
+                };
+                for j in 0..covered {
+                    let s = &st[j];
+                    let p = station_load(&c, &m, s);
+                    let ctx = format!("{name} trial {trial} station {j}: {s:?}");
+                    assert_eq!(dl[j].to_bits(), p.penetration_m.to_bits(), "δ {ctx}");
+                    assert_eq!(
+                        en[j].to_bits(),
+                        (p.energy_j_per_m * weight).to_bits(),
+                        "energy {ctx}"
+                    );
+                    let rise = (s.road_slope * m.frame_speed_mps / s.sin_phi).abs();
+                    let p_scale =
+                        law.kt * p.penetration_m.abs() + law.ct * (s.belt_vr_mps.abs() + rise);
+                    let dp = 8.0 * eps * p_scale;
+                    assert!((pr[j] - p.pressure_n_per_m).abs() <= dp, "p {ctx}");
+                    let df = law.mu * (p.pressure_n_per_m * 2e-15 + dp);
+                    let q_scale = p.pressure_n_per_m + law.mu * p.pressure_n_per_m;
+                    let dq = (dp + df + 8.0 * eps * q_scale) * weight;
+                    assert!((qr[j] - p.radial_n_per_m * weight).abs() <= dq, "q_r {ctx}");
+                    assert!(
+                        (qt[j] - p.tangential_n_per_m * weight).abs() <= dq,
+                        "q_t {ctx}"
+                    );
+                }
+            }
+        }
+    }
     #[test]
     fn positive_range_matches_a_search_from_both_ends() {
         // patterns of n entries: each bit set → positive, else 0, −∞ or NaN in turn

@@ -1,4 +1,7 @@
-//! forces
+//! Generalised forces: the part constant over a communication step (belt load, hub springs
+//! and dampers driven by the prescribed hub motion, hub loads in force-in mode), the gather of
+//! the belt coefficient vectors from x or from the modal coordinates, and the total force of a
+//! sub-step (constant part + contact).
 
 use super::*;
 use crate::kern;

@@ -1,4 +1,5 @@
-//! I/O types
+//! The engine's I/O types: configuration, inputs, outputs and the borrowed view of a block's
+//! matrices. Units SI; frames and signs as in [`crate::slave`].
 
 use crate::blocks::Coord;
 use crate::contact::{ContactParams, Road};

@@ -55,6 +55,17 @@
 //! communication steps keep that noise small while the hub moves fast. In force-in mode the hub is a massless point
 //! on those springs: the loads pass to the rim unchanged and the reported hub position is offset
 //! by F/k_hub.
+//!
+//! # Where things are
+//! - `mod.rs`: [`TireSlave`], its public methods, [`Kernels`] and the kernel dispatch macro;
+//! - `io`: [`SlaveConfig`], [`SlaveInputs`], [`SlaveOutputs`] and the other I/O types;
+//! - `assembly`: `new()`'s steps, the matrices' (re)build, the lane groups;
+//! - `step`: `do_step` (input checks, sub-steps, x ↔ modal coordinates);
+//! - `forces`: constant forces, the belt gather, total forces;
+//! - `contact_pass`: the station law at the contact stations and its projection;
+//! - `outputs`: hub outputs and the deferred detail outputs;
+//! - `state`: `serialize_state` / `deserialize_state`;
+//! - `reference`: the RK4 reference step.
 
 mod assembly;
 mod contact_pass;

@@ -1,4 +1,6 @@
-//! outputs
+//! Outputs: the hub part (forces, hub motion, deflection), computed by every step from the
+//! blocks n = 0, 1, and the deferred detail (energy, sensors, contact patch), evaluated on the
+//! first read after a step with the inputs that step used.
 
 use super::*;
 use crate::contact::Road;
@@ -140,14 +142,27 @@ impl TireSlave {
                 );
             }
         }
-        let inp = self.inputs;
-        let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
-        let hub = self.hub_springs();
-        let (wx, wz) = (self.hub_x_rel_m, inp.hub_z_m);
         let mut out = self.outputs;
         // (no patch: both 0)
         out.contact_length_m = 0.0;
         out.contact_center_m = 0.0;
+        out.total_energy_j = self.total_energy();
+        self.sensor_outputs::<F>(&mut out.sensors);
+        self.contact_patch(&mut out);
+        self.outputs = out;
+        self.inputs = next_inputs;
+        self.detail_stale = false;
+    }
+
+    /// Ring kinetic + elastic energy (fixed-frame Hamiltonian ½q̇ᵀMq̇ + ½qᵀK̃q over the
+    /// wheel-including blocks) + hub springs + the tread energy of the last contact evaluation
+    /// (J).
+    #[inline(always)]
+    fn total_energy(&self) -> f64 {
+        let inp = self.inputs;
+        let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
+        let hub = self.hub_springs();
+        let (wx, wz) = (self.hub_x_rel_m, inp.hub_z_m);
         let mut energy = self.contact_energy_j;
         for b in &self.blocks {
             let nf = b.ring_dim + b.wheel_dim;
@@ -181,8 +196,13 @@ impl TireSlave {
                 }
             }
         }
-        out.total_energy_j = energy;
-        // sensors
+        energy
+    }
+
+    /// The 16 sensors' belt and sidewall readings from the gathered coefficients (belt radial
+    /// acceleration from `accel`).
+    #[inline(always)]
+    fn sensor_outputs<const F: bool>(&mut self, sensors: &mut [SensorOutputs; 16]) {
         self.gather();
         for b in &self.blocks {
             let x = &self.x[b.state_offset..b.state_offset + 2 * b.dim];
@@ -214,7 +234,7 @@ impl TireSlave {
             let ar = kern::col8::<F>(st, 16, j0, &self.a_ar[..kc]);
             let sr = kern::col8::<F>(st, 16, j0, &self.a_sr[..kc]);
             let sst = kern::col8::<F>(st, 16, j0, &self.a_st[..kc]);
-            for (l, s) in out.sensors[8 * h..8 * h + 8].iter_mut().enumerate() {
+            for (l, s) in sensors[8 * h..8 * h + 8].iter_mut().enumerate() {
                 *s = SensorOutputs {
                     belt_ur_m: ur[l],
                     belt_ut_m: ut[l],
@@ -225,7 +245,11 @@ impl TireSlave {
                 };
             }
         }
-        // contact patch
+    }
+
+    /// Contact patch length (edges interpolated between stations where δ changes sign) and
+    /// pressure centroid, from this evaluation's δ and pressure.
+    fn contact_patch(&self, out: &mut SlaveOutputs) {
         let r = self.cfg.params.geometry.belt_radius_m;
         let (mut first, mut last) = (None, None);
         let (mut sw, mut sx) = (0.0, 0.0);
@@ -265,8 +289,5 @@ impl TireSlave {
         if sw > 0.0 {
             out.contact_center_m = sx / sw;
         }
-        self.outputs = out;
-        self.inputs = next_inputs;
-        self.detail_stale = false;
     }
 }

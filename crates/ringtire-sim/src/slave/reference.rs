@@ -1,4 +1,5 @@
-//! reference
+//! The independent reference integrator: classical RK4 on ẋ = A x + B f(x) with the contact
+//! evaluated at every stage (the dense-step baseline of the cross-checks and benchmarks).
 
 use super::*;
 

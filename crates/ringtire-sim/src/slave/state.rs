@@ -1,4 +1,7 @@
-//! state
+//! The versioned binary state (FMU get/set/serialize FMU state): magic `RTSIMST\x01`,
+//! version, payload length, FNV-1a checksum, then the payload as little-endian f64: 23 header
+//! values (time, travel, hub x0, hub x offset, started, pressure and spin of the matrices, N,
+//! coupling, state length, the 13 inputs), x, then the modal coordinates z.
 
 use super::*;
 use crate::linear::GS;

@@ -1,4 +1,6 @@
-//! step
+//! The exact step: input checks, per-step setup (rebuild on a pressure or spin change, constant
+//! forces, flat-road gaps), the sub-step loop in modal coordinates with a dense remainder
+//! sub-step, and the x ↔ z conversions.
 
 use super::forces::scatter_rows;
 use super::*;
