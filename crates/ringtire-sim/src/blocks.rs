@@ -1,11 +1,9 @@
-//! Per-harmonic matrices M, G, C, K of the ring model (D§5.2, D§5.3) in the rotating frame and
-//! their fixed-frame (Eulerian) form (D§6), as used by the integrator.
-//!
-//! This is the engine's own assembly, written from DERIVATION.md so that the time integration can
-//! be built and tested independently of the core crate's `harmonic::assemble` (the two are
-//! compared in the tests when both exist). Everything is per radian of the Lagrangian (D§1):
-//! generalised forces are virtual work per generalised coordinate, e.g. a radial point force F at
-//! angle φ0 gives F·[cos nφ0, sin nφ0] on (ur_c, ur_s) (D§5.1).
+//! Types of the per-harmonic blocks (D§5.2, D§5.3, D§6): the coordinate labels, the frame, the
+//! lumped ring constants of an operating point and the M, G, C, K container [`PhysBlock`], plus
+//! the fixed-frame derivative map D_n. The matrices themselves come from the core's
+//! `ringtire::harmonic::assemble` through [`crate::model::block`]. Everything is per radian of the
+//! Lagrangian (D§1): generalised forces are virtual work per generalised coordinate, e.g. a radial
+//! point force F at angle φ0 gives F·[cos nφ0, sin nφ0] on (ur_c, ur_s) (D§5.1).
 
 use nalgebra::DMatrix;
 
@@ -124,91 +122,6 @@ fn set_pair(m: &mut DMatrix<f64>, i: usize, j: usize, alpha: f64, beta: f64) {
     m[(i + 1, j)] -= beta;
 }
 
-/// Rotating-frame K of harmonic n at spin `omega` (D§5.2, 5.3).
-fn stiffness(c: &RingConsts, n: usize, wheel_free: bool, omega: f64) -> DMatrix<f64> {
-    let w2 = omega * omega;
-    let sig_over_r = c.pb + c.rho_b * w2; // σ0A/R
-    let sigs_over_rs = c.rho_s * w2; // σs0As/R_s
-    if n == 0 {
-        let d = if wheel_free { 5 } else { 4 };
-        let mut k = DMatrix::zeros(d, d);
-        let tp = 2.0 * std::f64::consts::PI;
-        let krr = (c.ea + (c.chi - 1.0) * sig_over_r * c.r) / c.r + c.kap_r1;
-        let srr = (c.esas + (c.chi - 1.0) * sigs_over_rs * c.r_s) / c.r_s + c.kap_r1 + c.kap_r2;
-        k[(0, 0)] = tp * krr;
-        k[(1, 1)] = tp * c.kap_t1;
-        k[(2, 2)] = tp * srr;
-        k[(3, 3)] = tp * (c.kap_t1 + c.kap_t2);
-        k[(0, 2)] = -tp * c.kap_r1;
-        k[(2, 0)] = -tp * c.kap_r1;
-        k[(1, 3)] = -tp * c.kap_t1;
-        k[(3, 1)] = -tp * c.kap_t1;
-        if wheel_free {
-            k[(4, 4)] = tp * c.kap_t2 * c.r_w * c.r_w;
-            k[(3, 4)] = -tp * c.kap_t2 * c.r_w;
-            k[(4, 3)] = -tp * c.kap_t2 * c.r_w;
-        }
-        return k;
-    }
-    let nf = n as f64;
-    let pi = std::f64::consts::PI;
-    let d = if n == 1 && wheel_free { 10 } else { 8 };
-    let mut k = DMatrix::zeros(d, d);
-    let krr = c.a_b + nf.powi(4) * c.c_b + (nf * nf - 1.0) * sig_over_r + c.kap_r1;
-    let krt = c.a_b + nf * nf * c.c_b + c.rho_b * w2;
-    let ktt = nf * nf * (c.a_b + c.c_b) + c.kap_t1;
-    let srr = c.a_s + nf.powi(4) * c.c_s + (nf * nf - 1.0) * c.rho_s * w2 + c.kap_r1 + c.kap_r2;
-    let srt = c.a_s + nf * nf * c.c_s + c.rho_s * w2;
-    let stt = nf * nf * (c.a_s + c.c_s) + c.kap_t1 + c.kap_t2;
-    set_pair(&mut k, 0, 0, pi * krr, 0.0);
-    set_pair(&mut k, 0, 2, 0.0, pi * nf * krt);
-    set_pair(&mut k, 2, 0, 0.0, -pi * nf * krt);
-    set_pair(&mut k, 2, 2, pi * ktt, 0.0);
-    set_pair(&mut k, 0, 4, -pi * c.kap_r1, 0.0);
-    set_pair(&mut k, 4, 0, -pi * c.kap_r1, 0.0);
-    set_pair(&mut k, 2, 6, -pi * c.kap_t1, 0.0);
-    set_pair(&mut k, 6, 2, -pi * c.kap_t1, 0.0);
-    set_pair(&mut k, 4, 4, pi * srr, 0.0);
-    set_pair(&mut k, 4, 6, 0.0, pi * nf * srt);
-    set_pair(&mut k, 6, 4, 0.0, -pi * nf * srt);
-    set_pair(&mut k, 6, 6, pi * stt, 0.0);
-    if d == 10 {
-        set_pair(&mut k, 8, 8, pi * (c.kap_r2 + c.kap_t2) - c.m_w * w2, 0.0);
-        set_pair(&mut k, 4, 8, -pi * c.kap_r2, 0.0);
-        set_pair(&mut k, 8, 4, -pi * c.kap_r2, 0.0);
-        // K(ust, w) = −πκ_t2 J, K(w, ust) = its transpose = +πκ_t2 J.
-        set_pair(&mut k, 6, 8, 0.0, -pi * c.kap_t2);
-        set_pair(&mut k, 8, 6, 0.0, pi * c.kap_t2);
-    }
-    k
-}
-
-/// Coordinates of harmonic n; `wheel_free` appends the wheel coordinates (n = 0: γ, n = 1: x, z).
-pub fn coords(n: usize, wheel_free: bool) -> Vec<(Coord, bool)> {
-    if n == 0 {
-        let mut v = vec![
-            (Coord::BeltR, false),
-            (Coord::BeltT, false),
-            (Coord::SideR, false),
-            (Coord::SideT, false),
-        ];
-        if wheel_free {
-            v.push((Coord::WheelGamma, false));
-        }
-        return v;
-    }
-    let mut v = Vec::new();
-    for kind in [Coord::BeltR, Coord::BeltT, Coord::SideR, Coord::SideT] {
-        v.push((kind, false));
-        v.push((kind, true));
-    }
-    if n == 1 && wheel_free {
-        v.push((Coord::WheelX, false));
-        v.push((Coord::WheelZ, false));
-    }
-    v
-}
-
 /// D_n = blockdiag(nJ) over all (c, s) pairs (zero for n = 0).
 pub fn d_matrix(n: usize, dim: usize) -> DMatrix<f64> {
     let mut d = DMatrix::zeros(dim, dim);
@@ -220,103 +133,26 @@ pub fn d_matrix(n: usize, dim: usize) -> DMatrix<f64> {
     d
 }
 
-/// Assemble harmonic n in the requested frame.
-///
-/// `wheel_free = true` adds the wheel coordinates (Eq. 17e-g); otherwise the wheel is held at
-/// the fixed-frame origin and its spring forces on the sidewall are supplied as inputs.
-pub fn assemble(c: &RingConsts, n: usize, wheel_free: bool, frame: BlockFrame) -> PhysBlock {
-    let co = coords(n, wheel_free);
-    let dim = co.len();
-    let pi = std::f64::consts::PI;
-    let f = if n == 0 { 2.0 * pi } else { pi };
-    let mut m = DMatrix::zeros(dim, dim);
-    let mut g = DMatrix::zeros(dim, dim);
-    let w = c.omega;
-    if n == 0 {
-        for (i, r) in [c.rho_b, c.rho_b, c.rho_s, c.rho_s].iter().enumerate() {
-            m[(i, i)] = f * r;
-        }
-        g[(0, 1)] = -2.0 * w * f * c.rho_b;
-        g[(1, 0)] = 2.0 * w * f * c.rho_b;
-        g[(2, 3)] = -2.0 * w * f * c.rho_s;
-        g[(3, 2)] = 2.0 * w * f * c.rho_s;
-        if wheel_free {
-            m[(4, 4)] = c.i_w;
-        }
-    } else {
-        for i in 0..8 {
-            m[(i, i)] = f * if i < 4 { c.rho_b } else { c.rho_s };
-        }
-        set_pair(&mut g, 0, 2, -2.0 * w * f * c.rho_b, 0.0);
-        set_pair(&mut g, 2, 0, 2.0 * w * f * c.rho_b, 0.0);
-        set_pair(&mut g, 4, 6, -2.0 * w * f * c.rho_s, 0.0);
-        set_pair(&mut g, 6, 4, 2.0 * w * f * c.rho_s, 0.0);
-        if dim == 10 {
-            m[(8, 8)] = c.m_w;
-            m[(9, 9)] = c.m_w;
-            set_pair(&mut g, 8, 8, 0.0, -2.0 * w * c.m_w);
-        }
-    }
-    let k_rot = stiffness(c, n, wheel_free, w);
-    let cmat = if c.beta > 0.0 {
-        stiffness(c, n, wheel_free, 0.0) * c.beta
-    } else {
-        DMatrix::zeros(dim, dim)
-    };
-    let (g, k) = match frame {
-        BlockFrame::Rotating => (g, k_rot),
-        BlockFrame::Fixed => {
-            let d = d_matrix(n, dim);
-            let gt = &g + (&m * &d) * (2.0 * w);
-            let kt = &k_rot + (&g * &d) * w + (&m * &d * &d) * (w * w) + (&cmat * &d) * w;
-            (gt, kt)
-        }
-    };
-    PhysBlock {
-        n,
-        coords: co,
-        m,
-        g,
-        c: cmat,
-        k,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model;
+    use ringtire::params::TireParams;
 
-    pub(crate) fn consts(omega: f64) -> RingConsts {
-        RingConsts {
-            r: 0.65,
-            r_s: 0.65,
-            rho_b: 19.64 * 0.65,
-            rho_s: 10.0 * 0.65,
-            a_b: 1e10 / 0.65,
-            c_b: 48.67 / 0.65f64.powi(3),
-            a_s: 1e10 / 0.65,
-            c_s: 38.479 / 0.65f64.powi(3),
-            kap_r1: 7.111e6 * 0.65,
-            kap_t1: 1.087e6 * 0.65,
-            kap_r2: 3.957e6 * 0.65,
-            kap_t2: 9.003e6 * 0.65,
-            pb: 0.8e6 * 0.35,
-            chi: 0.0,
-            ea: 1e10,
-            esas: 1e10,
-            m_w: 100.0,
-            i_w: 10.0,
-            r_w: 0.65,
-            omega,
-            beta: 0.0,
-            pressure_pa: 0.8e6,
-        }
+    /// The engine's blocks (`model::block`, the production path) of the standard tyre at the
+    /// reference pressure, rolling (Ω = 25.6 rad/s), undamped.
+    fn fixed_block(n: usize) -> (PhysBlock, RingConsts) {
+        let p = TireParams::gl073a();
+        let rc = model::ring_consts(&p, p.pressure_law.reference_pressure_pa, 25.641);
+        (model::block(&p, &rc, n, false, BlockFrame::Fixed), rc)
     }
 
+    /// D§6: undamped, the fixed-frame K̃ = K + Ω G D + Ω² M D² stays symmetric and G̃ skew
+    /// (to 1e-12 of their largest entry: sums of a few products of entries of that size).
     #[test]
     fn fixed_frame_keeps_symmetry_and_skew() {
         for n in 0..5 {
-            let b = assemble(&consts(25.641), n, true, BlockFrame::Fixed);
+            let (b, _) = fixed_block(n);
             let ks = (&b.k - b.k.transpose()).abs().max();
             let gs = (&b.g + b.g.transpose()).abs().max();
             assert!(ks <= 1e-12 * b.k.abs().max(), "n={n} K asym {ks}");
@@ -327,14 +163,21 @@ mod tests {
         }
     }
 
+    /// D§6: for the wheel (n = 1, x and z), G̃ = 0 and K̃ = π(κ_r2 + κ_t2) I: the spinning
+    /// sidewall springs act on the axle like a plain isotropic spring (1e-9 relative).
     #[test]
     fn fixed_frame_wheel_is_plain_axle() {
-        // D§6: for the wheel, G̃ = 0 and K̃ = π(κ_r2+κ_t2) I.
-        let c = consts(25.641);
-        let b = assemble(&c, 1, true, BlockFrame::Fixed);
+        let (b, c) = fixed_block(1);
+        let w = b.index(Coord::WheelX, false).unwrap();
+        assert_eq!(b.index(Coord::WheelZ, false), Some(w + 1));
         let kw = std::f64::consts::PI * (c.kap_r2 + c.kap_t2);
-        assert!((b.k[(8, 8)] - kw).abs() < 1e-9 * kw);
-        assert!(b.k[(8, 9)].abs() < 1e-9 * kw);
-        assert!(b.g[(8, 9)].abs() < 1e-9);
+        assert!(
+            (b.k[(w, w)] - kw).abs() < 1e-9 * kw,
+            "{} vs {kw}",
+            b.k[(w, w)]
+        );
+        assert!((b.k[(w + 1, w + 1)] - kw).abs() < 1e-9 * kw);
+        assert!(b.k[(w, w + 1)].abs() < 1e-9 * kw);
+        assert!(b.g[(w, w + 1)].abs() < 1e-9);
     }
 }

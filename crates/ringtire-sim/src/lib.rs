@@ -7,12 +7,13 @@
 //! - [`expm`]: scaling-and-squaring Padé-13 matrix exponential without allocation;
 //! - [`blocks`], [`model`]: per-harmonic M, G, C, K (rotating and fixed frame, D§5-6); the engine
 //!   takes them from the core's `ringtire::harmonic::assemble` (with its extensions);
-//! - [`contact`]: planar road contact and road profiles;
+//! - [`contact`]: planar road contact, its station law [`contact::station_load`] and road
+//!   profiles;
 //! - [`slave`]: [`TireSlave`], the engine the FMU wraps;
 //! - [`scenarios`]: hammer, static deflection, rolling, cleat, pressure step.
 
-// `unsafe` only where a `// SAFETY:` comment says why it is sound (the kernel dispatch of
-// `slave`, the benchmark's peak-rate probe), and every unsafe operation in its own block.
+// `unsafe` only where a `// SAFETY:` comment says why it is sound (the one kernel dispatch
+// macro of `slave`), and every unsafe operation in its own block.
 #![deny(unsafe_op_in_unsafe_fn)]
 #![deny(clippy::undocumented_unsafe_blocks)]
 // Dense small-matrix kernels index several arrays with one loop variable on purpose.

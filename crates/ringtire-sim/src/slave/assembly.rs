@@ -57,28 +57,29 @@ pub(super) struct Block {
 /// The harmonics n ≥ 1 (or n ≥ 2) as lane-wise groups of eight for the hot-path sub-step (one
 /// block per vector lane, see [`linear::group_step`]): built by `rebuild` when the blocks n ≥ 2
 /// are all modal with 8 coordinates, the belt loads on coordinates 0..4 and no other input (else
-/// `nb = 0`, every block steps alone). n = 1 joins as lane 0 of a wide first group (8 input
+/// `block_count = 0`, every block steps alone). n = 1 joins as lane 0 of a wide first group (8 input
 /// columns: the hub loads on all its coordinates, summed in the same order as alone) when it is
 /// such a block too (rigidly held wheel, no extension coordinates).
 #[derive(Clone, Debug)]
 pub(super) struct Groups {
     /// grouping allowed (`TireSlave::set_lane_groups`)
     pub(super) on: bool,
-    /// blocks b0..b0 + nb are grouped; group g holds blocks b0 + 8g + lane
-    pub(super) b0: usize,
-    pub(super) nb: usize,
-    /// group 0 is wide ([`GW`] input columns, [`GTAB_W`] table entries; b0 = 1)
+    /// blocks first_block..first_block + block_count are grouped; group g holds blocks
+    /// first_block + 8g + lane
+    pub(super) first_block: usize,
+    pub(super) block_count: usize,
+    /// group 0 is wide ([`GW`] input columns, [`GTAB_W`] table entries; first_block = 1)
     pub(super) wide: bool,
     /// [`GTAB`] table entries per group (the wide one first)
-    pub(super) tab: Aligned,
+    pub(super) tables: Aligned,
     /// modal coordinates of the grouped blocks, per group `[j·8 + lane]` (padding lanes 0);
     /// the only copy (their slices of `TireSlave::z` are stale)
     pub(super) z: Aligned,
     /// the communication step's constant loads on the input coordinates c (u_r cos, sin, u_θ cos,
     /// sin, then the wide group's others), per group `[c·8 + lane]`, [`GW`] columns
-    pub(super) fc: Vec<f64>,
+    pub(super) force_const_cols: Vec<f64>,
     /// Ω (rad/s, model spin) the w rows of the tables were built for (NaN: not built)
-    pub(super) w_om: f64,
+    pub(super) w_rows_spin_radps: f64,
     /// a_ur, a_vr, a_w of the grouped harmonics hold the gather of the current `z` (done by the
     /// previous sub-step with the state in registers); cleared whenever z, the rows or those
     /// vectors change otherwise
@@ -87,7 +88,7 @@ pub(super) struct Groups {
 
 impl Groups {
     pub(super) fn count(&self) -> usize {
-        self.nb.div_ceil(GL)
+        self.block_count.div_ceil(GL)
     }
 
     /// Range of group g's table in `tab`.
@@ -104,8 +105,8 @@ impl Groups {
     /// (group, lane) of block `bi` if it is grouped.
     #[inline(always)]
     pub(super) fn lane(&self, bi: usize) -> Option<(usize, usize)> {
-        (bi >= self.b0 && bi < self.b0 + self.nb)
-            .then(|| ((bi - self.b0) / GL, (bi - self.b0) % GL))
+        (bi >= self.first_block && bi < self.first_block + self.block_count)
+            .then(|| ((bi - self.first_block) / GL, (bi - self.first_block) % GL))
     }
 
     /// Modal coordinates of grouped block `bi` into `out` (GS long).
@@ -439,13 +440,13 @@ impl Groups {
         let ng = nh.div_ceil(GL);
         Groups {
             on: true,
-            b0: 2,
-            nb: 0,
+            first_block: 2,
+            block_count: 0,
             wide: false,
-            tab: Aligned::zeros(ng * GTAB + GTAB_W - GTAB),
+            tables: Aligned::zeros(ng * GTAB + GTAB_W - GTAB),
             z: Aligned::zeros(ng * GS * GL),
-            fc: vec![0.0; ng * GW * GL],
-            w_om: f64::NAN,
+            force_const_cols: vec![0.0; ng * GW * GL],
+            w_rows_spin_radps: f64::NAN,
             fresh: false,
         }
     }
@@ -686,20 +687,20 @@ impl TireSlave {
                 .iter()
                 .all(|b| belt(b) && b.input_cols == GC);
         g.wide = ok && belt(&self.blocks[1]) && self.blocks[1].input_cols <= GW;
-        g.b0 = if g.wide { 1 } else { 2 };
-        g.nb = if ok { nbk - g.b0 } else { 0 };
+        g.first_block = if g.wide { 1 } else { 2 };
+        g.block_count = if ok { nbk - g.first_block } else { 0 };
         // w rows: built by `const_forces` from the spin input
-        g.w_om = f64::NAN;
+        g.w_rows_spin_radps = f64::NAN;
         g.fresh = false;
         if !ok {
             return;
         }
-        let rest = &self.blocks[g.b0..];
-        g.tab.get_mut().fill(0.0);
+        let rest = &self.blocks[g.first_block..];
+        g.tables.get_mut().fill(0.0);
         for (k, b) in rest.iter().enumerate() {
             let (r, l) = (g.tab_range(k / GL), k % GL);
             let nc = if g.wide && k < GL { GW } else { GC };
-            let t = &mut g.tab.get_mut()[r];
+            let t = &mut g.tables.get_mut()[r];
             let Some(m) = &b.modal else { continue };
             let (ea, eb, g0t) = m.step_tables();
             let gv8 = b.gather_cols.get();

@@ -13,14 +13,22 @@ use crate::kern;
 /// `dr` = the drift bound at this evaluation).
 #[derive(Clone, Copy)]
 pub(super) struct Law {
-    kt: f64,
-    ct: f64,
-    mu: f64,
-    ireg: f64,
-    om: f64,
-    vframe: f64,
-    r: f64,
-    dr: f64,
+    /// radial tread stiffness per unit belt length k_t (N/m²)
+    tread_stiffness_n_per_m2: f64,
+    /// radial tread damping per unit belt length c_t (N·s/m²)
+    tread_damping_ns_per_m2: f64,
+    /// friction coefficient μ (-)
+    friction_mu: f64,
+    /// 1/v_reg of the friction saturation (s/m)
+    inv_slip_regularisation_s_per_m: f64,
+    /// model spin Ω = −wheel spin (rad/s)
+    spin_radps: f64,
+    /// forward speed of the fixed frame (m/s)
+    frame_speed_mps: f64,
+    /// belt radius R (m)
+    belt_radius_m: f64,
+    /// the contact skip's drift bound at this evaluation (m)
+    drift_bound_m: f64,
 }
 
 /// Disjoint borrows of the per-station vectors (pp long) and the belt coefficients (kc long)
@@ -38,7 +46,7 @@ pub(super) struct Stations<'a> {
     station_inv_sin: &'a [f64],
     station_sin: &'a [f64],
     station_cos: &'a [f64],
-    wt: &'a [f64],
+    station_weight_m: &'a [f64],
     trig_by_harmonic: &'a [f64],
     trig_recurrence: &'a [f64],
     station_stride: usize,
@@ -113,7 +121,7 @@ impl Stations<'_> {
         let is: &[f64; W] = self.station_inv_sin[s.clone()].try_into().unwrap();
         let sp: &[f64; W] = self.station_sin[s.clone()].try_into().unwrap();
         let cp: &[f64; W] = self.station_cos[s.clone()].try_into().unwrap();
-        let ww: &[f64; W] = self.wt[s].try_into().unwrap();
+        let ww: &[f64; W] = self.station_weight_m[s].try_into().unwrap();
         lanes::<F, W, S>(
             u, v, wv, dl, pr, ul, da, qr, qt, en, g, dh, is, sp, cp, ww, self.law, modal,
         )
@@ -176,14 +184,14 @@ fn lanes<const F: bool, const W: usize, const S: bool>(
     modal: bool,
 ) -> u64 {
     let Law {
-        kt,
-        ct,
-        mu,
-        ireg,
-        om,
-        vframe,
-        r,
-        dr,
+        tread_stiffness_n_per_m2: kt,
+        tread_damping_ns_per_m2: ct,
+        friction_mu: mu,
+        inv_slip_regularisation_s_per_m: ireg,
+        spin_radps: om,
+        frame_speed_mps: vframe,
+        belt_radius_m: r,
+        drift_bound_m: dr,
     } = law;
     let mut evaluated = 0u64;
     // baseline: tanh and the loads in lane loops of their own (only then does its
@@ -295,10 +303,10 @@ impl TireSlave {
         // (outputs, RK4) every station is evaluated (exact δ for the patch edges).
         // 8 partial sums (no serial add chain), a_ur_prev updated in the same pass; the
         // padding beyond kc is 0 in both
-        // chunks start where the groups' scatter stores start (index 2·b0 − 1): a load
+        // chunks start where the groups' scatter stores start (index 2·first_block − 1): a load
         // spanning two stores (a_ur[0] and a group's first) cannot be forwarded and waits
-        let o = if self.groups.nb > 0 {
-            (2 * self.groups.b0 - 1) % kern::LANES
+        let o = if self.groups.block_count > 0 {
+            (2 * self.groups.first_block - 1) % kern::LANES
         } else {
             0
         };
@@ -438,7 +446,7 @@ impl TireSlave {
             station_inv_sin: inv_sinp,
             station_sin: sinp,
             station_cos: cosp,
-            wt,
+            station_weight_m: wt,
             trig_by_harmonic: tt,
             trig_recurrence: tr,
             station_stride: pp,
@@ -446,14 +454,14 @@ impl TireSlave {
             a_vr,
             a_w,
             law: Law {
-                kt,
-                ct,
-                mu,
-                ireg,
-                om,
-                vframe,
-                r,
-                dr,
+                tread_stiffness_n_per_m2: kt,
+                tread_damping_ns_per_m2: ct,
+                friction_mu: mu,
+                inv_slip_regularisation_s_per_m: ireg,
+                spin_radps: om,
+                frame_speed_mps: vframe,
+                belt_radius_m: r,
+                drift_bound_m: dr,
             },
         };
         // passes of 16 stations; one of 24 where 17..24 are left (the usual ~20-station patch:
@@ -573,14 +581,14 @@ mod tests {
                 .collect();
             let weight = rng.uniform(1e-3, 2e-2);
             let law = Law {
-                kt: c.tread_stiffness_n_per_m2,
-                ct: c.tread_damping_ns_per_m2,
-                mu: c.friction_mu,
-                ireg: 1.0 / c.slip_regularisation_mps,
-                om: m.spin_radps,
-                vframe: m.frame_speed_mps,
-                r: m.belt_radius_m,
-                dr: 0.0,
+                tread_stiffness_n_per_m2: c.tread_stiffness_n_per_m2,
+                tread_damping_ns_per_m2: c.tread_damping_ns_per_m2,
+                friction_mu: c.friction_mu,
+                inv_slip_regularisation_s_per_m: 1.0 / c.slip_regularisation_mps,
+                spin_radps: m.spin_radps,
+                frame_speed_mps: m.frame_speed_mps,
+                belt_radius_m: m.belt_radius_m,
+                drift_bound_m: 0.0,
             };
             let col =
                 |f: fn(&StationState) -> f64| -> [f64; N] { std::array::from_fn(|j| f(&st[j])) };
@@ -675,12 +683,12 @@ mod tests {
                         "energy {ctx}"
                     );
                     let rise = (s.road_slope * m.frame_speed_mps / s.sin_phi).abs();
-                    let p_scale =
-                        law.kt * p.penetration_m.abs() + law.ct * (s.belt_vr_mps.abs() + rise);
+                    let p_scale = law.tread_stiffness_n_per_m2 * p.penetration_m.abs()
+                        + law.tread_damping_ns_per_m2 * (s.belt_vr_mps.abs() + rise);
                     let dp = 8.0 * eps * p_scale;
                     assert!((pr[j] - p.pressure_n_per_m).abs() <= dp, "p {ctx}");
-                    let df = law.mu * (p.pressure_n_per_m * 2e-15 + dp);
-                    let q_scale = p.pressure_n_per_m + law.mu * p.pressure_n_per_m;
+                    let df = law.friction_mu * (p.pressure_n_per_m * 2e-15 + dp);
+                    let q_scale = p.pressure_n_per_m + law.friction_mu * p.pressure_n_per_m;
                     let dq = (dp + df + 8.0 * eps * q_scale) * weight;
                     assert!((qr[j] - p.radial_n_per_m * weight).abs() <= dq, "q_r {ctx}");
                     assert!(

@@ -46,7 +46,7 @@ impl TireSlave {
                 }
                 let g = &mut self.groups;
                 if let Some((gi, l)) = g.lane(1) {
-                    let fc = &mut g.fc[gi * GW * GL..(gi + 1) * GW * GL];
+                    let fc = &mut g.force_const_cols[gi * GW * GL..(gi + 1) * GW * GL];
                     for c in 0..b.input_cols {
                         fc[c * GL + l] = self.force_const[fo + c];
                     }
@@ -115,9 +115,12 @@ impl TireSlave {
             }
         }
         let g = &mut self.groups;
-        for (k, b) in self.blocks[g.b0..g.b0 + g.nb].iter().enumerate() {
+        for (k, b) in self.blocks[g.first_block..g.first_block + g.block_count]
+            .iter()
+            .enumerate()
+        {
             let (gi, l) = (k / GL, k % GL);
-            let fc = &mut g.fc[gi * GW * GL..(gi + 1) * GW * GL];
+            let fc = &mut g.force_const_cols[gi * GW * GL..(gi + 1) * GW * GL];
             for c in 0..b.input_cols {
                 fc[c * GL + l] = self.force_const[b.force_offset + c];
             }
@@ -129,11 +132,14 @@ impl TireSlave {
         let g = &mut self.groups;
         // rows of w = u̇_θ + Ω ∂u_θ/∂φ for the spin input: (cos, sin) = (v_c + Ωn u_s, v_s − Ωn u_c)
         let om = -self.inputs.wheel_omega_radps;
-        if om.to_bits() != g.w_om.to_bits() && g.nb > 0 {
-            for (k, b) in self.blocks[g.b0..g.b0 + g.nb].iter().enumerate() {
+        if om.to_bits() != g.w_rows_spin_radps.to_bits() && g.block_count > 0 {
+            for (k, b) in self.blocks[g.first_block..g.first_block + g.block_count]
+                .iter()
+                .enumerate()
+            {
                 let (r, l) = (g.tab_range(k / GL), k % GL);
                 let nc = if g.wide && k < GL { GW } else { GC };
-                let t = &mut g.tab.get_mut()[r];
+                let t = &mut g.tables.get_mut()[r];
                 let (gv8, on) = (b.gather_cols.get(), om * b.n as f64);
                 for j in 0..GS {
                     let v = &gv8[j * 8..j * 8 + 8];
@@ -141,7 +147,7 @@ impl TireSlave {
                     t[gidx(nc, 2 + nc + 5, j, l)] = v[7] - on * v[2];
                 }
             }
-            g.w_om = om;
+            g.w_rows_spin_radps = om;
             g.fresh = false;
         }
     }
@@ -151,12 +157,12 @@ impl TireSlave {
     /// the others by their 8 belt rows of V ([`kern::gather8`]).
     #[inline(always)]
     pub(super) fn gather_modal<const F: bool>(&mut self) {
-        let (b0, nb) = (self.groups.b0, self.groups.nb);
+        let (b0, nb) = (self.groups.first_block, self.groups.block_count);
         if !self.groups.fresh {
             for g in 0..self.groups.count() {
                 let mut out = [0.0; GR * GL];
                 let (tab, z) = (
-                    &self.groups.tab.get()[self.groups.tab_range(g)],
+                    &self.groups.tables.get()[self.groups.tab_range(g)],
                     &self.groups.z.get()[g * GS * GL..(g + 1) * GS * GL],
                 );
                 if self.groups.wide && g == 0 {
@@ -245,8 +251,8 @@ impl TireSlave {
         let n = self.blocks.len();
         let (b0, e) = if modal {
             (
-                (self.groups.b0).min(n),
-                (self.groups.b0 + self.groups.nb).min(n),
+                (self.groups.first_block).min(n),
+                (self.groups.first_block + self.groups.block_count).min(n),
             )
         } else {
             (n, n)

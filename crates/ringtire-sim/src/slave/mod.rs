@@ -463,7 +463,7 @@ impl TireSlave {
 
     /// Blocks stepped in lane-wise groups (see [`TireSlave::set_lane_groups`]).
     pub fn lane_grouped_blocks(&self) -> usize {
-        self.groups.nb
+        self.groups.block_count
     }
 
     /// Total number of contact stations whose u_r was evaluated so far (stations skipped by the

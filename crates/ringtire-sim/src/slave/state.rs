@@ -66,7 +66,7 @@ impl TireSlave {
         if self.z_valid {
             // the grouped blocks' coordinates live in their groups
             let mut z = self.z.clone();
-            let (b0, nb) = (self.groups.b0, self.groups.nb);
+            let (b0, nb) = (self.groups.first_block, self.groups.block_count);
             for (bi, b) in self.blocks.iter().enumerate().skip(b0).take(nb) {
                 self.groups
                     .get_z(bi, &mut z[b.state_offset..b.state_offset + GS]);

@@ -168,7 +168,7 @@ impl TireSlave {
     /// The grouped blocks' modal coordinates from their slices of `z`.
     pub(super) fn load_group_z(&mut self) {
         self.groups.fresh = false;
-        let (b0, nb) = (self.groups.b0, self.groups.nb);
+        let (b0, nb) = (self.groups.first_block, self.groups.block_count);
         for (bi, b) in self.blocks.iter().enumerate().skip(b0).take(nb) {
             self.groups
                 .set_z(bi, &self.z[b.state_offset..b.state_offset + GS]);
@@ -197,7 +197,7 @@ impl TireSlave {
     #[inline(always)]
     pub(super) fn substep_modal<const F: bool>(&mut self, h: f64) {
         self.total_forces_from::<F>(true);
-        let (b0, nb) = (self.groups.b0, self.groups.nb);
+        let (b0, nb) = (self.groups.first_block, self.groups.block_count);
         let gather = self.cfg.contact.enabled;
         for g in 0..self.groups.count() {
             // this group's belt loads by lane (the coefficient vectors interleave cos, sin)
@@ -212,7 +212,7 @@ impl TireSlave {
                 tr[..2 * nl].copy_from_slice(&self.q_r[k0..k0 + 2 * nl]);
                 tq[..2 * nl].copy_from_slice(&self.q_t[k0..k0 + 2 * nl]);
             }
-            let fc = &self.groups.fc[g * GW * GL..(g + 1) * GW * GL];
+            let fc = &self.groups.force_const_cols[g * GW * GL..(g + 1) * GW * GL];
             let (mut f0, mut f1, mut f2, mut f3) = ([0.0; GL], [0.0; GL], [0.0; GL], [0.0; GL]);
             for l in 0..GL {
                 f0[l] = fc[l] + tr[2 * l];
@@ -231,7 +231,7 @@ impl TireSlave {
             }
             let f = [&f0, &f1, &f2, &f3, &f4, &f5, &f6, &f7];
             let (tab, zg) = (
-                &self.groups.tab.get()[self.groups.tab_range(g)],
+                &self.groups.tables.get()[self.groups.tab_range(g)],
                 &mut self.groups.z.get_mut()[g * GS * GL..(g + 1) * GS * GL],
             );
             let mut out = [0.0; GR * GL];
