@@ -31,8 +31,8 @@ pub(super) struct Law {
     drift_bound_m: f64,
 }
 
-/// Disjoint borrows of the per-station vectors (pp long) and the belt coefficients (kc long)
-/// for the station passes of `contact_forces`.
+/// Disjoint borrows of the per-station vectors (`station_stride` long) and the belt coefficients
+/// (`n_coeffs` long) for the station passes of `contact_forces`.
 pub(super) struct Stations<'a> {
     penetration_m: &'a mut [f64],
     pressure_n_per_m: &'a mut [f64],
@@ -57,13 +57,13 @@ pub(super) struct Stations<'a> {
 }
 
 impl Stations<'_> {
-    /// One branch-free pass over the W stations j0..j0 + W (W a multiple of 8, j0 + W ≤ pp):
-    /// u_r, u̇_r and w, then the bound cache, δ, pressure, slip, tanh and the station loads
-    /// (selects, no branches; lanes that are not candidates keep their state). AVX-512: trig
-    /// values by recurrence from the table's cos φ, sin φ rows; AVX2: the same values from
-    /// `tr`, 8 stations per lane loop; baseline: from the table (its results are the
-    /// committed reference; same per-station sums either way, and the same for any W).
-    /// Returns the number of candidates evaluated.
+    /// One branch-free pass over the W stations j0..j0 + W (W a multiple of 8, j0 + W ≤
+    /// station_stride): u_r, u̇_r and w, then the bound cache, δ, pressure, slip, tanh and the
+    /// station loads (selects, no branches; lanes that are not candidates keep their state).
+    /// AVX-512: trig values by recurrence from the table's cos φ, sin φ rows; AVX2: the same values
+    /// from `trig_recurrence`, 8 stations per lane loop; baseline: from the table (its results are
+    /// the committed reference; same per-station sums either way, and the same for any W). Returns
+    /// the number of candidates evaluated.
     #[inline(always)]
     fn pass<const F: bool, const W: usize>(&mut self, j0: usize, wide: bool, modal: bool) -> u64 {
         let (tt, pp) = (self.trig_by_harmonic, self.station_stride);

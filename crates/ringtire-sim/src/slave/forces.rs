@@ -15,8 +15,9 @@ impl TireSlave {
         self.const_forces_at_wx();
     }
 
-    /// `fconst` from the inputs and the recorded hub offset `wx` (also after a restore or a
-    /// reset, where the deferred belt accelerations need the loads of the state's step).
+    /// `force_const` from the inputs and the recorded hub offset `hub_x_rel_m` (also after a
+    /// restore or a reset, where the deferred belt accelerations need the loads of the state's
+    /// step).
     pub(super) fn const_forces_at_wx(&mut self) {
         let i = self.inputs;
         let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
@@ -56,12 +57,12 @@ impl TireSlave {
             self.const_forces_all();
             self.force_const_key = Some(key);
         }
-        // f = fconst except on the belt-load coordinates, which `total_forces_from` rewrites
+        // force = force_const except on the belt-load coordinates, which `total_forces_from` rewrites
         self.force.copy_from_slice(&self.force_const);
         self.spin_rows();
     }
 
-    /// All of `fconst` and the group columns (and `fbase`).
+    /// All of `force_const` and the group columns (and `force_const_no_hub`).
     pub(super) fn const_forces_all(&mut self) {
         self.force_const.iter_mut().for_each(|v| *v = 0.0);
         let i = self.inputs;
@@ -247,7 +248,7 @@ impl TireSlave {
     #[inline(always)]
     pub(super) fn total_forces_from<const F: bool>(&mut self, modal: bool) {
         self.contact_forces::<F>(modal);
-        // the grouped blocks take fconst + q in `substep_modal`: f only for the others there
+        // the grouped blocks take force_const + q in `substep_modal`: `force` only for the others there
         let n = self.blocks.len();
         let (b0, e) = if modal {
             (
@@ -258,7 +259,7 @@ impl TireSlave {
             (n, n)
         };
         for b in self.blocks[..b0].iter().chain(&self.blocks[e..]) {
-            // the other coordinates of f hold fconst already (`const_forces_at_wx`)
+            // the other coordinates of `force` hold force_const already (`const_forces_at_wx`)
             let (f, fc, ix) = (
                 &mut self.force[b.force_offset..],
                 &self.force_const[b.force_offset..],
