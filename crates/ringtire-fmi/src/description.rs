@@ -99,17 +99,12 @@ pub struct Structure {
     pub initial_unknowns: Vec<(usize, Vec<usize>)>,
 }
 
-/// Dependencies. The ring couples every input to every output (through the hub springs, the
-/// contact and the belt), so each output may depend on every input: at a communication point the
-/// dependency is through the step over which the inputs are held. Initial unknowns additionally
-/// depend on every parameter with initial="exact" (they set the initial equilibrium).
+/// Dependencies. No output depends directly on an input: the outputs at a communication point
+/// belong to the state the last step reached (the hub forces are that step's means), and
+/// fmi2SetReal of an input changes them only through the next step (`dependencies=""`; the
+/// directional derivatives are 0 accordingly). Initial unknowns depend on the inputs and on every
+/// parameter with initial="exact" (they set the initial equilibrium).
 pub fn structure(vars: &[Var]) -> Structure {
-    let inputs: Vec<usize> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Input)
-        .map(|(i, _)| i + 1)
-        .collect();
     let mut knowns_init: Vec<usize> = vars
         .iter()
         .enumerate()
@@ -126,7 +121,7 @@ pub fn structure(vars: &[Var]) -> Structure {
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| (i + 1, inputs.clone()))
+        .map(|(i, _)| (i + 1, Vec::new()))
         .collect();
     let initial_unknowns = vars
         .iter()

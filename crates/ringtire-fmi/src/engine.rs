@@ -92,6 +92,17 @@ pub struct Setup<P> {
 /// An engine error: plain text that the FMI layer logs with the instance name.
 pub type EngineError = String;
 
+/// Why [`Engine::step`] failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepError {
+    /// The step was not taken (an input or the step itself was rejected); the engine is
+    /// unchanged: fmi2Discard.
+    Rejected(EngineError),
+    /// The step ran away (a non-finite or unphysical state); the engine is back at the state
+    /// of the step's start: fmi2Error.
+    Diverged(EngineError),
+}
+
 /// What the FMI layer needs from a co-simulation engine.
 pub trait Engine: Clone + Send + Sized + 'static {
     /// Tire parameter set (addressed by the paper's symbols).
@@ -108,8 +119,9 @@ pub trait Engine: Clone + Send + Sized + 'static {
     fn set_param(p: &mut Self::Params, symbol: &str, value: f64) -> Result<(), EngineError>;
     /// Build the engine at rest (t = 0) for the setup.
     fn build(setup: &Setup<Self::Params>) -> Result<Self, EngineError>;
-    /// Advance from `t` by `h` with `inputs` held over the step.
-    fn step(&mut self, inputs: &Inputs, t: f64, h: f64) -> Result<(), EngineError>;
+    /// Advance from `t` by `h` from `inputs` at t with their rates `rates` (1/s, from
+    /// fmi2SetRealInputDerivatives; 0 = not given) over the step.
+    fn step(&mut self, inputs: &Inputs, rates: &Inputs, t: f64, h: f64) -> Result<(), StepError>;
     /// All outputs, consistent with the state at the end of the last step (the engine may
     /// evaluate the non-hub part here, on demand).
     fn outputs(&mut self) -> Outputs;

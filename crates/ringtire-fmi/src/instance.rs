@@ -4,7 +4,7 @@
 //!
 //! `crate::ffi` turns C arguments into calls here; nothing here touches a raw pointer.
 
-use crate::engine::{Engine, Inputs, Outputs, Setup};
+use crate::engine::{Engine, Inputs, Outputs, Setup, StepError};
 use crate::resources::ResourceDir;
 use crate::variables::{
     Binding, Causality, ConfigField, InputField, N_INPUTS, N_SENSORS, OutputField, SensorField,
@@ -189,7 +189,6 @@ pub struct Data<E: Engine> {
     pub inputs: Inputs,
     /// First input derivatives (fmi2SetRealInputDerivatives), cleared by fmi2SetReal.
     pub input_der: Inputs,
-    any_der: bool,
     pub engine: Option<E>,
     dirty: bool,
     pub out: Outputs,
@@ -215,8 +214,6 @@ pub struct Instance<E: Engine> {
     log_fn: LogFn,
     debug_logging: bool,
     categories: Vec<String>,
-    /// Scratch for directional derivatives (no allocation on repeat calls).
-    dd_scratch: Vec<f64>,
 }
 
 fn start_inputs() -> Inputs {
@@ -367,7 +364,6 @@ impl<E: Engine> Instance<E> {
             road_profile_file: crate::variables::DEFAULT_ROAD_FILE.to_string(),
             inputs: start_inputs(),
             input_der: [0.0; N_INPUTS],
-            any_der: false,
             engine: None,
             dirty: true,
             out: Outputs::default(),
@@ -385,7 +381,6 @@ impl<E: Engine> Instance<E> {
             log_fn,
             debug_logging: logging_on,
             categories: Vec::new(),
-            dd_scratch: Vec::new(),
         })
     }
 
@@ -491,7 +486,6 @@ impl<E: Engine> Instance<E> {
         d.road_profile_file = crate::variables::DEFAULT_ROAD_FILE.to_string();
         d.inputs = start_inputs();
         d.input_der = [0.0; N_INPUTS];
-        d.any_der = false;
         d.engine = None;
         d.dirty = true;
         d.out = Outputs::default();
@@ -720,7 +714,6 @@ impl<E: Engine> Instance<E> {
                 Binding::Output(_) | Binding::Sensor(..) => unreachable_setter(v)?,
             }
         }
-        self.data.any_der = self.data.input_der.iter().any(|d| *d != 0.0);
         Ok(())
     }
 
@@ -793,8 +786,8 @@ impl<E: Engine> Instance<E> {
         Ok(())
     }
 
-    /// fmi2SetRealInputDerivatives: order 1 only; used as first-order hold (the engine holds
-    /// inputs over a step, so the step uses the ramp's mean u + u'·h/2, exact for the impulse).
+    /// fmi2SetRealInputDerivatives: order 1 only, kept until fmi2SetReal of that input; the
+    /// next steps use them as first-order holds (see [`Engine::step`]).
     pub fn set_real_input_derivatives(
         &mut self,
         vrs: &[u32],
@@ -819,7 +812,6 @@ impl<E: Engine> Instance<E> {
                 self.data.input_der[f as usize] = x;
             }
         }
-        self.data.any_der = self.data.input_der.iter().any(|d| *d != 0.0);
         Ok(())
     }
 
@@ -848,14 +840,8 @@ impl<E: Engine> Instance<E> {
         let Some(engine) = d.engine.as_mut() else {
             return Err(err("no engine (fmi2ExitInitializationMode not completed)"));
         };
-        let mut u = d.inputs;
-        if d.any_der {
-            for (ui, di) in u.iter_mut().zip(d.input_der.iter()) {
-                *ui += di * 0.5 * h;
-            }
-        }
         let te = engine.time();
-        match engine.step(&u, te, end - te) {
+        match engine.step(&d.inputs, &d.input_der, te, end - te) {
             Ok(()) => {
                 d.out.set_hub(&engine.hub_outputs());
                 d.out_complete = false;
@@ -863,7 +849,7 @@ impl<E: Engine> Instance<E> {
                 d.last_successful_time = end;
                 Ok(())
             }
-            Err(m) => {
+            Err(StepError::Rejected(m)) => {
                 d.state = FmiState::StepFailed;
                 d.wants_terminate = true;
                 Err(discard(format!(
@@ -871,6 +857,10 @@ impl<E: Engine> Instance<E> {
                     d.last_successful_time
                 )))
             }
+            Err(StepError::Diverged(m)) => Err(err(format!(
+                "the step from {t} s by {h} s ran away: {m}; the state is kept at {t} s \
+                 (fmi2SetFMUstate or fmi2Reset to continue)"
+            ))),
         }
     }
 
@@ -1055,7 +1045,6 @@ impl<E: Engine> Instance<E> {
             tire_file,
             road_profile_file,
             inputs,
-            any_der: input_der.iter().any(|d| *d != 0.0),
             input_der,
             engine: None,
             dirty: true,
@@ -1075,7 +1064,6 @@ impl<E: Engine> Instance<E> {
                 log_fn: Box::new(|_, _, _| {}),
                 debug_logging: false,
                 categories: Vec::new(),
-                dd_scratch: Vec::new(),
             };
             tmp.ensure_engine()?;
             let e = tmp
@@ -1094,9 +1082,12 @@ impl<E: Engine> Instance<E> {
 
     // ---- directional derivatives ----
 
-    /// dv_unknown = J · dv_known with J = ∂y(t_c + h)/∂u(t_c), h = internal_step: the sensitivity
-    /// of the outputs after one internal step to the inputs held over it (central finite
-    /// differences on cloned engines; exact up to rounding where the model is linear).
+    /// dv_unknown = J · dv_known, J = ∂y/∂u at the current communication point: what
+    /// fmi2GetReal of the outputs returns after fmi2SetReal of the inputs. The outputs belong to
+    /// the state reached by the last step (the hub forces are that step's means) and change
+    /// only with the next fmi2DoStep, so J = 0, as the ModelStructure declares (no output
+    /// depends on an input). The inputs act through the step: its sensitivity is a
+    /// get-state / step / set-state probe for the master.
     pub fn directional_derivative(
         &mut self,
         unknowns: &[u32],
@@ -1104,8 +1095,6 @@ impl<E: Engine> Instance<E> {
         dv_known: &[f64],
         dv_unknown: &mut [f64],
     ) -> CallResult {
-        self.ensure_engine()?;
-        let mut ubind = Vec::with_capacity(unknowns.len());
         for vr in unknowns {
             let v = self.lookup(VarType::Real, *vr)?;
             if v.causality != Causality::Output {
@@ -1114,14 +1103,11 @@ impl<E: Engine> Instance<E> {
                     v.name
                 )));
             }
-            ubind.push(v.binding);
         }
-        let mut kidx = Vec::with_capacity(knowns.len());
         for vr in knowns {
             let v = self.lookup(VarType::Real, *vr)?;
-            match v.binding {
-                Binding::Input(f) if v.causality == Causality::Input => kidx.push(f as usize),
-                _ => return Err(err(format!("known {} (vr {vr}) is not an input", v.name))),
+            if !matches!(v.binding, Binding::Input(_)) || v.causality != Causality::Input {
+                return Err(err(format!("known {} (vr {vr}) is not an input", v.name)));
             }
         }
         for x in dv_known {
@@ -1129,34 +1115,7 @@ impl<E: Engine> Instance<E> {
                 return Err(err(format!("dvKnown value {x} is not finite")));
             }
         }
-        let Some(base) = self.data.engine.as_ref() else {
-            return Err(err("no engine"));
-        };
-        let h = self.data.setup.internal_step_s;
-        let t = base.time();
         dv_unknown.iter_mut().for_each(|x| *x = 0.0);
-        self.dd_scratch.resize(ubind.len(), 0.0);
-        for (j, &k) in kidx.iter().enumerate() {
-            let seed = dv_known[j];
-            if seed == 0.0 {
-                continue;
-            }
-            let delta = 1e-5 * self.data.inputs[k].abs().max(1.0);
-            let run = |sign: f64| -> CallResult<Outputs> {
-                let mut e = base.clone();
-                let mut u = self.data.inputs;
-                u[k] += sign * delta;
-                e.step(&u, t, h)
-                    .map_err(|m| err(format!("engine failed in a derivative probe: {m}")))?;
-                Ok(e.outputs())
-            };
-            let plus = run(1.0)?;
-            let minus = run(-1.0)?;
-            for (i, b) in ubind.iter().enumerate() {
-                let dy = (output_value(&plus, *b) - output_value(&minus, *b)) / (2.0 * delta);
-                dv_unknown[i] += dy * seed;
-            }
-        }
         Ok(())
     }
 

@@ -1,11 +1,11 @@
 //! The shipped engine: [`Engine`] for `ringtire_sim::TireSlave` (the Sim contract of
 //! docs/ARCHITECTURE.md). Field-by-field mapping only; no physics here.
 
-use crate::engine::{Engine, EngineError, HubOutputs, Inputs, Outputs, Sensor, Setup};
+use crate::engine::{Engine, EngineError, HubOutputs, Inputs, Outputs, Sensor, Setup, StepError};
 use crate::variables::InputField as I;
 use ringtire::params::TireParams;
 use ringtire_sim::{
-    ContactParams, HubCoupling, Road, RoadProfile, SlaveConfig, SlaveInputs, TireSlave,
+    ContactParams, HubCoupling, Road, RoadProfile, SimError, SlaveConfig, SlaveInputs, TireSlave,
 };
 
 /// `ringtire_sim::TireSlave` behind the FMI layer. `Clone` is the FMU state snapshot.
@@ -103,14 +103,23 @@ impl Engine for SimEngine {
         let slave = TireSlave::new(slave_config(s)?).map_err(|e| e.to_string())?;
         Ok(SimEngine { slave })
     }
-    fn step(&mut self, u: &Inputs, t: f64, h: f64) -> Result<(), EngineError> {
+    fn step(&mut self, u: &Inputs, rates: &Inputs, t: f64, h: f64) -> Result<(), StepError> {
+        // inputs without a ramp in the engine are held at the mean of their first-order ramp
+        // over the step, u + u'·h/2 (exact for the impulse of a load)
+        let mut held = *u;
+        for (x, r) in held.iter_mut().zip(rates) {
+            *x += r * 0.5 * h;
+        }
         // a rejected step keeps the inputs of the state (a later FMU state save must not carry
         // the rejected ones)
         let prev = *self.slave.inputs();
-        *self.slave.inputs_mut() = slave_inputs(u);
+        *self.slave.inputs_mut() = slave_inputs(&held);
         self.slave.do_step(t, h).map_err(|e| {
             *self.slave.inputs_mut() = prev;
-            e.to_string()
+            match e {
+                SimError::Diverged { .. } => StepError::Diverged(e.to_string()),
+                _ => StepError::Rejected(e.to_string()),
+            }
         })
     }
     fn hub_outputs(&self) -> HubOutputs {

@@ -629,7 +629,7 @@ pub fn variables() -> Vec<Var> {
             2,
             "m",
             I::HubZ,
-            "hub vertical position relative to the unloaded-tire rest height, Z up; motion-in mode",
+            "hub vertical position relative to the unloaded-tire rest height, Z up, at the communication point; over the step the hub moves on with hub_vz (or der(hub_z)); motion-in mode",
         ),
         input(
             "hub_vx",
@@ -643,7 +643,7 @@ pub fn variables() -> Vec<Var> {
             4,
             "m/s",
             I::HubVz,
-            "hub vertical velocity (Z up); motion-in mode",
+            "hub vertical velocity (Z up) at the communication point; over the step it changes with der(hub_vz) when given; motion-in mode",
         ),
         input(
             "wheel_omega",
@@ -782,21 +782,21 @@ pub fn variables() -> Vec<Var> {
             100,
             "N",
             O::FxHub,
-            "longitudinal force the tyre exerts on the wheel centre, wheel-centre frame, X forward",
+            "longitudinal force the tyre exerts on the wheel centre, wheel-centre frame, X forward; motion-in mode: mean over the last communication step (impulse / step size)",
         ),
         output(
             "Fz_hub",
             101,
             "N",
             O::FzHub,
-            "vertical force the tyre exerts on the wheel centre, Z up (> 0 under static load)",
+            "vertical force the tyre exerts on the wheel centre, Z up (> 0 under static load); motion-in mode: mean over the last communication step (impulse / step size)",
         ),
         output(
             "My_hub",
             102,
             "N.m",
             O::MyHub,
-            "moment the tyre exerts on the wheel about +Y",
+            "moment the tyre exerts on the wheel about +Y; motion-in mode: mean over the last communication step",
         ),
         output(
             "hub_x_out",

@@ -394,7 +394,7 @@ fn two_instances_on_two_threads_are_independent_and_deterministic() {
 }
 
 #[test]
-fn directional_derivative_matches_independent_finite_differences() {
+fn directional_derivative_matches_finite_differences_of_get_real() {
     let res = resource_dir("dd");
     let f = Fmu::new("d", &res);
     assert_eq!(f.set_str("road_profile_file", ""), fmi2OK);
@@ -405,50 +405,54 @@ fn directional_derivative_matches_independent_finite_differences() {
     }
     let t = 20e-3;
     let unk = [vr("Fz_hub"), vr("Fx_hub"), vr("sensor[1].belt_ur")];
-    let known = [vr("hub_z")];
-    let mut dd = [0.0; 3];
-    let st = unsafe {
-        fmi2GetDirectionalDerivative(
-            f.c,
-            unk.as_ptr(),
-            3,
-            known.as_ptr(),
-            1,
-            &1.0,
-            dd.as_mut_ptr(),
-        )
-    };
-    assert_eq!(st, fmi2OK, "{:?}", f.lines());
-    // Independent check through the public API: perturb, step one internal step, roll back.
-    let h = f.get("internal_step");
+    for name in ["hub_z", "hub_vz", "hub_x"] {
+        let known = [vr(name)];
+        let mut dd = [f64::NAN; 3];
+        let st = unsafe {
+            fmi2GetDirectionalDerivative(
+                f.c,
+                unk.as_ptr(),
+                3,
+                known.as_ptr(),
+                1,
+                &1.0,
+                dd.as_mut_ptr(),
+            )
+        };
+        assert_eq!(st, fmi2OK, "{:?}", f.lines());
+        // What fmi2GetReal returns after fmi2SetReal of the input, central differences (the
+        // outputs are the last step's: both sides must be exactly 0)
+        let u0 = f.get(name);
+        let d = 1e-6;
+        let probe = |u: f64| {
+            assert_eq!(f.set(name, u), fmi2OK);
+            f.get_many(&unk)
+        };
+        let (p, m) = (probe(u0 + d), probe(u0 - d));
+        assert_eq!(f.set(name, u0), fmi2OK);
+        for i in 0..3 {
+            let fd = (p[i] - m[i]) / (2.0 * d);
+            assert_eq!(dd[i], fd, "unknown {i} vs known {name}");
+        }
+    }
+    // ... and the inputs act through the step (the zero above is not a missing response).
     let mut s: fmi2FMUstate = std::ptr::null_mut();
     unsafe { fmi2GetFMUstate(f.c, &mut s) };
     let z0 = f.get("hub_z");
-    let d = 1e-6;
-    let probe = |z: f64| {
+    let after = |z: f64| {
         unsafe { fmi2SetFMUstate(f.c, s) };
         assert_eq!(f.set("hub_z", z), fmi2OK);
-        assert_eq!(f.step(t, h), fmi2OK);
-        f.get_many(&unk)
+        assert_eq!(f.step(t, 1e-3), fmi2OK);
+        f.get("Fz_hub")
     };
-    let (p, m) = (probe(z0 + d), probe(z0 - d));
-    for i in 0..3 {
-        let fd = (p[i] - m[i]) / (2.0 * d);
-        // Both are central differences of the same (piecewise-linear) map: agreement to 1e-4
-        // relative, plus a rounding floor for entries that are physically ~0 (Fx_hub under a
-        // vertical hub motion): rounding/δ ≈ 1e-16·|F|/1e-6, far below 1e-6 of the vertical
-        // stiffness dd[0] for the forces, 1e-9 m/m for the displacement.
-        let floor = if i < 2 { 1e-6 * dd[0].abs() } else { 1e-9 };
-        let scale = fd.abs().max(dd[i].abs());
-        assert!(
-            (fd - dd[i]).abs() <= 1e-4 * scale + floor,
-            "unknown {i}: dd {} vs fd {fd}",
-            dd[i]
-        );
-    }
-    assert!(dd[0].abs() > 1e3, "Fz_hub responds to hub_z: {}", dd[0]);
+    let (fp, fm) = (after(z0 + 1e-5), after(z0 - 1e-5));
+    assert!(
+        fm - fp > 1e3 * 2e-5,
+        "Fz_hub after the step responds to hub_z: {fp} vs {fm}"
+    );
     unsafe { fmi2FreeFMUstate(f.c, &mut s) };
     // Unknowns must be outputs, knowns inputs.
+    let mut dd = [0.0; 3];
     let wrong = [vr("EI")];
     let st = unsafe {
         fmi2GetDirectionalDerivative(

@@ -53,6 +53,12 @@ pub enum SimError {
         /// Where.
         message: String,
     },
+    /// A step ran away (non-finite or unphysical state); the slave is back at the state of the
+    /// step's start.
+    Diverged {
+        /// What ran away, in which step, and the bound.
+        message: String,
+    },
 }
 
 impl fmt::Display for SimError {
@@ -68,6 +74,7 @@ impl fmt::Display for SimError {
             SimError::State { message } => write!(f, "state buffer rejected: {message}"),
             SimError::Model { message } => write!(f, "tyre model: {message}"),
             SimError::Numerics { message } => write!(f, "numerics: {message}"),
+            SimError::Diverged { message } => write!(f, "diverged: {message}"),
         }
     }
 }
