@@ -119,8 +119,10 @@ pub trait Engine: Clone + Send + Sized + 'static {
     fn set_param(p: &mut Self::Params, symbol: &str, value: f64) -> Result<(), EngineError>;
     /// Build the engine at rest (t = 0) for the setup.
     fn build(setup: &Setup<Self::Params>) -> Result<Self, EngineError>;
-    /// Advance from `t` by `h` from `inputs` at t with their rates `rates` (1/s, from
-    /// fmi2SetRealInputDerivatives; 0 = not given) over the step.
+    /// Advance from `t` by `h` from `inputs` at t with their rates `rates` (per second, from
+    /// fmi2SetRealInputDerivatives; 0 = not given) over the step: the hub motion follows them
+    /// (hub_z ramps with der(hub_z), else with hub_vz; hub_vz with der(hub_vz); hub_x with
+    /// der(hub_x), else with hub_vx), every other input is held at the mean of its ramp.
     fn step(&mut self, inputs: &Inputs, rates: &Inputs, t: f64, h: f64) -> Result<(), StepError>;
     /// All outputs, consistent with the state at the end of the last step (the engine may
     /// evaluate the non-hub part here, on demand).

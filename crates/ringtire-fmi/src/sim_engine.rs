@@ -5,7 +5,8 @@ use crate::engine::{Engine, EngineError, HubOutputs, Inputs, Outputs, Sensor, Se
 use crate::variables::InputField as I;
 use ringtire::params::TireParams;
 use ringtire_sim::{
-    ContactParams, HubCoupling, Road, RoadProfile, SimError, SlaveConfig, SlaveInputs, TireSlave,
+    ContactParams, HubCoupling, HubRates, Road, RoadProfile, SimError, SlaveConfig, SlaveInputs,
+    TireSlave,
 };
 
 /// `ringtire_sim::TireSlave` behind the FMI layer. `Clone` is the FMU state snapshot.
@@ -104,12 +105,22 @@ impl Engine for SimEngine {
         Ok(SimEngine { slave })
     }
     fn step(&mut self, u: &Inputs, rates: &Inputs, t: f64, h: f64) -> Result<(), StepError> {
-        // inputs without a ramp in the engine are held at the mean of their first-order ramp
-        // over the step, u + u'·h/2 (exact for the impulse of a load)
+        // the hub motion ramps in the engine (a first-order hold with hub_vz by default, with
+        // the derivatives where given); every other input is held at the mean of its ramp over
+        // the step, u + u'·h/2 (exact for the impulse of a load)
+        let ramped = [I::HubX as usize, I::HubZ as usize, I::HubVz as usize];
         let mut held = *u;
-        for (x, r) in held.iter_mut().zip(rates) {
-            *x += r * 0.5 * h;
+        for (k, (x, r)) in held.iter_mut().zip(rates).enumerate() {
+            if !ramped.contains(&k) {
+                *x += r * 0.5 * h;
+            }
         }
+        let given = |k: I| Some(rates[k as usize]).filter(|r| *r != 0.0);
+        self.slave.set_hub_rates(HubRates {
+            hub_z_mps: given(I::HubZ),
+            hub_vz_mps2: rates[I::HubVz as usize],
+            hub_x_mps: given(I::HubX),
+        });
         // a rejected step keeps the inputs of the state (a later FMU state save must not carry
         // the rejected ones)
         let prev = *self.slave.inputs();

@@ -471,24 +471,62 @@ fn directional_derivative_matches_finite_differences_of_get_real() {
 #[test]
 fn input_derivatives_are_used_as_first_order_hold() {
     let res = resource_dir("foh");
-    // Ramp hub_z with derivative input in one instance vs. the mean value in another.
+    // The hub lowered on a ramp given by der(hub_z) over one 2 ms step (a) vs the same ramp as
+    // two 1 ms steps (b, each from the ramp's value): the same path, so the same end state and
+    // a's step mean of Fz_hub is the mean of b's two; without the derivative (c) the hub is held.
     let a = Fmu::new("a", &res);
     let b = Fmu::new("b", &res);
-    a.init(0.0, None);
-    b.init(0.0, None);
+    let c = Fmu::new("c", &res);
+    for f in [&a, &b, &c] {
+        assert_eq!(f.set_str("road_profile_file", ""), fmi2OK);
+        f.init(0.0, None);
+        assert_eq!(f.set("hub_z", -0.01), fmi2OK);
+    }
     let h = 2e-3;
     let rate = -1.0; // m/s
     let r = vr("hub_z");
     let ord = 1;
-    assert_eq!(a.set("hub_z", 0.0), fmi2OK);
-    assert_eq!(
-        unsafe { fmi2SetRealInputDerivatives(a.c, &r, 1, &ord, &rate) },
-        fmi2OK
-    );
-    assert_eq!(b.set("hub_z", 0.5 * rate * h), fmi2OK);
+    let ramp = |f: &Fmu, z: f64| {
+        assert_eq!(f.set("hub_z", z), fmi2OK);
+        assert_eq!(
+            unsafe { fmi2SetRealInputDerivatives(f.c, &r, 1, &ord, &rate) },
+            fmi2OK
+        );
+    };
+    ramp(&a, -0.01);
     assert_eq!(a.step(0.0, h), fmi2OK);
-    assert_eq!(b.step(0.0, h), fmi2OK);
-    assert_eq!(a.get("Fz_hub"), b.get("Fz_hub"));
+    ramp(&b, -0.01);
+    assert_eq!(b.step(0.0, 0.5 * h), fmi2OK);
+    let fz_b1 = b.get("Fz_hub");
+    ramp(&b, -0.01 + 0.5 * h * rate);
+    assert_eq!(b.step(0.5 * h, 0.5 * h), fmi2OK);
+    let fz_b2 = b.get("Fz_hub");
+    assert_eq!(c.step(0.0, h), fmi2OK);
+    let fz_a = a.get("Fz_hub");
+    // round-off of the sub-step times (1e-16 relative, amplified by the stiff hub rows)
+    let tol = 1e-9 * fz_a.abs();
+    assert!(
+        (fz_a - 0.5 * (fz_b1 + fz_b2)).abs() <= tol,
+        "{fz_a} vs {fz_b1}, {fz_b2}"
+    );
+    for name in [
+        "hub_z_out",
+        "deflection",
+        "sensor[1].belt_ur",
+        "sensor[1].side_ur",
+    ] {
+        let (va, vb) = (a.get(name), b.get(name));
+        assert!(
+            (va - vb).abs() <= 1e-9 * va.abs().max(1e-9),
+            "{name}: {va} vs {vb}"
+        );
+    }
+    assert!((a.get("hub_z_out") - (-0.01 + rate * h)).abs() < 1e-15);
+    let fz_c = c.get("Fz_hub");
+    assert!(
+        fz_a - fz_c > 1e3,
+        "the ramp lowers the hub by 2 mm: {fz_a} vs held {fz_c}"
+    );
     // Order 2 is refused.
     let ord2 = 2;
     assert_eq!(

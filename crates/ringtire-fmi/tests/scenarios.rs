@@ -7,8 +7,9 @@ use common::*;
 use ringtire_fmi::ffi::*;
 
 /// Static loading then rolling at constant inputs: a 1 kHz master and a 100 Hz master see the
-/// same forces at the common 10 ms grid, because inputs are held over each communication step and
-/// the FMU sub-steps internally with min(remaining, internal_step).
+/// same forces over the common 10 ms grid, because inputs are held over each communication step
+/// and the FMU sub-steps internally with min(remaining, internal_step). The hub forces are step
+/// means, so the 1 kHz master's mean over each 10 ms window (its impulse / 10 ms) is compared.
 #[test]
 fn communication_step_1khz_equals_100hz_at_common_times() {
     let res = resource_dir("rate");
@@ -16,6 +17,7 @@ fn communication_step_1khz_equals_100hz_at_common_times() {
         let f = Fmu::new("rate", &res);
         f.init(0.0, Some(0.4));
         let mut out = Vec::new();
+        let mut impulse = [0.0; 3];
         let n = (0.4 / h).round() as usize;
         let per = (0.01 / h).round() as usize;
         for k in 0..n {
@@ -36,8 +38,12 @@ fn communication_step_1khz_equals_100hz_at_common_times() {
             );
             f.set("wheel_omega", v / 0.65);
             assert_eq!(f.step(t, h), fmi2OK, "{:?}", f.lines());
+            for (i, name) in impulse.iter_mut().zip(["Fx_hub", "Fz_hub", "My_hub"]) {
+                *i += f.get(name) * h;
+            }
             if (k + 1) % per == 0 {
-                out.push([f.get("Fx_hub"), f.get("Fz_hub"), f.get("My_hub")]);
+                out.push(impulse.map(|i| i / 0.01));
+                impulse = [0.0; 3];
             }
         }
         out

@@ -32,6 +32,6 @@ pub mod slave;
 pub use contact::{ContactParams, Road, RoadProfile};
 pub use error::SimError;
 pub use slave::{
-    BlockMatrices, HubCoupling, HubOutputs, Kernels, SensorOutputs, SlaveConfig, SlaveInputs,
-    SlaveOutputs, TireSlave,
+    BlockMatrices, HubCoupling, HubOutputs, HubRates, Kernels, SensorOutputs, SlaveConfig,
+    SlaveInputs, SlaveOutputs, TireSlave,
 };

@@ -51,9 +51,10 @@ fn out_vec(o: &SlaveOutputs) -> Vec<f64> {
 /// 1e-4, 1e-3 and 5e-3 s give the same outputs at the common times. All three run the identical
 /// sequence of 1e-4 s internal sub-steps with identical inputs (the road input changes only at
 /// multiples of 5e-3 s; hub_x = v·t is consistent with ∫v dt), so the results agree to
-/// round-off. hub_x enters through the stiff n = 1 springs (2.6e7 N/m): a 1e-15 m round-off
-/// difference of v·t against ∫v dt is 3e-8 N, so the tolerance is 1e-9 of each quantity's scale
-/// (floor 1e-6 absolute).
+/// round-off. The hub forces are step means: their impulse over each 5 ms window (Σ F̄·h) is
+/// compared, additive over the steps. hub_x enters through the stiff n = 1 springs (2.6e7 N/m):
+/// a 1e-15 m round-off difference of v·t against ∫v dt is 3e-8 N, so the tolerance is 1e-9 of
+/// each quantity's scale (floor 1e-6 absolute).
 #[test]
 fn communication_steps_give_same_result() {
     let mut runs = Vec::new();
@@ -63,6 +64,7 @@ fn communication_steps_give_same_result() {
         let every = (5e-3 / h).round() as usize;
         let mut rec = Vec::new();
         let mut t = 0.0;
+        let mut impulse = [0.0; 3];
         for k in 0..n {
             // inputs change only on the 5 ms grid
             let tk = ((k / every) * every) as f64 * h;
@@ -70,8 +72,21 @@ fn communication_steps_give_same_result() {
             s.inputs_mut().road_height_m = if tk >= 0.05 { 0.005 } else { 0.0 };
             s.do_step(t, h).unwrap();
             t = s.time();
+            let o = s.hub_outputs();
+            for (i, f) in impulse
+                .iter_mut()
+                .zip([o.fx_hub_n, o.fz_hub_n, o.my_hub_nm])
+            {
+                *i += f * h;
+            }
             if (k + 1) % every == 0 {
-                rec.push(out_vec(s.outputs()));
+                let mut v = out_vec(s.outputs());
+                // the window's mean force in place of the last step's mean
+                for (q, i) in impulse.iter_mut().enumerate() {
+                    v[q] = *i / 5e-3;
+                    *i = 0.0;
+                }
+                rec.push(v);
             }
         }
         runs.push(rec);
@@ -137,6 +152,9 @@ fn variable_steps_are_accepted_and_consistent() {
                 assert!((x - y).abs() <= 1e-9 * scale, "{x} vs {y}");
             }
         } else {
+            // the hub forces at the end state (not the means over the different last steps)
+            a.refresh_outputs();
+            b.refresh_outputs();
             let (fa, fb) = (a.outputs().fz_hub_n, b.outputs().fz_hub_n);
             assert!((fa - fb).abs() < 5e-3 * fb.abs(), "Fz {fa} vs {fb}");
         }

@@ -494,6 +494,11 @@ impl TireSlave {
             hub_x0_m: 0.0,
             hub_x_rel_m: 0.0,
             started: false,
+            hub_z_now_m: 0.0,
+            hub_vz_now_mps: 0.0,
+            hub_rates: HubRates::default(),
+            hub_force_bound_n: f64::INFINITY,
+            backup: coupling::Backup::with_len(xo, cfg.harmonics.div_ceil(GL) * GS * GL),
             remainder_h_s: f64::NAN,
             n_coeffs: kc,
             coeff_stride: kp,
@@ -668,6 +673,7 @@ impl TireSlave {
         self.built_pressure_pa = p;
         self.built_spin_radps = om;
         self.remainder_h_s = f64::NAN;
+        self.hub_force_bound_n = self.hub_force_bound();
         Ok(())
     }
 

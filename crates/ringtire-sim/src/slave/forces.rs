@@ -12,17 +12,19 @@ impl TireSlave {
     /// wheel springs/dampers acting on the ring from the prescribed hub motion.
     pub(super) fn const_forces(&mut self) {
         self.hub_x_rel_m = self.inputs.hub_x_m - self.hub_x0_m - self.travel_m;
+        self.hub_z_now_m = self.inputs.hub_z_m;
+        self.hub_vz_now_mps = self.inputs.hub_vz_mps;
         self.const_forces_at_wx();
     }
 
-    /// `force_const` from the inputs and the recorded hub offset `hub_x_rel_m` (also after a
-    /// restore or a reset, where the deferred belt accelerations need the loads of the state's
-    /// step).
+    /// `force_const` from the inputs and the recorded hub motion `hub_x_rel_m`, `hub_z_now_m`,
+    /// `hub_vz_now_mps` (also after a restore or a reset, where the deferred belt accelerations
+    /// need the loads of the state's step).
     pub(super) fn const_forces_at_wx(&mut self) {
         let i = self.inputs;
         let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
         let hub = self.hub_springs();
-        let (wx, wz) = (self.hub_x_rel_m, i.hub_z_m);
+        let (wx, wz, vz) = (self.hub_x_rel_m, self.hub_z_now_m, self.hub_vz_now_mps);
         let key = [
             i.belt_load_radial_n,
             i.belt_load_tangential_n,
@@ -43,7 +45,7 @@ impl TireSlave {
                     let kz = b.k_full[r * nf + b.ring_dim + 1];
                     let cz = b.c_full[r * nf + b.ring_dim + 1];
                     self.force_const[fo + r] =
-                        self.force_const_no_hub[r] - (kx * wx + kz * wz + cz * i.hub_vz_mps);
+                        self.force_const_no_hub[r] - (kx * wx + kz * wz + cz * vz);
                 }
                 let g = &mut self.groups;
                 if let Some((gi, l)) = g.lane(1) {
@@ -69,7 +71,7 @@ impl TireSlave {
         let hw = self.cfg.belt_load_half_width_rad;
         let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
         let hub = self.hub_springs();
-        let (wx, wz) = (self.hub_x_rel_m, i.hub_z_m);
+        let (wx, wz, vz) = (self.hub_x_rel_m, self.hub_z_now_m, self.hub_vz_now_mps);
         for b in &self.blocks {
             let fo = b.force_offset;
             let n = b.n as f64;
@@ -101,7 +103,7 @@ impl TireSlave {
                     let kx = b.k_full[r * nf + b.ring_dim];
                     let kz = b.k_full[r * nf + b.ring_dim + 1];
                     let cz = b.c_full[r * nf + b.ring_dim + 1];
-                    self.force_const[fo + r] -= kx * wx + kz * wz + cz * i.hub_vz_mps;
+                    self.force_const[fo + r] -= kx * wx + kz * wz + cz * vz;
                 }
             }
             if !motion_in {

@@ -3,7 +3,9 @@
 //!
 //! # Step rule
 //! `do_step(t, h)` holds the inputs constant over `[t, t + h]` (zero-order hold, as an FMI
-//! master does) and advances in internal sub-steps of `h_int`:
+//! master does), except the prescribed hub motion (motion in), which moves on from hub_z with
+//! hub_vz and with the frame along x (first-order hold; [`TireSlave::set_hub_rates`] for input
+//! derivatives), and advances in internal sub-steps of `h_int`:
 //! `h_int = min(internal_step_s, 0.2/ω_c, 0.2·ρA/c_t)` with `ω_c = sqrt(k_t/ρA)` the frequency of
 //! the belt on the tread springs. The linear ring dynamics is integrated exactly (any h is
 //! stable, every retained mode up to ω_max is propagated exactly), so the only step limit comes
@@ -13,7 +15,17 @@
 //! contact force is not sampled finely enough to follow that mode (the mode itself stays exact).
 //!
 //! If h is not a multiple of `h_int`, the last sub-step is shorter; its matrices are computed
-//! into a preallocated cache (no allocation) and reused while the same remainder recurs.
+//! into a preallocated cache (no allocation) and reused while the same remainder recurs (to
+//! 1e-9·h_int: a master's steps (k+1)·h − k·h differ from h by round-off).
+//!
+//! # Hub coupling (motion in)
+//! `fx_hub_n`, `fz_hub_n`, `my_hub_nm` after a step are their means over the step (impulse / h),
+//! with the hub on its first-order hold: the work a master does with these forces held over its
+//! step is the work the tyre receives, so the coupling adds no energy however stiff the tyre is
+//! on the hub (see `coupling.rs` for why a held hub position diverges at 2 ms). `hub_z_m`,
+//! `hub_vz_mps`, `hub_x_m` are the hub at the end of the step. A step whose state runs away
+//! (non-finite, or a hub force beyond any the tyre can carry) returns [`SimError::Diverged`] and
+//! leaves the slave at the state of the step's start.
 //! Matrices are rebuilt (this allocates) only when the pressure input moves by more than
 //! `pressure_tolerance_pa` or the spin by more than `spin_tolerance_radps`.
 //!
@@ -49,10 +61,10 @@
 //! integrated; the hub motion drives ring and rim through K̃ and C as with a rigid hub, the hub
 //! springs act on e alone (so k_hub → ∞ tends to the rigid hub), and the hub forces are the spring
 //! forces `k_hub·e`, `My = −k_hub_rot·γ`. The hub's acceleration is not fed to the rim's inertia
-//! (error ≈ m_w·a_hub, as for the frame acceleration above). The hub position is held over each
-//! communication step, so each step's jump Δz rings the nearly undamped rim-on-hub mode with a
-//! force amplitude ≈ K̃_zz·Δz (the tyre's stiffness on the rim), whatever k_hub: small
-//! communication steps keep that noise small while the hub moves fast. In force-in mode the hub is a massless point
+//! (error ≈ m_w·a_hub, as for the frame acceleration above). The hub follows its first-order hold
+//! over each communication step, so what is left of a jump at a communication point (the
+//! master's position minus the ramp's end, O(a·h²)) rings the nearly undamped rim-on-hub mode
+//! with a force amplitude ≈ K̃_zz·Δz, whatever k_hub. In force-in mode the hub is a massless point
 //! on those springs: the loads pass to the rim unchanged and the reported hub position is offset
 //! by F/k_hub.
 //!
@@ -64,11 +76,13 @@
 //! - `forces`: constant forces, the belt gather, total forces;
 //! - `contact_pass`: the station law at the contact stations and its projection;
 //! - `outputs`: hub outputs and the deferred detail outputs;
+//! - `coupling`: the hub's first-order hold, the step-mean hub forces, the runaway check;
 //! - `state`: `serialize_state` / `deserialize_state`;
 //! - `reference`: the RK4 reference step.
 
 mod assembly;
 mod contact_pass;
+mod coupling;
 mod forces;
 mod io;
 mod outputs;
@@ -76,6 +90,7 @@ mod reference;
 mod state;
 mod step;
 
+pub use coupling::HubRates;
 pub use io::{
     BlockMatrices, HubCoupling, HubOutputs, SensorOutputs, SlaveConfig, SlaveInputs, SlaveOutputs,
 };
@@ -184,6 +199,16 @@ pub struct TireSlave {
     hub_x_rel_m: f64,
     /// `hub_x0_m` is latched (first step taken)
     started: bool,
+    /// prescribed hub height and vertical speed now (m, m/s): the inputs at the start of a step,
+    /// the first-order hold's end after it (what the outputs and a restore see)
+    hub_z_now_m: f64,
+    hub_vz_now_mps: f64,
+    /// rates of the hub motion for the next step ([`TireSlave::set_hub_rates`])
+    hub_rates: HubRates,
+    /// runaway bound on |Fx_hub|, |Fz_hub| for the current matrices (N), see `coupling.rs`
+    hub_force_bound_n: f64,
+    /// the state at the start of the step, for the rollback of a runaway
+    backup: coupling::Backup,
     /// length of the remainder sub-step the `Block::remainder` matrices hold (s; NaN: none)
     remainder_h_s: f64,
     // contact tables: P stations × K = 2N+1 coefficients
@@ -402,8 +427,18 @@ impl TireSlave {
         &mut self.x
     }
 
-    /// Recompute the outputs from the current state and inputs.
+    /// Recompute the outputs from the current state and inputs (the hub where the inputs put
+    /// it; the hub forces are then the instantaneous ones, the mean over a step of length 0).
     pub fn refresh_outputs(&mut self) {
+        // (before the first step the frame starts at the hub: offset 0)
+        self.hub_x_rel_m = if self.started {
+            self.inputs.hub_x_m - self.hub_x0_m - self.travel_m
+        } else {
+            0.0
+        };
+        self.hub_z_now_m = self.inputs.hub_z_m;
+        self.hub_vz_now_mps = self.inputs.hub_vz_mps;
+        self.const_forces_at_wx();
         self.refresh();
     }
 
@@ -481,6 +516,9 @@ impl TireSlave {
         self.travel_m = 0.0;
         self.hub_x0_m = 0.0;
         self.hub_x_rel_m = 0.0;
+        self.hub_z_now_m = 0.0;
+        self.hub_vz_now_mps = 0.0;
+        self.hub_rates = HubRates::default();
         self.started = false;
         self.inputs = SlaveInputs {
             inflation_pressure_pa: self.cfg.params.pressure_law.reference_pressure_pa,

@@ -23,12 +23,12 @@ impl TireSlave {
         let inp = self.inputs;
         let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
         let hub = self.hub_springs();
-        // the prescribed longitudinal offset used over the last step (relative to the frame)
-        let (wx, wz) = (self.hub_x_rel_m, inp.hub_z_m);
+        // the prescribed hub now (relative to the frame along x)
+        let (wx, wz, vz) = (self.hub_x_rel_m, self.hub_z_now_m, self.hub_vz_now_mps);
         let out = &mut self.outputs;
         for b in self.blocks.iter().take(2) {
             let nf = b.ring_dim + b.wheel_dim;
-            let (qf, vf) = Self::full_coords(b, &self.x, motion_in, wx, wz, inp.hub_vz_mps);
+            let (qf, vf) = Self::full_coords(b, &self.x, motion_in, wx, wz, vz);
             let wrow = |row: usize| -> f64 {
                 let mut v = 0.0;
                 for j in 0..nf {
@@ -59,10 +59,10 @@ impl TireSlave {
         }
         // hub kinematics
         if motion_in {
-            out.hub_x_m = inp.hub_x_m;
-            out.hub_z_m = inp.hub_z_m;
+            out.hub_x_m = self.hub_x0_m + self.travel_m + wx;
+            out.hub_z_m = wz;
             out.hub_vx_mps = inp.hub_vx_mps;
-            out.hub_vz_mps = inp.hub_vz_mps;
+            out.hub_vz_mps = vz;
         } else {
             let b = &self.blocks[1];
             let x = &self.x[b.state_offset..b.state_offset + 2 * b.dim];
@@ -159,15 +159,14 @@ impl TireSlave {
     /// (J).
     #[inline(always)]
     fn total_energy(&self) -> f64 {
-        let inp = self.inputs;
         let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
         let hub = self.hub_springs();
-        let (wx, wz) = (self.hub_x_rel_m, inp.hub_z_m);
+        let (wx, wz, vz) = (self.hub_x_rel_m, self.hub_z_now_m, self.hub_vz_now_mps);
         let mut energy = self.contact_energy_j;
         for b in &self.blocks {
             let nf = b.ring_dim + b.wheel_dim;
             let d = b.dim;
-            let (qf, vf) = Self::full_coords(b, &self.x, motion_in, wx, wz, inp.hub_vz_mps);
+            let (qf, vf) = Self::full_coords(b, &self.x, motion_in, wx, wz, vz);
             // energy ½vᵀMv + ½qᵀK̃q over the wheel-including block (wheel KE when its
             // coordinates are integrated: free wheel or compliant hub)
             // as row sums y = Σ_i q_i K̃[i,:] (vectorises, no per-row reduction), then q·y

@@ -1,6 +1,7 @@
 //! The independent reference integrator: classical RK4 on ẋ = A x + B f(x) with the contact
 //! evaluated at every stage (the dense-step baseline of the cross-checks and benchmarks).
 
+use super::coupling::HubMean;
 use super::*;
 
 impl TireSlave {
@@ -16,17 +17,30 @@ impl TireSlave {
                 message: format!("reference step h = {h_s}, n_sub = {n_sub}"),
             });
         }
-        self.begin_step(t_s)?;
+        if let Err(e) = self.begin_step(t_s) {
+            self.hub_rates = HubRates::default();
+            return Err(e);
+        }
+        let path = self.hub_path();
+        let moving = path.moving();
         if self.x_stale {
             self.sync_physical::<F>();
         }
         let h = h_s / n_sub as f64;
         let nx = self.x.len();
         let v = self.inputs.hub_vx_mps;
-        for _ in 0..n_sub {
+        // trapezoidal sums of blocks n = 0, 1 for the step-mean hub forces (as `do_step`)
+        let mut acc = HubMean::default();
+        for k in 0..n_sub {
             let s0 = self.travel_m;
+            let tau0 = k as f64 * h;
+            self.add_hub_x(&mut acc, 0.5 * h);
             self.rk4[..nx].copy_from_slice(&self.x);
             for stage in 0..4 {
+                if moving {
+                    let c = [0.0, 0.5, 0.5, 1.0][stage];
+                    self.set_hub_rows(path.at(tau0 + c * h));
+                }
                 self.total_forces_from::<F>(false);
                 let ko = (stage + 1) * nx;
                 for b in &self.blocks {
@@ -56,10 +70,24 @@ impl TireSlave {
                             + self.rk4[4 * nx + i]);
             }
             self.travel_m = s0 + h * v;
+            self.add_hub_x(&mut acc, 0.5 * h);
         }
         self.z_valid = false;
+        let (wx, wz, vz) = path.at(h_s);
+        self.hub_x_rel_m = wx;
+        self.hub_z_now_m = wz;
+        self.hub_vz_now_mps = vz;
+        if moving {
+            self.set_hub_rows((wx, wz, vz));
+        }
         self.time = t_s + h_s;
         self.update_hub_outputs();
+        if self.cfg.coupling == HubCoupling::MotionIn {
+            let [fx, fz, my] = self.hub_mean_forces::<F>(&acc, &path, h_s);
+            self.outputs.fx_hub_n = fx;
+            self.outputs.fz_hub_n = fz;
+            self.outputs.my_hub_nm = my;
+        }
         Ok(())
     }
 }

@@ -1,15 +1,17 @@
 //! The versioned binary state (FMU get/set/serialize FMU state): magic `RTSIMST\x01`,
-//! version, payload length, FNV-1a checksum, then the payload as little-endian f64: 23 header
+//! version, payload length, FNV-1a checksum, then the payload as little-endian f64: 28 header
 //! values (time, travel, hub x0, hub x offset, started, pressure and spin of the matrices, N,
-//! coupling, state length, the 13 inputs), x, then the modal coordinates z.
+//! coupling, state length, the 13 inputs, hub z and vz at the state, the hub forces Fx, Fz, My
+//! reported for it), x, then the modal coordinates z.
 
 use super::*;
 use crate::linear::GS;
 
 const MAGIC: &[u8; 8] = b"RTSIMST\x01";
 
-/// 2: the modal coordinates z follow x (bit-identical continuation after a restore).
-const VERSION: u32 = 2;
+/// 2: the modal coordinates z follow x (bit-identical continuation after a restore);
+/// 3: the hub's height and vertical speed at the state, and the step-mean hub forces.
+const VERSION: u32 = 3;
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf29ce484222325;
@@ -54,6 +56,11 @@ impl TireSlave {
             i.road_height_m,
             i.road_slope_rad,
             i.inflation_pressure_pa,
+            self.hub_z_now_m,
+            self.hub_vz_now_mps,
+            self.outputs.fx_hub_n,
+            self.outputs.fz_hub_n,
+            self.outputs.my_hub_nm,
         ]);
         if self.x_stale {
             // what `ensure_physical` would give (same compilation), without mutating self
@@ -127,7 +134,7 @@ impl TireSlave {
             .chunks_exact(8)
             .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
             .collect();
-        const HDR: usize = 23;
+        const HDR: usize = 28;
         if v.len() < HDR {
             return err("payload too short");
         }
@@ -180,11 +187,17 @@ impl TireSlave {
         let nx = self.x.len();
         self.x.copy_from_slice(&v[HDR..HDR + nx]);
         self.z.copy_from_slice(&v[HDR + nx..]);
+        self.hub_z_now_m = v[23];
+        self.hub_vz_now_mps = v[24];
         self.load_group_z();
         self.z_valid = true;
         self.x_stale = false;
         self.const_forces_at_wx();
         self.refresh();
+        // the hub forces reported for the state (step means, not recomputable from it)
+        self.outputs.fx_hub_n = v[25];
+        self.outputs.fz_hub_n = v[26];
+        self.outputs.my_hub_nm = v[27];
         Ok(())
     }
 }

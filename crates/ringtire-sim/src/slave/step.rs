@@ -2,6 +2,7 @@
 //! forces, flat-road gaps), the sub-step loop in modal coordinates with a dense remainder
 //! sub-step, and the x ↔ z conversions.
 
+use super::coupling::HubMean;
 use super::forces::scatter_rows;
 use super::*;
 use crate::contact::Road;
@@ -102,11 +103,18 @@ impl TireSlave {
         h_s: f64,
     ) -> Result<(), SimError> {
         if !(h_s.is_finite() && h_s > 0.0) {
+            self.hub_rates = HubRates::default();
             return Err(SimError::Step {
                 message: format!("step size h = {h_s} must be finite and > 0"),
             });
         }
-        self.begin_step(t_s)?;
+        if let Err(e) = self.begin_step(t_s) {
+            self.hub_rates = HubRates::default();
+            return Err(e);
+        }
+        self.save_backup();
+        let path = self.hub_path();
+        let moving = path.moving();
         self.ensure_modal();
         let ratio = h_s / self.h_int;
         let nr = ratio.round();
@@ -116,27 +124,49 @@ impl TireSlave {
             let nf = ratio.floor();
             (nf as u64, h_s - nf * self.h_int)
         };
+        // trapezoidal sums of blocks n = 0, 1 for the step-mean hub forces
+        let mut acc = HubMean::default();
+        self.add_hub_z(&mut acc, 0.5 * self.h_int);
+        let mut tau = 0.0;
         for _ in 0..nfull {
+            if moving {
+                // the hub at the sub-step's midpoint (the contact is held over it likewise)
+                self.set_hub_rows(path.at(tau + 0.5 * self.h_int));
+            }
             self.substep_modal::<F>(self.h_int);
+            tau += self.h_int;
+            self.add_hub_z(&mut acc, self.h_int);
         }
+        self.add_hub_z(&mut acc, -0.5 * self.h_int);
         if rem > 0.0 {
-            if self.remainder_h_s != rem {
-                for b in self.blocks.iter_mut() {
-                    b.remainder
-                        .compute(
-                            &b.continuous,
-                            rem,
-                            &mut self.expm_aug,
-                            &mut self.expm_scratch,
-                        )
-                        .map_err(|e| SimError::Numerics {
+            // a master's steps differ by round-off: reuse the matrices within 1e-9·h_int
+            if (self.remainder_h_s - rem).abs().is_nan()
+                || (self.remainder_h_s - rem).abs() > 1e-9 * self.h_int
+            {
+                for bi in 0..self.blocks.len() {
+                    let b = &mut self.blocks[bi];
+                    if let Err(e) = b.remainder.compute(
+                        &b.continuous,
+                        rem,
+                        &mut self.expm_aug,
+                        &mut self.expm_scratch,
+                    ) {
+                        self.remainder_h_s = f64::NAN;
+                        self.restore_backup();
+                        return Err(SimError::Numerics {
                             message: format!("expm remainder step: {e:?}"),
-                        })?;
+                        });
+                    }
                 }
                 self.remainder_h_s = rem;
             }
+            if moving {
+                self.set_hub_rows(path.at(tau + 0.5 * rem));
+            }
             self.sync_physical::<F>();
+            self.add_hub_x(&mut acc, 0.5 * rem);
             self.substep::<F>(true, rem);
+            self.add_hub_x(&mut acc, 0.5 * rem);
             self.z_valid = false;
             self.ensure_modal();
         }
@@ -144,8 +174,36 @@ impl TireSlave {
         let hub_blocks = self.blocks.len().min(2);
         self.sync_physical_blocks::<F>(0..hub_blocks);
         self.x_stale = hub_blocks < self.blocks.len();
+        let mean = if self.cfg.coupling == HubCoupling::MotionIn {
+            Some(self.hub_mean_forces::<F>(&acc, &path, h_s))
+        } else {
+            None
+        };
+        let check = mean.unwrap_or([0.0; 3]);
+        if let Some(why) = self.runaway(&check) {
+            self.restore_backup();
+            return Err(SimError::Diverged {
+                message: format!(
+                    "in the step from t = {t_s} s by h = {h_s} s: {why}; the slave is back at \
+                     t = {t_s} s (a smaller communication step, or check the inputs)"
+                ),
+            });
+        }
+        // the hub at the step's end: outputs, restore and the deferred accelerations see it
+        let (wx, wz, vz) = path.at(h_s);
+        self.hub_x_rel_m = wx;
+        self.hub_z_now_m = wz;
+        self.hub_vz_now_mps = vz;
+        if moving {
+            self.set_hub_rows((wx, wz, vz));
+        }
         self.time = t_s + h_s;
         self.update_hub_outputs();
+        if let Some([fx, fz, my]) = mean {
+            self.outputs.fx_hub_n = fx;
+            self.outputs.fz_hub_n = fz;
+            self.outputs.my_hub_nm = my;
+        }
         Ok(())
     }
 
