@@ -8,7 +8,9 @@ linear interpolation at each communication point and holds it over the step, so
   at t = 0 (and at 0.5 ms) and 0 from 1 ms on, the same impulse as the Rust loop's 1 ms pulse;
 - cleat: hub_x = 5 t is linear, so interpolation is exact.
 Output intervals are multiples of internal_step (1e-4 s), so the internal sub-steps are the same
-as in the Rust loop and results agree to rounding. Two checks:
+as in the Rust loop and results agree to rounding. The hub forces (Fx_hub, Fz_hub, My_hub) are
+means over each communication step, so they are compared as means over the coarser of the two
+grids (impulses add up over the steps). Two checks:
 - against the Rust step loop's CSV, 1e-5 of each signal's range: far below any modelling or coupling
   error (a wrong sign, unit or a one-step delay is >1e-2) while tolerating a numerically
   equivalent engine revision (FP reassociation amplified by contact switching, ~1e-6);
@@ -22,6 +24,21 @@ from conftest import reference_csv
 
 # The hammer pulse lasts one 1 ms reference step, so its grids must resolve 1 ms.
 INTERVALS = {"hammer": [2e-4, 5e-4, 1e-3], "static": [5e-4, 1e-3, 2e-3], "cleat": [5e-4, 1e-3, 2e-3]}
+
+
+# outputs that are means over the communication step
+MEAN_COLS = {"Fx_hub", "Fz_hub", "My_hub"}
+
+
+def window_means(t, v, w):
+    """Means over the windows (T - w, T], T = w, 2w, ... of step means v at their step ends t
+    (t = 0, the initial output, left out), for the complete windows."""
+    mask = t > 1e-12
+    idx = np.ceil(t[mask] / w - 1e-6).astype(int)
+    sums = np.bincount(idx, weights=v[mask])
+    counts = np.bincount(idx)
+    full = counts[1:] == np.max(counts[1:])
+    return (sums[1:] / np.maximum(counts[1:], 1))[full]
 
 
 def reference(name):
@@ -89,6 +106,12 @@ def test_simulate_reproduces_rust_step_loop(ringtire_fmu, name, interval):
     for col_name, ref_col in zip(header, ref_cols):
         got = res[col_name][on_grid]
         want = ref_col[k]
+        if col_name in MEAN_COLS:
+            w = max(interval, 1e-3)
+            got = window_means(res["time"], res[col_name], w)
+            want = window_means(t_ref, ref_col, w)
+            n = min(len(got), len(want))
+            got, want = got[:n], want[:n]
         rng = max(np.max(np.abs(ref_col)), 1e-30)
         err = np.max(np.abs(got - want))
         assert err <= 1e-5 * rng, f"{name} {col_name} dt={interval}: max error {err} vs range {rng}"
@@ -119,7 +142,13 @@ def test_output_interval_does_not_change_results(ringtire_fmu, name):
         np.testing.assert_allclose(sub["time"][:n], base["time"][:n], atol=1e-9)
         for col in header:
             rng = max(np.max(np.abs(base[col])), 1e-30)
-            err = np.max(np.abs(sub[col][:n] - base[col][:n]))
+            if col in MEAN_COLS:
+                got = window_means(res["time"], res[col], coarse)
+                want = base[col][1:]
+                m = min(len(got), len(want))
+                err = np.max(np.abs(got[:m] - want[:m]))
+            else:
+                err = np.max(np.abs(sub[col][:n] - base[col][:n]))
             assert err <= 1e-9 * rng, f"{name} {col}: dt={dt} vs {coarse}: {err} (range {rng})"
 
 
