@@ -235,3 +235,48 @@ def test_directional_derivatives_match_finite_differences_of_get_real(unpacked):
     ty.s.freeFMUstate(state)
     assert forces[1] - forces[0] > 1e6 * 1e-4 * 0.1, forces
     ty.close()
+
+
+def test_runaway_is_fmi2error_and_rollback_works(unpacked):
+    """A Jacobi master at 5 ms (the force applied one step late) runs away over the cleat: the
+    FMU must answer fmi2Error (never fmi2OK with a runaway state), and an FMU state saved
+    before lets the master continue, here with Gauss-Seidel at 1 ms."""
+    from fmpy.fmi1 import FMICallException
+
+    v = 30.0 / 3.6
+    w, z0 = operating_point(unpacked, v)
+    ty = Tyre(unpacked, flat=False, name="runaway")
+    x0 = CLEAT_AT_M - v * T_CLEAT
+    h = 5e-3
+    k = 0
+    while k * h + 0.5 * h < T_RELEASE:
+        t = k * h
+        assert ty.step(t, h, x0 + v * t, v, w, z0 * smooth(t, 0.2), 0.0) is None
+        k += 1
+    saved, t_saved = ty.s.getFMUstate(), k * h
+    car = np.array([z0, 0.0, z0, 0.0])
+    fz, status = WEIGHT, None
+    while k * h < 3.0 and status is None:
+        t = k * h
+        ty.s.setReal(ty.ins, [x0 + v * t, v, w, car[2], car[3]])
+        try:
+            ty.s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        except FMICallException as e:
+            status = e.status
+            break
+        car = rk4(car, fz, h)  # the force of the previous step: Jacobi
+        fz = ty.s.getReal([ty.fz])[0]
+        assert abs(fz) < 1e8, f"fmi2OK with Fz_hub = {fz} N at t = {t}"
+        k += 1
+    assert status == 3, f"expected fmi2Error (3), got {status}"
+    ty.s.setFMUstate(saved)
+    ty.s.freeFMUstate(saved)
+    car = np.array([z0, 0.0, z0, 0.0])
+    h = 1e-3
+    for j in range(100):
+        t = t_saved + j * h
+        assert ty.step(t, h, x0 + v * t, v, w, car[2], car[3]) is None
+        fz = ty.s.getReal([ty.fz])[0]
+        car = rk4(car, fz, h)
+    assert abs(fz / WEIGHT - 1) < 0.05, fz
+    ty.close()

@@ -858,8 +858,8 @@ impl<E: Engine> Instance<E> {
                 )))
             }
             Err(StepError::Diverged(m)) => Err(err(format!(
-                "the step from {t} s by {h} s ran away: {m}; the state is kept at {t} s \
-                 (fmi2SetFMUstate or fmi2Reset to continue)"
+                "{m}; the FMU keeps the state at {t} s (fmi2SetFMUstate or fmi2Reset to \
+                 continue)"
             ))),
         }
     }
