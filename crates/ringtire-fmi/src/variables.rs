@@ -803,14 +803,14 @@ pub fn variables() -> Vec<Var> {
             103,
             "m",
             O::HubX,
-            "hub longitudinal position (force-in: computed; motion-in: echo)",
+            "hub longitudinal position (force-in: computed; motion-in: the hub at the end of the step, moved on from hub_x)",
         ),
         output(
             "hub_z_out",
             104,
             "m",
             O::HubZ,
-            "hub vertical position, Z up (force-in: computed; motion-in: echo)",
+            "hub vertical position, Z up (force-in: computed; motion-in: the hub at the end of the step, moved on from hub_z)",
         ),
         output(
             "hub_vx_out",
@@ -824,7 +824,7 @@ pub fn variables() -> Vec<Var> {
             106,
             "m/s",
             O::HubVz,
-            "hub vertical velocity (force-in: computed)",
+            "hub vertical velocity (force-in: computed; motion-in: at the end of the step)",
         ),
         output(
             "contact_length",
