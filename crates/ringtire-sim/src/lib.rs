@@ -31,3 +31,8 @@ pub use slave::{
     BlockMatrices, HubCoupling, HubOutputs, Kernels, SensorOutputs, SlaveConfig, SlaveInputs,
     SlaveOutputs, TireSlave,
 };
+
+/// The README's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
