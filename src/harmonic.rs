@@ -160,7 +160,7 @@ pub(crate) fn coeffs(
     let g = &params.geometry;
     let (r, rs, b) = (g.belt_radius_m, g.sidewall_radius_m, g.belt_width_m);
     let chi = params.conventions.chi;
-    let (l1, l2) = (params.conventions.l1_m, params.conventions.l2_m);
+    let (l1, l2) = (params.l1_m(), params.l2_m());
     let ks = params.sidewall_stiffness(p);
     let nf = n as f64;
     let n2 = nf * nf;
@@ -323,7 +323,7 @@ fn build_mgk(
         let wp = &params.wheel;
         if n == 0 {
             let iw = next;
-            let rw = wp.spring_radius_m;
+            let rw = params.spring_radius_m();
             m[(iw, iw)] += wp.inertia_kg_m2;
             k[(iw, iw)] +=
                 2.0 * PI * c.kt2 * rw * rw + hub.map_or(0.0, |h| h.rotational_nm_per_rad);

@@ -897,7 +897,7 @@ mod fast {
             let wp = &params.wheel;
             let hub = e.hub_compliance.as_ref();
             if n == 0 {
-                let rw = wp.spring_radius_m;
+                let rw = params.spring_radius_m();
                 mm[d] = wp.inertia_kg_m2;
                 kk[d][d] =
                     2.0 * PI * c.kt2 * rw * rw + hub.map_or(0.0, |h| h.rotational_nm_per_rad);

@@ -92,8 +92,10 @@ pub struct Wheel {
     pub mass_kg: f64,
     /// `I_w`: wheel polar moment of inertia [kg·m²]. Not in the paper; placeholder 10.
     pub inertia_kg_m2: f64,
-    /// `r_w`: radius at which k_sθ2 acts on the wheel [m]. Eq. 17g implies r_w = R_s (default).
-    pub spring_radius_m: f64,
+    /// `r_w`: radius at which k_sθ2 acts on the wheel [m]. Eq. 17g implies r_w = R_s: `None`
+    /// (the key left out of a file) follows R_s; read it with [`TireParams::spring_radius_m`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spring_radius_m: Option<f64>,
 }
 
 /// Modelling conventions the paper leaves open (D§1).
@@ -103,10 +105,14 @@ pub struct Conventions {
     /// `chi`: 1 = pre-stress also works through ½e² (Eq. 7 literally, default); 0 = printed Eq. 17.
     /// Equivalent to EA → EA + χσ0A; no effect when in-extensible (E7).
     pub chi: f64,
-    /// `L1`: length element of the belt-sidewall springs [m per rad]. Default R (E6).
-    pub l1_m: f64,
-    /// `L2`: length element of the sidewall-wheel springs [m per rad]. Default R_s (E6).
-    pub l2_m: f64,
+    /// `L1`: length element of the belt-sidewall springs [m per rad]. `None` (the key left out of
+    /// a file) follows R (E6); read it with [`TireParams::l1_m`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l1_m: Option<f64>,
+    /// `L2`: length element of the sidewall-wheel springs [m per rad]. `None` follows R_s (E6);
+    /// read it with [`TireParams::l2_m`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l2_m: Option<f64>,
 }
 
 /// Which damping model `assemble` uses.
@@ -580,12 +586,12 @@ impl TireParams {
             wheel: Wheel {
                 mass_kg: 100.0,
                 inertia_kg_m2: 10.0,
-                spring_radius_m: r,
+                spring_radius_m: None,
             },
             conventions: Conventions {
                 chi: 1.0,
-                l1_m: r,
-                l2_m: r,
+                l1_m: None,
+                l2_m: None,
             },
             damping: Damping {
                 model: DampingModel::Modal,
@@ -626,6 +632,21 @@ impl TireParams {
     pub fn to_toml_string(&self) -> String {
         // Serialising plain structs of f64/enums cannot fail; fall back to an explanatory comment.
         toml::to_string(self).unwrap_or_else(|e| format!("# serialisation failed: {e}\n"))
+    }
+
+    /// `L1` [m per rad]: the length element of the belt-sidewall springs, R unless set (E6).
+    pub fn l1_m(&self) -> f64 {
+        self.conventions.l1_m.unwrap_or(self.geometry.belt_radius_m)
+    }
+
+    /// `L2` [m per rad]: the length element of the sidewall-wheel springs, R_s unless set (E6).
+    pub fn l2_m(&self) -> f64 {
+        self.conventions.l2_m.unwrap_or(self.geometry.sidewall_radius_m)
+    }
+
+    /// `r_w` [m]: the radius at which k_sθ2 acts on the wheel, R_s unless set (Eq. 17g).
+    pub fn spring_radius_m(&self) -> f64 {
+        self.wheel.spring_radius_m.unwrap_or(self.geometry.sidewall_radius_m)
     }
 
     /// Pressure law in force: `Quadratic` when `extensions.pressure_nonlinearity` is set.
@@ -714,7 +735,7 @@ impl TireParams {
         fin("pressure_law.dd", self.pressure_law.dd)?;
         pos("wheel.mass_kg", self.wheel.mass_kg)?;
         pos("wheel.inertia_kg_m2", self.wheel.inertia_kg_m2)?;
-        pos("wheel.spring_radius_m", self.wheel.spring_radius_m)?;
+        pos("wheel.spring_radius_m", self.spring_radius_m())?;
         let chi = self.conventions.chi;
         chk(
             "conventions.chi",
@@ -722,8 +743,8 @@ impl TireParams {
             (0.0..=1.0).contains(&chi),
             "must be in [0, 1]",
         )?;
-        pos("conventions.l1_m", self.conventions.l1_m)?;
-        pos("conventions.l2_m", self.conventions.l2_m)?;
+        pos("conventions.l1_m", self.l1_m())?;
+        pos("conventions.l2_m", self.l2_m())?;
         nonneg("damping.alpha_r_per_s", self.damping.alpha_r_per_s)?;
         nonneg("damping.beta_r_s", self.damping.beta_r_s)?;
         let z = self.damping.zeta;
@@ -835,10 +856,19 @@ impl TireParams {
             "DD" => &mut self.pressure_law.dd,
             "m_w" => &mut self.wheel.mass_kg,
             "I_w" => &mut self.wheel.inertia_kg_m2,
-            "r_w" => &mut self.wheel.spring_radius_m,
+            "r_w" => self
+                .wheel
+                .spring_radius_m
+                .get_or_insert(self.geometry.sidewall_radius_m),
             "chi" => &mut self.conventions.chi,
-            "L1" => &mut self.conventions.l1_m,
-            "L2" => &mut self.conventions.l2_m,
+            "L1" => self
+                .conventions
+                .l1_m
+                .get_or_insert(self.geometry.belt_radius_m),
+            "L2" => self
+                .conventions
+                .l2_m
+                .get_or_insert(self.geometry.sidewall_radius_m),
             "alpha_R" => &mut self.damping.alpha_r_per_s,
             "beta_R" => &mut self.damping.beta_r_s,
             "zeta" => &mut self.damping.zeta,

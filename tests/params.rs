@@ -179,3 +179,58 @@ proptest! {
         }
     }
 }
+
+/// The paper defines L1 = R and L2 = r_w = R_s (E6, Eq. 17g): changing R and R_s by symbol must give
+/// the same model as the same tire written out in full, while an explicitly set length stays.
+#[test]
+fn derived_lengths_follow_r_and_r_s_unless_set() {
+    use ringtire::harmonic::{ModelOptions, WheelBc};
+    use ringtire::modal::modes;
+    use ringtire::params::OperatingPoint;
+
+    let mut by_symbol = TireParams::gl073a();
+    by_symbol.set_symbol("R", 0.52).unwrap();
+    by_symbol.set_symbol("R_s", 0.47).unwrap();
+    assert_eq!(by_symbol.l1_m(), 0.52);
+    assert_eq!(by_symbol.l2_m(), 0.47);
+    assert_eq!(by_symbol.spring_radius_m(), 0.47);
+
+    let mut in_full = TireParams::gl073a();
+    in_full.geometry.belt_radius_m = 0.52;
+    in_full.geometry.sidewall_radius_m = 0.47;
+    in_full.conventions.l1_m = Some(0.52);
+    in_full.conventions.l2_m = Some(0.47);
+    in_full.wheel.spring_radius_m = Some(0.47);
+
+    let op = OperatingPoint {
+        pressure_pa: 0.8e6,
+        speed_mps: 0.0,
+    };
+    let opts = ModelOptions {
+        wheel: WheelBc::Free,
+        ..ModelOptions::default()
+    };
+    let a = modes(&by_symbol, &op, &opts);
+    let b = modes(&in_full, &op, &opts);
+    assert!(!a.is_empty() && a.len() == b.len());
+    for (x, y) in a.iter().zip(&b) {
+        // the same matrices are assembled from the same numbers: equal to round-off
+        assert!((x.freq_hz - y.freq_hz).abs() <= 1e-9 * y.freq_hz.max(1.0), "{x:?} vs {y:?}");
+    }
+
+    // a length set explicitly is kept when R changes, and survives a TOML round trip
+    let mut explicit = TireParams::gl073a();
+    explicit.set_symbol("L1", 0.6).unwrap();
+    explicit.set_symbol("R", 0.55).unwrap();
+    assert_eq!(explicit.l1_m(), 0.6);
+    assert_eq!(explicit.l2_m(), 0.65);
+    let back = TireParams::from_toml_str(&explicit.to_toml_string()).unwrap();
+    assert_eq!(back, explicit);
+    // a file that leaves the keys out follows its own radii
+    let text = TireParams::gl073a()
+        .to_toml_string()
+        .replace("belt_radius_m = 0.65", "belt_radius_m = 0.6");
+    let p = TireParams::from_toml_str(&text).unwrap();
+    assert_eq!(p.l1_m(), 0.6);
+    assert_eq!(p.l2_m(), p.geometry.sidewall_radius_m);
+}

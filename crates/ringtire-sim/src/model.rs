@@ -30,8 +30,8 @@ pub fn ring_consts(params: &TireParams, pressure_pa: f64, omega: f64) -> RingCon
     let ea = params.belt.extensional_stiffness_n;
     let esas = params.sidewall.extensional_stiffness_n;
     let k = params.sidewall_stiffness(pressure_pa); // Eq. 47
-    let l1 = params.conventions.l1_m;
-    let l2 = params.conventions.l2_m;
+    let l1 = params.l1_m();
+    let l2 = params.l2_m();
     RingConsts {
         r,
         r_s: rs,
@@ -51,7 +51,7 @@ pub fn ring_consts(params: &TireParams, pressure_pa: f64, omega: f64) -> RingCon
         esas,
         m_w: params.wheel.mass_kg,
         i_w: params.wheel.inertia_kg_m2,
-        r_w: params.wheel.spring_radius_m,
+        r_w: params.spring_radius_m(),
         omega,
         beta: 0.0,
         pressure_pa,

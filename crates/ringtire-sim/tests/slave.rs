@@ -242,11 +242,11 @@ fn static_deflection_matches_hand_stiffness() {
     let tab = scenarios::static_deflection(c.clone(), &[0.004, 0.008], 0.05, 0.3).unwrap();
     let kk = |a: f64, b: f64| std::f64::consts::PI * a * b;
     let k1 = kk(
-        p.conventions.l1_m,
+        p.l1_m(),
         p.springs.k_sr1_n_per_m2 + p.springs.k_st1_n_per_m2,
     );
     let k2 = kk(
-        p.conventions.l2_m,
+        p.l2_m(),
         p.springs.k_sr2_n_per_m2 + p.springs.k_st2_n_per_m2,
     );
     let ks = k1 * k2 / (k1 + k2);
