@@ -641,12 +641,16 @@ impl TireParams {
 
     /// `L2` [m per rad]: the length element of the sidewall-wheel springs, R_s unless set (E6).
     pub fn l2_m(&self) -> f64 {
-        self.conventions.l2_m.unwrap_or(self.geometry.sidewall_radius_m)
+        self.conventions
+            .l2_m
+            .unwrap_or(self.geometry.sidewall_radius_m)
     }
 
     /// `r_w` [m]: the radius at which k_sθ2 acts on the wheel, R_s unless set (Eq. 17g).
     pub fn spring_radius_m(&self) -> f64 {
-        self.wheel.spring_radius_m.unwrap_or(self.geometry.sidewall_radius_m)
+        self.wheel
+            .spring_radius_m
+            .unwrap_or(self.geometry.sidewall_radius_m)
     }
 
     /// Pressure law in force: `Quadratic` when `extensions.pressure_nonlinearity` is set.

@@ -215,7 +215,10 @@ fn derived_lengths_follow_r_and_r_s_unless_set() {
     assert!(!a.is_empty() && a.len() == b.len());
     for (x, y) in a.iter().zip(&b) {
         // the same matrices are assembled from the same numbers: equal to round-off
-        assert!((x.freq_hz - y.freq_hz).abs() <= 1e-9 * y.freq_hz.max(1.0), "{x:?} vs {y:?}");
+        assert!(
+            (x.freq_hz - y.freq_hz).abs() <= 1e-9 * y.freq_hz.max(1.0),
+            "{x:?} vs {y:?}"
+        );
     }
 
     // a length set explicitly is kept when R changes, and survives a TOML round trip
