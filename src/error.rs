@@ -122,6 +122,15 @@ pub enum ModelError {
         /// Pressure.
         pressure_pa: f64,
     },
+    /// The inflation pressure is outside the range in which the pressure law is usable
+    /// (`TireParams::valid_pressure_range`).
+    #[error("inflation pressure {pressure_pa} Pa is outside the valid range {range}")]
+    PressureOutOfRange {
+        /// Pressure given [Pa].
+        pressure_pa: f64,
+        /// The range, as text (bounds and the stiffnesses that set them).
+        range: String,
+    },
     /// The eigen-solver did not converge for harmonic `n` (non-finite or ill-conditioned matrices).
     #[error("eigen-analysis failed for harmonic n = {n}")]
     Eigen {

@@ -231,6 +231,94 @@ impl SidewallPressureLaw for PressureLaw {
     }
 }
 
+/// Smallest fraction of its reference value (the value at p0) a pressure-dependent sidewall
+/// stiffness may reach inside [`TireParams::valid_pressure_range`].
+///
+/// Eq. 47 is a straight-line fit; far from p0 it extrapolates to springs that vanish and then
+/// change sign (with Table 3 as printed, k_sθ1 reaches 0 at 1.51 MPa). A spring at 10 % of its
+/// reference already changes the frequencies it governs by up to √10 ≈ 3× from p0 and the
+/// static vertical stiffness it carries by up to 10×, well beyond what a linear fit can be trusted
+/// for, while a smaller floor would admit pressures where the model's tire is a different,
+/// nearly unsupported ring. The floor also keeps every stiffness bounded away from the sign
+/// change, so the range is not a round-off question.
+pub const MIN_STIFFNESS_FRACTION: f64 = 0.1;
+
+/// Interval of inflation pressures [Pa] in which the parameters' pressure law is usable
+/// (see [`TireParams::valid_pressure_range`]). `max_pa` is `f64::INFINITY` when no stiffness
+/// falls with pressure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PressureRange {
+    /// Lowest admissible gauge pressure [Pa] (≥ 0).
+    pub min_pa: f64,
+    /// Highest admissible pressure [Pa] (may be +∞).
+    pub max_pa: f64,
+    /// Symbol of the stiffness that sets `min_pa` (`"p >= 0"` when the gauge pressure does).
+    pub min_limited_by: &'static str,
+    /// Symbol of the stiffness that sets `max_pa` (`"none"` when unbounded).
+    pub max_limited_by: &'static str,
+}
+
+impl PressureRange {
+    /// True when `pressure_pa` lies in [min_pa, max_pa].
+    pub fn contains(&self, pressure_pa: f64) -> bool {
+        pressure_pa >= self.min_pa && pressure_pa <= self.max_pa
+    }
+}
+
+impl std::fmt::Display for PressureRange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "[{:.6e}, {:.6e}] Pa (every sidewall stiffness >= {} of its value at p0; lower end set by {}, upper by {})",
+            self.min_pa,
+            self.max_pa,
+            MIN_STIFFNESS_FRACTION,
+            self.min_limited_by,
+            self.max_limited_by
+        )
+    }
+}
+
+/// Interval of dp = p − p0 around 0 where K + c·dp + c2·dp² ≥ f·K, i.e. where
+/// g(dp) = (1 − f)K + c·dp + c2·dp² ≥ 0 with g(0) ≥ 0: (lower, upper), ±∞ when unbounded.
+fn stiffness_interval(k_ref: f64, c: f64, c2: f64) -> (f64, f64) {
+    let g0 = (1.0 - MIN_STIFFNESS_FRACTION) * k_ref;
+    if c2 == 0.0 {
+        if c > 0.0 {
+            (-g0 / c, f64::INFINITY)
+        } else if c < 0.0 {
+            (f64::NEG_INFINITY, -g0 / c)
+        } else {
+            (f64::NEG_INFINITY, f64::INFINITY)
+        }
+    } else {
+        let disc = c * c - 4.0 * c2 * g0;
+        if disc < 0.0 {
+            // no real root: c2 > 0 (g > 0 everywhere, since g0 ≥ 0)
+            return (f64::NEG_INFINITY, f64::INFINITY);
+        }
+        let sq = disc.sqrt();
+        // roots without cancellation: q = −(c + sign(c)·√disc)/2, r1 = q/c2, r2 = g0/q
+        let q = -0.5 * (c + if c >= 0.0 { sq } else { -sq });
+        let (r1, r2) = if q == 0.0 {
+            (0.0, 0.0)
+        } else {
+            (q / c2, g0 / q)
+        };
+        let (lo, hi) = if r1 < r2 { (r1, r2) } else { (r2, r1) };
+        if c2 > 0.0 {
+            // g ≥ 0 outside (lo, hi); 0 is outside, on the side with g0 ≥ 0
+            if hi <= 0.0 {
+                (hi, f64::INFINITY)
+            } else {
+                (f64::NEG_INFINITY, lo)
+            }
+        } else {
+            (lo, hi)
+        }
+    }
+}
+
 /// An operating point: inflation pressure and rolling speed. Ω = speed/R [rad/s].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OperatingPoint {
@@ -648,6 +736,77 @@ impl TireParams {
     /// Sidewall stiffnesses at `pressure_pa` via the pressure law (Eq. 47).
     pub fn sidewall_stiffness(&self, pressure_pa: f64) -> SidewallStiffness {
         self.pressure_law().stiffness(&self.springs, pressure_pa)
+    }
+
+    /// The interval of inflation pressures [Pa] containing p0 in which every pressure-dependent
+    /// sidewall stiffness of the law in force (k_sr1, k_sr2, k_sθ1, k_sθ2 of Eq. 47, with the
+    /// quadratic term of `extensions.pressure_nonlinearity` when present) stays at or above
+    /// [`MIN_STIFFNESS_FRACTION`] of its value at p0, intersected with p ≥ 0 (gauge pressure, which
+    /// also keeps the belt pre-tension pbR and the `sidewall_pretension` tension η_s·p·b·R_s of a
+    /// non-negative η_s non-negative). Computed from the parameters, so it moves with `--set` and
+    /// the FMU's parameters. A spring that is zero at p0 is required to stay ≥ 0.
+    pub fn valid_pressure_range(&self) -> PressureRange {
+        let pl = &self.pressure_law;
+        let p0 = pl.reference_pressure_pa;
+        let q = self.extensions.pressure_nonlinearity.as_ref();
+        let springs = [
+            (
+                "k_sr1",
+                self.springs.k_sr1_n_per_m2,
+                pl.aa,
+                q.map_or(0.0, |q| q.aa2),
+            ),
+            (
+                "k_sr2",
+                self.springs.k_sr2_n_per_m2,
+                pl.bb,
+                q.map_or(0.0, |q| q.bb2),
+            ),
+            (
+                "k_st1",
+                self.springs.k_st1_n_per_m2,
+                pl.cc,
+                q.map_or(0.0, |q| q.cc2),
+            ),
+            (
+                "k_st2",
+                self.springs.k_st2_n_per_m2,
+                pl.dd,
+                q.map_or(0.0, |q| q.dd2),
+            ),
+        ];
+        let mut r = PressureRange {
+            min_pa: 0.0,
+            max_pa: f64::INFINITY,
+            min_limited_by: "p >= 0",
+            max_limited_by: "none",
+        };
+        for (sym, k, c, c2) in springs {
+            let (lo, hi) = stiffness_interval(k, c, c2);
+            if p0 + lo > r.min_pa {
+                r.min_pa = p0 + lo;
+                r.min_limited_by = sym;
+            }
+            if p0 + hi < r.max_pa {
+                r.max_pa = p0 + hi;
+                r.max_limited_by = sym;
+            }
+        }
+        r
+    }
+
+    /// `Ok` when `pressure_pa` is finite and inside [`Self::valid_pressure_range`]; otherwise an
+    /// error that names the pressure and the range.
+    pub fn check_pressure(&self, pressure_pa: f64) -> Result<(), crate::error::ModelError> {
+        let range = self.valid_pressure_range();
+        if pressure_pa.is_finite() && range.contains(pressure_pa) {
+            Ok(())
+        } else {
+            Err(crate::error::ModelError::PressureOutOfRange {
+                pressure_pa,
+                range: range.to_string(),
+            })
+        }
     }
 
     /// Check every value is finite and in its physical range; the error names the TOML field.

@@ -179,3 +179,84 @@ proptest! {
         }
     }
 }
+
+/// Valid pressure range of Eq. 47: its ends are where the limiting spring reaches exactly
+/// MIN_STIFFNESS_FRACTION of its p0 value (hand-solved from the linear law), every spring is
+/// above that floor inside and the limiting one below it just outside.
+#[test]
+fn valid_pressure_range_is_where_every_spring_keeps_its_floor() {
+    use ringtire::params::MIN_STIFFNESS_FRACTION as F;
+    let p = TireParams::gl073a();
+    let r = p.valid_pressure_range();
+    // Table 3 as printed: all slopes < 0, k_sθ1 = 1.087e6 − 1.537(p − 0.8e6) limits the top
+    let want_max = 0.8e6 + (1.0 - F) * 1.087e6 / 1.537;
+    assert!((r.max_pa / want_max - 1.0).abs() < 1e-12, "{r}");
+    assert_eq!(r.max_limited_by, "k_st1");
+    assert_eq!(r.min_pa, 0.0);
+    // the FMU's pressure sweep 0.2-1.4 MPa lies inside, 1.51 MPa (k_sθ1 = 0) does not
+    assert!(r.contains(0.2e6) && r.contains(1.4e6) && !r.contains(1.51e6));
+    let base = p.sidewall_stiffness(0.8e6);
+    let floor = |s: ringtire::params::SidewallStiffness| {
+        [
+            s.k_sr1 / base.k_sr1,
+            s.k_sr2 / base.k_sr2,
+            s.k_st1 / base.k_st1,
+            s.k_st2 / base.k_st2,
+        ]
+        .into_iter()
+        .fold(f64::INFINITY, f64::min)
+    };
+    for i in 0..=100 {
+        let pr = r.min_pa + (r.max_pa - r.min_pa) * i as f64 / 100.0;
+        assert!(floor(p.sidewall_stiffness(pr)) >= F * (1.0 - 1e-12), "{pr}");
+    }
+    assert!(floor(p.sidewall_stiffness(r.max_pa * 1.001)) < F);
+    assert!(
+        p.check_pressure(2e6)
+            .unwrap_err()
+            .to_string()
+            .contains("1.436")
+    );
+    assert!(p.check_pressure(0.8e6).is_ok() && p.check_pressure(-1.0).is_err());
+
+    // the truck file: positive slopes, k_sθ1 = 0.72e6 + (p − 0.85e6) limits the bottom
+    let t = TireParams::from_toml_file(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/tires/example_truck_315.toml"
+    )))
+    .unwrap();
+    let rt = t.valid_pressure_range();
+    assert!(
+        (rt.min_pa - (0.85e6 - (1.0 - F) * 0.72e6)).abs() < 1e-6,
+        "{rt}"
+    );
+    assert_eq!(rt.min_limited_by, "k_st1");
+    assert_eq!(rt.max_pa, f64::INFINITY);
+}
+
+/// With the quadratic law (pressure_nonlinearity) the range is bounded by the root of the
+/// quadratic: k_sr1 = K + a·dp + a2·dp² with a2 < 0 falls to F·K on both sides of p0; the ends
+/// are checked by evaluating the law there (exactly F·K to 1e-9).
+#[test]
+fn valid_pressure_range_follows_the_quadratic_law() {
+    use ringtire::params::MIN_STIFFNESS_FRACTION as F;
+    let mut p = TireParams::gl073a();
+    p.pressure_law.aa = 0.0;
+    p.pressure_law.bb = 0.0;
+    p.pressure_law.cc = 0.0;
+    p.pressure_law.dd = 0.0;
+    p.set_symbol("AA2", -2e-5).unwrap(); // k_sr1 = 7.111e6 − 2e-5·dp²
+    let r = p.valid_pressure_range();
+    let k = 7.111e6;
+    let half = ((1.0 - F) * k / 2e-5).sqrt(); // 0.5657 MPa either side of p0
+    assert!((r.max_pa - (0.8e6 + half)).abs() < 1e-6 * half, "{r}");
+    assert!((r.min_pa - (0.8e6 - half)).abs() < 1e-6 * half, "{r}");
+    for end in [r.min_pa, r.max_pa] {
+        let s = p.sidewall_stiffness(end);
+        assert!((s.k_sr1 / k - F).abs() < 1e-9, "{}", s.k_sr1 / k);
+    }
+    // convex (a2 > 0) with no real root: unbounded by that spring
+    p.set_symbol("AA2", 2e-5).unwrap();
+    let r = p.valid_pressure_range();
+    assert_eq!((r.min_pa, r.max_pa), (0.0, f64::INFINITY));
+}
