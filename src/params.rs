@@ -135,6 +135,41 @@ pub struct Damping {
     pub zeta: f64,
 }
 
+/// Plausibility limits of the tire's operating inputs. They do not enter the model; a simulation
+/// (the FMU, `ringtire simulate`) warns when an input passes them, because the ring model's
+/// assumptions (small deflection, contact with the belt only, a tire used within its rating) no
+/// longer hold there.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingLimits {
+    /// `h_sec`: section height [m], from the rim seat to the tread surface. A deflection (hub
+    /// penetration into the road) beyond it would put the rim on the road. Default 0.396 = R − the
+    /// 20-inch rim's radius 0.254 m (GL073A is a 16.00R20).
+    #[serde(default = "default_section_height_m")]
+    pub section_height_m: f64,
+    /// `v_rated`: rated (maximum) speed [m/s]. Default 120 km/h = 33.33 m/s, speed symbol L, the
+    /// common rating of heavy truck tires.
+    #[serde(default = "default_speed_rating_mps")]
+    pub speed_rating_mps: f64,
+}
+
+fn default_section_height_m() -> f64 {
+    0.65 - 0.254
+}
+
+fn default_speed_rating_mps() -> f64 {
+    120.0 / 3.6
+}
+
+impl Default for OperatingLimits {
+    fn default() -> Self {
+        Self {
+            section_height_m: default_section_height_m(),
+            speed_rating_mps: default_speed_rating_mps(),
+        }
+    }
+}
+
 /// Complete parameter set of the ring model. SI units; every field name carries its unit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -158,6 +193,9 @@ pub struct TireParams {
     /// Optional extensions (all absent by default).
     #[serde(default)]
     pub extensions: Extensions,
+    /// Plausibility limits of the operating inputs (defaults when the section is absent).
+    #[serde(default)]
+    pub limits: OperatingLimits,
 }
 
 /// Sidewall spring stiffnesses at one pressure [N/m² per unit length].
@@ -579,6 +617,16 @@ pub const SYMBOL_INFO: &[SymbolInfo] = &[
         unit: "N m/rad",
         doc: "hub rotational stiffness (extensions.hub_compliance.rotational_nm_per_rad)",
     },
+    SymbolInfo {
+        name: "h_sec",
+        unit: "m",
+        doc: "section height; deflections beyond it are warned about (limits.section_height_m)",
+    },
+    SymbolInfo {
+        name: "v_rated",
+        unit: "m/s",
+        doc: "rated speed; speeds beyond it are warned about (limits.speed_rating_mps)",
+    },
 ];
 
 macro_rules! symbol_names {
@@ -629,6 +677,8 @@ impl TireParams {
         "nu_k",
         "k_hub",
         "k_hub_rot",
+        "h_sec",
+        "v_rated",
     ];
 
     /// The paper's GL073A 16.00R20 tire (Tables 1-3) with the documented choices for the values
@@ -682,6 +732,7 @@ impl TireParams {
                 zeta: 0.02,
             },
             extensions: Extensions::default(),
+            limits: OperatingLimits::default(),
         }
     }
 
@@ -929,6 +980,8 @@ impl TireParams {
                 h.rotational_nm_per_rad,
             )?;
         }
+        pos("limits.section_height_m", self.limits.section_height_m)?;
+        pos("limits.speed_rating_mps", self.limits.speed_rating_mps)?;
         Ok(())
     }
 
@@ -1080,6 +1133,8 @@ impl TireParams {
                     .get_or_insert_with(HubCompliance::default)
                     .rotational_nm_per_rad
             }
+            "h_sec" => &mut self.limits.section_height_m,
+            "v_rated" => &mut self.limits.speed_rating_mps,
             _ => return Err(ParamError::UnknownSymbol(symbol.to_string())),
         })
     }

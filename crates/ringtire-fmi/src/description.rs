@@ -211,6 +211,16 @@ pub fn validate(vars: &[Var]) -> Vec<String> {
         {
             p.push(format!("{at}: start value {x} is not finite"));
         }
+        if let Some((lo, hi)) = v.real_range {
+            let (lo, hi) = (lo.unwrap_or(f64::NEG_INFINITY), hi.unwrap_or(f64::INFINITY));
+            if v.ty != VarType::Real || lo.is_nan() || hi.is_nan() || lo > hi {
+                p.push(format!("{at}: bad real range [{lo}, {hi}]"));
+            } else if let Start::Real(x) = v.start
+                && (x < lo || x > hi)
+            {
+                p.push(format!("{at}: start {x} outside [{lo}, {hi}]"));
+            }
+        }
         if let (Start::Integer(x), Some((lo, hi))) = (&v.start, v.int_range)
             && (*x < lo || *x > hi)
         {
@@ -408,7 +418,18 @@ pub fn render(vars: &[Var], guid: &str, version: &str) -> String {
             Start::String(s) => format!(" start=\"{}\"", xml_escape(s)),
         };
         let elem = match v.ty {
-            VarType::Real => format!("<Real unit=\"{}\"{start}/>", xml_escape(v.unit)),
+            VarType::Real => {
+                let mut range = String::new();
+                if let Some((lo, hi)) = v.real_range {
+                    if let Some(lo) = lo {
+                        range.push_str(&format!(" min=\"{}\"", real_str(lo)));
+                    }
+                    if let Some(hi) = hi {
+                        range.push_str(&format!(" max=\"{}\"", real_str(hi)));
+                    }
+                }
+                format!("<Real unit=\"{}\"{range}{start}/>", xml_escape(v.unit))
+            }
             VarType::Integer if v.name == "hub_coupling" => {
                 format!("<Enumeration declaredType=\"HubCoupling\"{start}/>")
             }

@@ -92,6 +92,18 @@ pub struct Setup<P> {
 /// An engine error: plain text that the FMI layer logs with the instance name.
 pub type EngineError = String;
 
+/// Plausibility limits of the inputs (from the tire parameters): beyond them a step still runs
+/// and returns fmi2Warning.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InputLimits {
+    /// Belt radius R [m]: belt speed = |wheel_omega|·R.
+    pub belt_radius_m: f64,
+    /// Section height [m]: the largest meaningful deflection.
+    pub section_height_m: f64,
+    /// Rated speed [m/s].
+    pub speed_rating_mps: f64,
+}
+
 /// What the FMI layer needs from a co-simulation engine.
 pub trait Engine: Clone + Send + Sized + 'static {
     /// Tire parameter set (addressed by the paper's symbols).
@@ -106,6 +118,15 @@ pub trait Engine: Clone + Send + Sized + 'static {
     fn params_to_string(p: &Self::Params) -> String;
     fn get_param(p: &Self::Params, symbol: &str) -> Result<f64, EngineError>;
     fn set_param(p: &mut Self::Params, symbol: &str, value: f64) -> Result<(), EngineError>;
+    /// `Err` naming the valid range when `pressure_pa` [Pa] is outside the range in which the
+    /// parameters' pressure law is usable. Default: every pressure is accepted.
+    fn check_pressure(_p: &Self::Params, _pressure_pa: f64) -> Result<(), EngineError> {
+        Ok(())
+    }
+    /// Plausibility limits of the inputs for these parameters. Default: none.
+    fn input_limits(_p: &Self::Params) -> Option<InputLimits> {
+        None
+    }
     /// Build the engine at rest (t = 0) for the setup.
     fn build(setup: &Setup<Self::Params>) -> Result<Self, EngineError>;
     /// Advance from `t` by `h` with `inputs` held over the step.

@@ -468,6 +468,10 @@ impl<E: Engine> Instance<E> {
     }
 
     pub fn exit_initialization_mode(&mut self) -> CallResult {
+        // the parameters are final now: the pressure must lie in their law's valid range
+        let p = self.data.inputs[InputField::InflationPressure as usize];
+        E::check_pressure(&self.data.params, p)
+            .map_err(|m| err(format!("inflation_pressure: {m}")))?;
         self.ensure_engine()?;
         self.data.state = FmiState::StepComplete;
         Ok(())
@@ -681,6 +685,14 @@ impl<E: Engine> Instance<E> {
                     if f == InputField::InflationPressure && x < 0.0 {
                         return Err(err(format!("inflation_pressure {x} Pa must be >= 0")));
                     }
+                    // Once stepping, the parameters are final: check against their range now
+                    // (before, the parameters may still change: fmi2ExitInitializationMode checks).
+                    if f == InputField::InflationPressure
+                        && self.data.state == FmiState::StepComplete
+                    {
+                        E::check_pressure(&self.data.params, x)
+                            .map_err(|m| err(format!("inflation_pressure: {m}")))?;
+                    }
                     self.data.inputs[f as usize] = x;
                     self.data.input_der[f as usize] = 0.0;
                 }
@@ -861,7 +873,7 @@ impl<E: Engine> Instance<E> {
                 d.out_complete = false;
                 d.time = end;
                 d.last_successful_time = end;
-                Ok(())
+                self.implausible_inputs(&u)
             }
             Err(m) => {
                 d.state = FmiState::StepFailed;
@@ -871,6 +883,51 @@ impl<E: Engine> Instance<E> {
                     d.last_successful_time
                 )))
             }
+        }
+    }
+
+    /// After a completed step: fmi2Warning naming the input, its value and the limit when an
+    /// input is finite but beyond what the tire is built for (the step has run; the results are
+    /// the model's, outside its validity): a deflection (hub penetration into the road, output
+    /// `deflection`) beyond the section height `h_sec`, or a hub or belt speed beyond the rated
+    /// speed `v_rated`.
+    fn implausible_inputs(&self, u: &Inputs) -> CallResult {
+        let Some(lim) = E::input_limits(&self.data.params) else {
+            return Ok(());
+        };
+        let o = &self.data.out;
+        let mut why = Vec::new();
+        if o.deflection_m > lim.section_height_m {
+            why.push(format!(
+                "deflection {} m (road height under the wheel centre minus hub_z) exceeds the section height h_sec = {} m",
+                o.deflection_m, lim.section_height_m
+            ));
+        }
+        let omega = u[InputField::WheelOmega as usize];
+        let v_belt = (omega * lim.belt_radius_m).abs();
+        if v_belt > lim.speed_rating_mps {
+            why.push(format!(
+                "wheel_omega {omega} rad/s: belt speed |wheel_omega|*R = {v_belt} m/s exceeds the rated speed v_rated = {} m/s",
+                lim.speed_rating_mps
+            ));
+        }
+        if o.hub_vx_mps.abs() > lim.speed_rating_mps {
+            why.push(format!(
+                "hub_vx {} m/s exceeds the rated speed v_rated = {} m/s",
+                o.hub_vx_mps, lim.speed_rating_mps
+            ));
+        }
+        if why.is_empty() {
+            Ok(())
+        } else {
+            Err(CallError {
+                status: Status::Warning,
+                message: format!(
+                    "step to {} s ran outside the tire's limits: {}",
+                    self.data.time,
+                    why.join("; ")
+                ),
+            })
         }
     }
 

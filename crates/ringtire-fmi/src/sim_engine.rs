@@ -99,6 +99,16 @@ impl Engine for SimEngine {
     fn set_param(p: &mut TireParams, symbol: &str, value: f64) -> Result<(), EngineError> {
         p.set_symbol(symbol, value).map_err(|e| e.to_string())
     }
+    fn check_pressure(p: &TireParams, pressure_pa: f64) -> Result<(), EngineError> {
+        p.check_pressure(pressure_pa).map_err(|e| e.to_string())
+    }
+    fn input_limits(p: &TireParams) -> Option<crate::engine::InputLimits> {
+        Some(crate::engine::InputLimits {
+            belt_radius_m: p.geometry.belt_radius_m,
+            section_height_m: p.limits.section_height_m,
+            speed_rating_mps: p.limits.speed_rating_mps,
+        })
+    }
     fn build(s: &Setup<TireParams>) -> Result<Self, EngineError> {
         let slave = TireSlave::new(slave_config(s)?).map_err(|e| e.to_string())?;
         Ok(SimEngine { slave })

@@ -168,6 +168,8 @@ pub struct Var {
     pub binding: Binding,
     /// Enumeration-like integer: allowed (min, max).
     pub int_range: Option<(i32, i32)>,
+    /// Real: declared (min, max) of `modelDescription.xml`, either end optional.
+    pub real_range: Option<(Option<f64>, Option<f64>)>,
 }
 
 /// Unit definitions: (name, [kg, m, s, A, K, mol, cd, rad] exponents). Every Real unit must be here.
@@ -475,7 +477,56 @@ pub const TIRE_PARAMS: &[(&str, u32, &str, f64, &str)] = &[
         1000000000000.0,
         "hub rotational stiffness (extension hub_compliance)",
     ),
+    (
+        "h_sec",
+        541,
+        "m",
+        0.396,
+        "section height (rim seat to tread); a deflection beyond it returns fmi2Warning",
+    ),
+    (
+        "v_rated",
+        542,
+        "m/s",
+        33.333333333333336,
+        "rated speed (120 km/h, speed symbol L); a faster hub or belt returns fmi2Warning",
+    ),
 ];
+
+/// Smallest fraction of its value at p0 a sidewall spring may fall to inside the valid pressure
+/// range; equal to `ringtire::params::MIN_STIFFNESS_FRACTION` (pinned by a test).
+pub const MIN_STIFFNESS_FRACTION: f64 = 0.1;
+
+/// Valid `inflation_pressure` range [Pa] of the default tire (the [`TIRE_PARAMS`] defaults):
+/// (min, max), max `None` when unbounded. The same computation as the core's
+/// `TireParams::valid_pressure_range` for the linear Eq. 47 (no quadratic term by default),
+/// repeated here because this file is standard-library only; a test pins the two together.
+pub fn default_pressure_range() -> (f64, Option<f64>) {
+    let get = |sym: &str| {
+        TIRE_PARAMS
+            .iter()
+            .find(|r| r.0 == sym)
+            .map_or(f64::NAN, |r| r.3)
+    };
+    let p0 = get("p0");
+    let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
+    for (k, c) in [
+        ("k_sr1", "AA"),
+        ("k_sr2", "BB"),
+        ("k_st1", "CC"),
+        ("k_st2", "DD"),
+    ] {
+        // k(p) = K + (p − p0)·c ≥ F·K
+        let (k, c) = (get(k), get(c));
+        let end = p0 - (1.0 - MIN_STIFFNESS_FRACTION) * k / c;
+        if c > 0.0 {
+            lo = lo.max(end);
+        } else if c < 0.0 {
+            hi = hi.min(end);
+        }
+    }
+    (lo, hi.is_finite().then_some(hi))
+}
 
 /// Real value references of the tire-parameter rows start here.
 pub const TIRE_PARAM_VR_BASE: u32 = 500;
@@ -554,6 +605,7 @@ fn row(
         description: description.to_string(),
         binding,
         int_range: None,
+        real_range: None,
     }
 }
 
@@ -701,18 +753,23 @@ pub fn variables() -> Vec<Var> {
             I::RoadSlope,
             "road slope angle added to the profile slope",
         ),
-        row(
-            "inflation_pressure",
-            20,
-            VarType::Real,
-            Causality::Parameter,
-            Variability::Tunable,
-            Initial::Exact,
-            "Pa",
-            Start::Real(DEFAULT_PRESSURE),
-            "inflation pressure p (gauge); sidewall stiffness follows Eq. 47, pressure pre-tension Eq. 8",
-            Binding::Input(I::InflationPressure),
-        ),
+        {
+            let mut r = row(
+                "inflation_pressure",
+                20,
+                VarType::Real,
+                Causality::Parameter,
+                Variability::Tunable,
+                Initial::Exact,
+                "Pa",
+                Start::Real(DEFAULT_PRESSURE),
+                "inflation pressure p (gauge); sidewall stiffness follows Eq. 47, pressure pre-tension Eq. 8; min/max: where every Eq. 47 spring of the default tire keeps >= 10 % of its p0 value (other tire parameters: checked at fmi2ExitInitializationMode)",
+                Binding::Input(I::InflationPressure),
+            );
+            let (lo, hi) = default_pressure_range();
+            r.real_range = Some((Some(lo), hi));
+            r
+        },
         fixed_real(
             "internal_step",
             21,
