@@ -315,3 +315,41 @@ fn params_check_rejects_bad_files_naming_the_problem() {
         &["/nonexistent.toml"],
     );
 }
+
+/// A pressure outside the range where Eq. 47 keeps every spring at >= 10 % of its p0 value is an
+/// error naming the range: GL073A (Table 3 as printed) tops out at p0 + 0.9·k_sθ1/|CC| =
+/// 1.4365 MPa; with --set the range moves with the parameters (CC = AA = 0: k_sr2 limits
+/// instead, at p0 + 0.9·3.957e6/1.451 = 3.25 MPa). The truck file's rising springs bound it below
+/// (k_sθ1: p0 − 0.9·0.72e6/1.0 = 0.202 MPa).
+#[test]
+fn modes_rejects_a_pressure_outside_the_law_range() {
+    let e = fails(
+        &["modes", "--pressure", "2e6"],
+        1,
+        &["--pressure", "2000000", "1.436500e6", "k_st1"],
+    );
+    assert_eq!(e.stderr.trim().lines().count(), 1, "{}", e.stderr);
+    ok(&["modes", "--pressure", "1.4e6"]);
+    ok(&[
+        "modes",
+        "--pressure",
+        "2e6",
+        "--set",
+        "CC=0",
+        "--set",
+        "AA=0",
+    ]);
+    fails(
+        &[
+            "modes",
+            "--model",
+            "closed-form",
+            "--pressure",
+            "0.1e6",
+            "--params",
+            &data("data/tires/example_truck_315.toml"),
+        ],
+        1,
+        &["--pressure", "2.020000e5"],
+    );
+}

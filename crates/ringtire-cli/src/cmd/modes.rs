@@ -28,6 +28,7 @@ pub fn run(a: &ModesArgs) -> Result<()> {
     };
     for &p in &pressures {
         common::check_range("--pressure (Pa)", p, 0.0, 1.0e8)?;
+        check_pressure_in_law_range("--pressure", &params, p)?;
     }
     for &v in &a.speed {
         common::check_range("--speed (m/s)", v, -200.0, 200.0)?;
@@ -87,6 +88,23 @@ pub fn run(a: &ModesArgs) -> Result<()> {
         print!("{}", table.to_csv_string());
         Ok(())
     }
+}
+
+/// Error naming `option` and the valid range when `pressure_pa` lies outside the range in which
+/// the parameters' pressure law keeps every sidewall spring usable
+/// (`TireParams::valid_pressure_range`).
+pub fn check_pressure_in_law_range(
+    option: &str,
+    params: &TireParams,
+    pressure_pa: f64,
+) -> Result<()> {
+    if params.check_pressure(pressure_pa).is_err() {
+        bail!(
+            "{option} = {pressure_pa} Pa: outside the valid pressure range of these tire parameters, {}",
+            params.valid_pressure_range()
+        );
+    }
+    Ok(())
 }
 
 /// Rows of one operating point for the requested model.
