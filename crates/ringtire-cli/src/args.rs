@@ -298,6 +298,10 @@ pub enum Scenario {
     Rolling,
     /// Rolling over a rectangular cleat: hub forces vs time.
     Cleat,
+    /// Vertical stiffness (settled static load-deflection on a flat road) and the free tire's
+    /// first hub resonance (simulated vertical and longitudinal blows, and the modal model) vs
+    /// inflation pressure (--pressure, default 0.2-1.4 MPa).
+    PressureSweep,
 }
 
 #[derive(Args, Debug)]
@@ -309,7 +313,18 @@ pub struct SimulateArgs {
     /// Forward speed in m/s (rolling, cleat). Default 5.
     #[arg(long, value_name = "MPS", allow_negative_numbers = true)]
     pub speed_mps: Option<f64>,
-    /// Hub deflection(s) towards the road in m (static: comma-separated list). Default 0.03 (static: 0.01,0.02,0.03,0.04).
+    /// Inflation pressures in Pa for pressure-sweep (comma-separated), each inside the tire's
+    /// valid range. Default 0.2e6,0.4e6,...,1.4e6.
+    #[arg(
+        long,
+        value_name = "PA[,PA...]",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub pressure: Vec<f64>,
+    /// Hub deflection(s) towards the road in m (static: comma-separated list; pressure-sweep: the
+    /// two deflections of the secant stiffness). Default 0.03 (static: 0.01,0.02,0.03,0.04;
+    /// pressure-sweep: 0.01,0.02).
     #[arg(
         long,
         value_name = "M[,M...]",
@@ -450,6 +465,14 @@ pub struct PackArgs {
     /// Print the FMU variable table as Markdown (name, causality, unit, start, description) and exit.
     #[arg(long)]
     pub list_variables: bool,
+    /// With --list-variables: only the interface rows (no sensors, no tire parameters) between
+    /// the README marker comments `<!-- fmu-variables:begin -->` / `<!-- fmu-variables:end -->`.
+    #[arg(long, requires = "list_variables")]
+    pub markdown: bool,
+    /// With --list-variables --markdown: replace the marked block of this file (README.md) in
+    /// place instead of printing it.
+    #[arg(long, value_name = "FILE", requires = "markdown")]
+    pub readme: Option<PathBuf>,
     /// Never run cargo; fail if the library is missing.
     #[arg(long)]
     pub no_build: bool,

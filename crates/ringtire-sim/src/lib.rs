@@ -23,6 +23,7 @@ pub mod linear;
 pub mod model;
 pub mod scenarios;
 pub mod slave;
+pub mod sweep;
 
 pub use contact::{ContactParams, Road, RoadProfile};
 pub use error::SimError;

@@ -1,6 +1,8 @@
-//! `ringtire simulate hammer|static|rolling|cleat`: time-domain runs of `ringtire_sim::TireSlave`
-//! (scenarios of `ringtire_sim::scenarios`) at the parameter file's reference pressure p0.
-//! Writes `<scenario>.csv` and plots into `--out`; `--json` prints a summary.
+//! `ringtire simulate hammer|static|rolling|cleat|pressure-sweep`: time-domain runs of
+//! `ringtire_sim::TireSlave` (scenarios of `ringtire_sim::scenarios`, the settled static runs and
+//! the sweep of `ringtire_sim::sweep`) at the parameter file's reference pressure p0, or at the
+//! `--pressure` list for the sweep. Writes `<scenario>.csv` and plots into `--out`; `--json`
+//! prints a summary.
 
 use std::path::Path;
 
@@ -9,6 +11,7 @@ use ringtire::TireParams;
 use ringtire_plot::{Chart, Series, Style};
 use ringtire_sim::SlaveConfig;
 use ringtire_sim::scenarios::{self, Table};
+use ringtire_sim::sweep::{self, SettleCriterion, SweepSettings};
 
 use crate::args::{Scenario, SimulateArgs};
 use crate::common;
@@ -84,7 +87,11 @@ pub fn run_scenario(params: &TireParams, r: &SimRequest) -> Result<Table> {
     let t = match r.scenario {
         // 1 ms half-sine-like rectangular pulse: flat spectrum to ~500 Hz.
         Scenario::Hammer => scenarios::hammer(cfg, r.impulse_ns, 1e-3, r.duration_s, r.dt_s),
-        Scenario::Static => scenarios::static_deflection(cfg, &r.deflections_m, 0.2, 0.3),
+        Scenario::Static => static_table(&cfg, &r.deflections_m),
+        Scenario::PressureSweep => {
+            return sweep_table(&cfg, &SweepSettings::default())
+                .with_context(|| format!("simulation `{}`", name(r.scenario)));
+        }
         Scenario::Rolling => scenarios::flat_rolling(cfg, r.speed_mps, d, r.duration_s, r.dt_s),
         // The tire settles on the flat road before the wheel centre passes the cleat at t_c.
         Scenario::Cleat => {
@@ -104,6 +111,158 @@ pub fn run_scenario(params: &TireParams, r: &SimRequest) -> Result<Table> {
     t.with_context(|| format!("simulation `{}`", name(r.scenario)))
 }
 
+/// Static load-deflection: each deflection lowered with a half-cosine ramp of 0.2 s and held
+/// until Fz has settled (`ringtire_sim::sweep::SettleCriterion::default()`: window means of 0.05 s
+/// agreeing to 1e-5). Columns as `scenarios::static_deflection`.
+fn static_table(cfg: &SlaveConfig, deflections_m: &[f64]) -> Result<Table, ringtire_sim::SimError> {
+    let crit = SettleCriterion::default();
+    let mut rows = Vec::with_capacity(deflections_m.len());
+    for &d in deflections_m {
+        let s = sweep::settled_static(cfg, d, 0.2, 1e-3, &crit)?;
+        rows.push(vec![
+            s.deflection_m,
+            s.fz_hub_n,
+            s.fx_hub_n,
+            s.contact_length_m,
+            s.energy_j,
+        ]);
+    }
+    Ok(Table {
+        columns: [
+            "deflection_m",
+            "fz_hub_n",
+            "fx_hub_n",
+            "contact_length_m",
+            "energy_j",
+        ]
+        .iter()
+        .map(|c| c.to_string())
+        .collect(),
+        rows,
+    })
+}
+
+/// Columns of `pressure_sweep.csv`.
+pub const SWEEP_COLUMNS: [&str; 7] = [
+    "pressure_Pa",
+    "vertical_stiffness_N_per_m",
+    "fz_hub_N_at_d1",
+    "fz_hub_N_at_d2",
+    "hub_vertical_Hz",
+    "hub_longitudinal_Hz",
+    "hub_modal_Hz",
+];
+
+/// The pressure sweep as a table with [`SWEEP_COLUMNS`].
+pub fn sweep_table(cfg: &SlaveConfig, set: &SweepSettings) -> Result<Table> {
+    let pts = sweep::pressure_sweep(cfg, set)?;
+    Ok(Table {
+        columns: SWEEP_COLUMNS.iter().map(|c| c.to_string()).collect(),
+        rows: pts
+            .iter()
+            .map(|p| {
+                vec![
+                    p.pressure_pa,
+                    p.vertical_stiffness_n_per_m,
+                    p.fz_hub_n[0],
+                    p.fz_hub_n[1],
+                    p.hub_vertical_hz,
+                    p.hub_longitudinal_hz,
+                    p.hub_modal_hz,
+                ]
+            })
+            .collect(),
+    })
+}
+
+/// `ringtire simulate pressure-sweep`: checks every `--pressure` against the tire's valid range
+/// (error naming the range), runs the sweep, writes `pressure_sweep.csv` and the plot.
+fn run_sweep(params: &TireParams, a: &SimulateArgs) -> Result<()> {
+    let mut set = SweepSettings::default();
+    if !a.pressure.is_empty() {
+        set.pressures_pa = a.pressure.clone();
+    }
+    for &p in &set.pressures_pa {
+        common::check_range("--pressure (Pa)", p, 0.0, 1.0e8)?;
+        crate::cmd::modes::check_pressure_in_law_range("--pressure", params, p)?;
+    }
+    match a.deflection_m.as_slice() {
+        [] => {}
+        [d1, d2] if d2 > d1 => {
+            common::check_range("--deflection-m", *d1, 0.0, 0.2)?;
+            common::check_range("--deflection-m", *d2, 0.0, 0.2)?;
+            set.deflections_m = [*d1, *d2];
+        }
+        d => bail!(
+            "--deflection-m = {d:?}: pressure-sweep needs two increasing deflections d1,d2 (m)"
+        ),
+    }
+    let mut cfg = SlaveConfig::default_for(params.clone());
+    if let Some(n) = a.harmonics {
+        if n == 0 || n > 64 {
+            bail!("--harmonics = {n}: must be within 1..=64");
+        }
+        cfg.harmonics = n;
+    }
+    let sp = common::spinner("simulating pressure-sweep");
+    let t = sweep_table(&cfg, &set);
+    sp.finish_and_clear();
+    let t = t?;
+    common::ensure_dir(&a.out)?;
+    common::write_file(&a.out.join("pressure_sweep.csv"), &t.to_csv())?;
+    let p_mpa: Vec<f64> = t.column("pressure_Pa").iter().map(|p| p / 1e6).collect();
+    let pts = |c: &str| -> Vec<(f64, f64)> { p_mpa.iter().copied().zip(t.column(c)).collect() };
+    let mut c1 = Chart::new(
+        format!(
+            "vertical stiffness on a flat road ({:.0}-{:.0} mm secant)",
+            set.deflections_m[0] * 1e3,
+            set.deflections_m[1] * 1e3
+        ),
+        "inflation pressure [MPa]",
+        "k_z [N/m]",
+    );
+    c1.series.push(Series::new(
+        "simulated, settled static",
+        pts("vertical_stiffness_N_per_m"),
+        Style::LineAndPoints,
+    ));
+    let mut c2 = Chart::new(
+        "first hub resonance of the free tire",
+        "inflation pressure [MPa]",
+        "frequency [Hz]",
+    );
+    c2.series.push(Series::new(
+        "simulated, vertical blow",
+        pts("hub_vertical_Hz"),
+        Style::LineAndPoints,
+    ));
+    c2.series.push(Series::new(
+        "simulated, longitudinal blow",
+        pts("hub_longitudinal_Hz"),
+        Style::LineAndPoints,
+    ));
+    c2.series.push(Series::new(
+        "modal model (wheel free, n = 1)",
+        pts("hub_modal_Hz"),
+        Style::Line,
+    ));
+    ringtire_plot::save_grid(&[c1, c2], 1, &a.out.join("pressure_sweep"))?;
+    if a.json {
+        common::print_json(&serde_json::json!({
+            "scenario": "pressure-sweep", "dir": a.out.display().to_string(),
+            "files": ["pressure_sweep.csv", "pressure_sweep.png", "pressure_sweep.svg"],
+            "columns": SWEEP_COLUMNS, "rows": t.rows,
+        }))
+    } else {
+        eprintln!(
+            "wrote {}/pressure_sweep.csv, .png, .svg ({} pressures)",
+            a.out.display(),
+            t.rows.len()
+        );
+        Ok(())
+    }
+}
+
 /// Time t_c [s] at which the wheel centre passes the cleat's leading edge: half the run.
 pub fn cleat_time(r: &SimRequest) -> f64 {
     0.5 * r.duration_s
@@ -115,6 +274,7 @@ pub fn name(s: Scenario) -> &'static str {
         Scenario::Static => "static",
         Scenario::Rolling => "rolling",
         Scenario::Cleat => "cleat",
+        Scenario::PressureSweep => "pressure_sweep",
     }
 }
 
@@ -219,6 +379,25 @@ pub fn write_outputs(t: &Table, r: &SimRequest, dir: &Path) -> Result<serde_json
                 "contact_length_m": t.column("contact_length_m"),
             })
         }
+        Scenario::PressureSweep => {
+            let p_mpa: Vec<f64> = t.column("pressure_Pa").iter().map(|p| p / 1e6).collect();
+            let mut c = Chart::new(
+                "vertical stiffness vs pressure",
+                "inflation pressure [MPa]",
+                "k_z [N/m]",
+            );
+            c.series.push(Series::new(
+                "simulated, settled static",
+                p_mpa
+                    .iter()
+                    .copied()
+                    .zip(t.column("vertical_stiffness_N_per_m"))
+                    .collect(),
+                Style::LineAndPoints,
+            ));
+            ringtire_plot::save(&c, &dir.join(stem))?;
+            serde_json::json!({ "columns": t.columns, "rows": t.rows })
+        }
         Scenario::Rolling | Scenario::Cleat => {
             let mut c1 = Chart::new(
                 format!("{stem}: hub forces ({} m/s)", r.speed_mps),
@@ -279,6 +458,12 @@ pub fn write_outputs(t: &Table, r: &SimRequest, dir: &Path) -> Result<serde_json
 
 pub fn run(a: &SimulateArgs) -> Result<()> {
     let params = common::load_params(&a.p)?;
+    if a.scenario == Scenario::PressureSweep {
+        return run_sweep(&params, a);
+    }
+    if !a.pressure.is_empty() {
+        bail!("--pressure is an option of pressure-sweep only (the other scenarios run at p0)");
+    }
     let req = SimRequest::from_args(a);
     let sp = common::spinner(&format!("simulating {}", name(a.scenario)));
     let t = run_scenario(&params, &req);
