@@ -141,6 +141,41 @@ pub struct Damping {
     pub zeta: f64,
 }
 
+/// Plausibility limits of the tire's operating inputs. They do not enter the model; a simulation
+/// (the FMU, `ringtire simulate`) warns when an input passes them, because the ring model's
+/// assumptions (small deflection, contact with the belt only, a tire used within its rating) no
+/// longer hold there.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingLimits {
+    /// `h_sec`: section height [m], from the rim seat to the tread surface. A deflection (hub
+    /// penetration into the road) beyond it would put the rim on the road. Default 0.396 = R − the
+    /// 20-inch rim's radius 0.254 m (GL073A is a 16.00R20).
+    #[serde(default = "default_section_height_m")]
+    pub section_height_m: f64,
+    /// `v_rated`: rated (maximum) speed [m/s]. Default 120 km/h = 33.33 m/s, speed symbol L, the
+    /// common rating of heavy truck tires.
+    #[serde(default = "default_speed_rating_mps")]
+    pub speed_rating_mps: f64,
+}
+
+fn default_section_height_m() -> f64 {
+    0.65 - 0.254
+}
+
+fn default_speed_rating_mps() -> f64 {
+    120.0 / 3.6
+}
+
+impl Default for OperatingLimits {
+    fn default() -> Self {
+        Self {
+            section_height_m: default_section_height_m(),
+            speed_rating_mps: default_speed_rating_mps(),
+        }
+    }
+}
+
 /// Complete parameter set of the ring model. SI units; every field name carries its unit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -164,6 +199,9 @@ pub struct TireParams {
     /// Optional extensions (all absent by default).
     #[serde(default)]
     pub extensions: Extensions,
+    /// Plausibility limits of the operating inputs (defaults when the section is absent).
+    #[serde(default)]
+    pub limits: OperatingLimits,
 }
 
 /// Sidewall spring stiffnesses at one pressure [N/m² per unit length].
@@ -233,6 +271,94 @@ impl SidewallPressureLaw for PressureLaw {
             k_sr2: k[1],
             k_st1: k[2],
             k_st2: k[3],
+        }
+    }
+}
+
+/// Smallest fraction of its reference value (the value at p0) a pressure-dependent sidewall
+/// stiffness may reach inside [`TireParams::valid_pressure_range`].
+///
+/// Eq. 47 is a straight-line fit; far from p0 it extrapolates to springs that vanish and then
+/// change sign (with Table 3 as printed, k_sθ1 reaches 0 at 1.51 MPa). A spring at 10 % of its
+/// reference already changes the frequencies it governs by up to √10 ≈ 3× from p0 and the
+/// static vertical stiffness it carries by up to 10×, well beyond what a linear fit can be trusted
+/// for, while a smaller floor would admit pressures where the model's tire is a different,
+/// nearly unsupported ring. The floor also keeps every stiffness bounded away from the sign
+/// change, so the range is not a round-off question.
+pub const MIN_STIFFNESS_FRACTION: f64 = 0.1;
+
+/// Interval of inflation pressures [Pa] in which the parameters' pressure law is usable
+/// (see [`TireParams::valid_pressure_range`]). `max_pa` is `f64::INFINITY` when no stiffness
+/// falls with pressure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PressureRange {
+    /// Lowest admissible gauge pressure [Pa] (≥ 0).
+    pub min_pa: f64,
+    /// Highest admissible pressure [Pa] (may be +∞).
+    pub max_pa: f64,
+    /// Symbol of the stiffness that sets `min_pa` (`"p >= 0"` when the gauge pressure does).
+    pub min_limited_by: &'static str,
+    /// Symbol of the stiffness that sets `max_pa` (`"none"` when unbounded).
+    pub max_limited_by: &'static str,
+}
+
+impl PressureRange {
+    /// True when `pressure_pa` lies in [min_pa, max_pa].
+    pub fn contains(&self, pressure_pa: f64) -> bool {
+        pressure_pa >= self.min_pa && pressure_pa <= self.max_pa
+    }
+}
+
+impl std::fmt::Display for PressureRange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "[{:.6e}, {:.6e}] Pa (every sidewall stiffness >= {} of its value at p0; lower end set by {}, upper by {})",
+            self.min_pa,
+            self.max_pa,
+            MIN_STIFFNESS_FRACTION,
+            self.min_limited_by,
+            self.max_limited_by
+        )
+    }
+}
+
+/// Interval of dp = p − p0 around 0 where K + c·dp + c2·dp² ≥ f·K, i.e. where
+/// g(dp) = (1 − f)K + c·dp + c2·dp² ≥ 0 with g(0) ≥ 0: (lower, upper), ±∞ when unbounded.
+fn stiffness_interval(k_ref: f64, c: f64, c2: f64) -> (f64, f64) {
+    let g0 = (1.0 - MIN_STIFFNESS_FRACTION) * k_ref;
+    if c2 == 0.0 {
+        if c > 0.0 {
+            (-g0 / c, f64::INFINITY)
+        } else if c < 0.0 {
+            (f64::NEG_INFINITY, -g0 / c)
+        } else {
+            (f64::NEG_INFINITY, f64::INFINITY)
+        }
+    } else {
+        let disc = c * c - 4.0 * c2 * g0;
+        if disc < 0.0 {
+            // no real root: c2 > 0 (g > 0 everywhere, since g0 ≥ 0)
+            return (f64::NEG_INFINITY, f64::INFINITY);
+        }
+        let sq = disc.sqrt();
+        // roots without cancellation: q = −(c + sign(c)·√disc)/2, r1 = q/c2, r2 = g0/q
+        let q = -0.5 * (c + if c >= 0.0 { sq } else { -sq });
+        let (r1, r2) = if q == 0.0 {
+            (0.0, 0.0)
+        } else {
+            (q / c2, g0 / q)
+        };
+        let (lo, hi) = if r1 < r2 { (r1, r2) } else { (r2, r1) };
+        if c2 > 0.0 {
+            // g ≥ 0 outside (lo, hi); 0 is outside, on the side with g0 ≥ 0
+            if hi <= 0.0 {
+                (hi, f64::INFINITY)
+            } else {
+                (f64::NEG_INFINITY, lo)
+            }
+        } else {
+            (lo, hi)
         }
     }
 }
@@ -497,6 +623,16 @@ pub const SYMBOL_INFO: &[SymbolInfo] = &[
         unit: "N m/rad",
         doc: "hub rotational stiffness (extensions.hub_compliance.rotational_nm_per_rad)",
     },
+    SymbolInfo {
+        name: "h_sec",
+        unit: "m",
+        doc: "section height; deflections beyond it are warned about (limits.section_height_m)",
+    },
+    SymbolInfo {
+        name: "v_rated",
+        unit: "m/s",
+        doc: "rated speed; speeds beyond it are warned about (limits.speed_rating_mps)",
+    },
 ];
 
 macro_rules! symbol_names {
@@ -547,6 +683,8 @@ impl TireParams {
         "nu_k",
         "k_hub",
         "k_hub_rot",
+        "h_sec",
+        "v_rated",
     ];
 
     /// The paper's GL073A 16.00R20 tire (Tables 1-3) with the documented choices for the values
@@ -600,6 +738,7 @@ impl TireParams {
                 zeta: 0.02,
             },
             extensions: Extensions::default(),
+            limits: OperatingLimits::default(),
         }
     }
 
@@ -673,6 +812,77 @@ impl TireParams {
     /// Sidewall stiffnesses at `pressure_pa` via the pressure law (Eq. 47).
     pub fn sidewall_stiffness(&self, pressure_pa: f64) -> SidewallStiffness {
         self.pressure_law().stiffness(&self.springs, pressure_pa)
+    }
+
+    /// The interval of inflation pressures [Pa] containing p0 in which every pressure-dependent
+    /// sidewall stiffness of the law in force (k_sr1, k_sr2, k_sθ1, k_sθ2 of Eq. 47, with the
+    /// quadratic term of `extensions.pressure_nonlinearity` when present) stays at or above
+    /// [`MIN_STIFFNESS_FRACTION`] of its value at p0, intersected with p ≥ 0 (gauge pressure, which
+    /// also keeps the belt pre-tension pbR and the `sidewall_pretension` tension η_s·p·b·R_s of a
+    /// non-negative η_s non-negative). Computed from the parameters, so it moves with `--set` and
+    /// the FMU's parameters. A spring that is zero at p0 is required to stay ≥ 0.
+    pub fn valid_pressure_range(&self) -> PressureRange {
+        let pl = &self.pressure_law;
+        let p0 = pl.reference_pressure_pa;
+        let q = self.extensions.pressure_nonlinearity.as_ref();
+        let springs = [
+            (
+                "k_sr1",
+                self.springs.k_sr1_n_per_m2,
+                pl.aa,
+                q.map_or(0.0, |q| q.aa2),
+            ),
+            (
+                "k_sr2",
+                self.springs.k_sr2_n_per_m2,
+                pl.bb,
+                q.map_or(0.0, |q| q.bb2),
+            ),
+            (
+                "k_st1",
+                self.springs.k_st1_n_per_m2,
+                pl.cc,
+                q.map_or(0.0, |q| q.cc2),
+            ),
+            (
+                "k_st2",
+                self.springs.k_st2_n_per_m2,
+                pl.dd,
+                q.map_or(0.0, |q| q.dd2),
+            ),
+        ];
+        let mut r = PressureRange {
+            min_pa: 0.0,
+            max_pa: f64::INFINITY,
+            min_limited_by: "p >= 0",
+            max_limited_by: "none",
+        };
+        for (sym, k, c, c2) in springs {
+            let (lo, hi) = stiffness_interval(k, c, c2);
+            if p0 + lo > r.min_pa {
+                r.min_pa = p0 + lo;
+                r.min_limited_by = sym;
+            }
+            if p0 + hi < r.max_pa {
+                r.max_pa = p0 + hi;
+                r.max_limited_by = sym;
+            }
+        }
+        r
+    }
+
+    /// `Ok` when `pressure_pa` is finite and inside [`Self::valid_pressure_range`]; otherwise an
+    /// error that names the pressure and the range.
+    pub fn check_pressure(&self, pressure_pa: f64) -> Result<(), crate::error::ModelError> {
+        let range = self.valid_pressure_range();
+        if pressure_pa.is_finite() && range.contains(pressure_pa) {
+            Ok(())
+        } else {
+            Err(crate::error::ModelError::PressureOutOfRange {
+                pressure_pa,
+                range: range.to_string(),
+            })
+        }
     }
 
     /// Check every value is finite and in its physical range; the error names the TOML field.
@@ -795,6 +1005,8 @@ impl TireParams {
                 h.rotational_nm_per_rad,
             )?;
         }
+        pos("limits.section_height_m", self.limits.section_height_m)?;
+        pos("limits.speed_rating_mps", self.limits.speed_rating_mps)?;
         Ok(())
     }
 
@@ -955,6 +1167,8 @@ impl TireParams {
                     .get_or_insert_with(HubCompliance::default)
                     .rotational_nm_per_rad
             }
+            "h_sec" => &mut self.limits.section_height_m,
+            "v_rated" => &mut self.limits.speed_rating_mps,
             _ => return Err(ParamError::UnknownSymbol(symbol.to_string())),
         })
     }
