@@ -15,8 +15,8 @@
 //! reached.
 //!
 //! **Labelling habits**, drawn per case: extra modes (cavity, wheel) have an empty `family` and,
-//! in half the cases, an empty `n`; doublets are two rows, or one row when the two frequencies
-//! are within 0.05 % (unresolved); 10 % of the rows are missing at random; damping ratios are
+//! in half the cases, an empty `n`; doublets (ring and extra) are two rows, or one row when the
+//! two frequencies are within 0.05 % (unresolved); 10 % of the rows are missing at random; damping ratios are
 //! given (with 10 % scatter) or left empty; the noise (0.1-1 % relative, Gaussian) is not told.
 
 use nalgebra::DMatrix;
@@ -470,20 +470,35 @@ pub fn generate(seed: u64, cause: Cause, opts: &CaseOptions) -> Case {
                 damping_ratio: Some(damping_ratio(f)),
             });
         }
+        // Extras (cavity, wheel) in the band; their doublets merged like the ring ones.
+        let mut extras: Vec<(ModeKind, usize, f64)> = Vec::new();
         for m in modes {
             if matches!(m.kind, ModeKind::Cavity | ModeKind::Wheel)
                 && m.freq_hz > 1.0
                 && m.freq_hz <= opts.f_max_hz
                 && m.n <= opts.n_max
             {
-                rows.push(Row {
-                    pressure_pa: p,
-                    n: habits.extras_with_n.then_some(m.n),
-                    family: None,
-                    freq_hz: m.freq_hz,
-                    damping_ratio: Some(damping_ratio(m.freq_hz)),
-                });
+                match extras.last_mut() {
+                    Some(e)
+                        if !habits.doublets_two_rows
+                            && e.0 == m.kind
+                            && e.1 == m.n
+                            && (m.freq_hz - e.2).abs() <= 5e-4 * e.2 =>
+                    {
+                        e.2 = 0.5 * (e.2 + m.freq_hz);
+                    }
+                    _ => extras.push((m.kind, m.n, m.freq_hz)),
+                }
             }
+        }
+        for (_, n, f) in extras {
+            rows.push(Row {
+                pressure_pa: p,
+                n: habits.extras_with_n.then_some(n),
+                family: None,
+                freq_hz: f,
+                damping_ratio: Some(damping_ratio(f)),
+            });
         }
     }
     let mut kept = Vec::new();
