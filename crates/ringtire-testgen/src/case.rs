@@ -5,8 +5,8 @@
 //! **Magnitude ("detectable but not obvious").** The effect's signature is the relative change
 //! of every reported structural frequency, f_effect/f_baseline − 1, against the same tyre without
 //! the effect. What a baseline refit can absorb is removed by a linearised least-squares refit on
-//! the baseline's own parameters (ρA, m_s, EI, E_sI_s, the four springs at p0 and the four
-//! Eq. 47 slopes; sensitivities from the first-order eigenvalue perturbation φᵀ(∂K − λ∂M)φ of
+//! the tyre's unknown parameters (EI, E_sI_s, the four springs at p0 and the four Eq. 47
+//! slopes; the masses ρA and m_s are weighed, so they are known and not refitted; sensitivities from the first-order eigenvalue perturbation φᵀ(∂K − λ∂M)φ of
 //! this crate's model). The effect's strength is set so that the rms of what remains is t·σ
 //! with t drawn from [`CaseOptions::detectability`] (default 1-2): the effect then shifts
 //! individual frequencies by about 1-3σ after the refit, and the χ² gain of the right extension
@@ -199,7 +199,7 @@ fn report_rows(
     out
 }
 
-const BASELINE_PARAMS: usize = 12;
+const BASELINE_PARAMS: usize = 10;
 
 /// Label of a ring mode: (n, family).
 type Label = (usize, u8);
@@ -210,17 +210,15 @@ type SignatureRows = Vec<(usize, Label, f64)>;
 /// Per pressure, the system and its modes.
 type Solved = Vec<(System, Vec<FdMode>)>;
 
-/// Perturbs one baseline parameter of `t` by `step` (relative for the physical parameters,
-/// as a fraction of k(p0)/0.5 MPa for the Eq. 47 slopes).
+/// Perturbs one unknown baseline parameter of `t` by `step` (relative for EI, E_sI_s and the
+/// springs, as a fraction of k(p0)/0.5 MPa for the Eq. 47 slopes).
 fn perturbed(t: &TireSpec, k: usize, step: f64) -> TireSpec {
     let mut t = t.clone();
     match k {
-        0 => t.belt_mass_per_length *= 1.0 + step,
-        1 => t.side_mass_per_length *= 1.0 + step,
-        2 => t.belt_ei_nm2 *= 1.0 + step,
-        3 => t.side_ei_nm2 *= 1.0 + step,
-        4..=7 => t.springs_n_per_m2[k - 4] *= 1.0 + step,
-        _ => t.pressure_coefs[k - 8] += step * t.springs_n_per_m2[k - 8] / 5e5,
+        0 => t.belt_ei_nm2 *= 1.0 + step,
+        1 => t.side_ei_nm2 *= 1.0 + step,
+        2..=5 => t.springs_n_per_m2[k - 2] *= 1.0 + step,
+        _ => t.pressure_coefs[k - 6] += step * t.springs_n_per_m2[k - 6] / 5e5,
     }
     t
 }
@@ -350,9 +348,8 @@ pub fn generate(seed: u64, cause: Cause, opts: &CaseOptions) -> Case {
     let tires = TireSpec::all();
     let nominal = tires[rng.gen_range(0..tires.len())].clone();
     let mut truth = nominal.clone();
+    // The unknowns differ from the nominal values; the masses (weighed) and the geometry do not.
     let mut jitter = |x: &mut f64, r: f64| *x *= 1.0 + r * (2.0 * rng.r#gen::<f64>() - 1.0);
-    jitter(&mut truth.belt_mass_per_length, 0.10);
-    jitter(&mut truth.side_mass_per_length, 0.10);
     jitter(&mut truth.belt_ei_nm2, 0.15);
     jitter(&mut truth.side_ei_nm2, 0.15);
     for k in truth.springs_n_per_m2.iter_mut() {
