@@ -28,8 +28,8 @@ use ringtire_testgen::{Case, CaseOptions, Cause, TireSpec, generate};
 /// What the diagnosis said about one case.
 #[derive(Clone, Debug)]
 enum Outcome {
-    /// Verdict and the named effects.
-    Verdict(String, Vec<String>),
+    /// Verdict, the named effects, and the number of measured rows diagnosed.
+    Verdict(String, Vec<String>, usize),
     /// The pipeline refused the input or failed (message).
     Error(String),
 }
@@ -37,14 +37,14 @@ enum Outcome {
 impl Outcome {
     fn hit(&self, cause: Cause) -> bool {
         match self {
-            Outcome::Verdict(v, f) if cause == Cause::Null => v == "none" && f.is_empty(),
-            Outcome::Verdict(v, _) => v == cause.name(),
+            Outcome::Verdict(v, f, _) if cause == Cause::Null => v == "none" && f.is_empty(),
+            Outcome::Verdict(v, _, _) => v == cause.name(),
             Outcome::Error(_) => false,
         }
     }
     fn label(&self) -> String {
         match self {
-            Outcome::Verdict(v, _) => v.clone(),
+            Outcome::Verdict(v, _, _) => v.clone(),
             Outcome::Error(e) => format!("error: {}", e.chars().take(90).collect::<String>()),
         }
     }
@@ -71,12 +71,14 @@ fn run_table(case: &Case) -> Outcome {
         let base = nominal_model(case)?;
         let measured =
             Measured::from_csv_str(&case.csv, "testgen.csv").map_err(|e| e.to_string())?;
-        diagnose(&measured, &base, &options(case)).map_err(|e| e.to_string())
+        let rep = diagnose(&measured, &base, &options(case)).map_err(|e| e.to_string())?;
+        Ok((rep, measured.rows.len()))
     })();
     match r {
-        Ok(rep) => Outcome::Verdict(
+        Ok((rep, rows)) => Outcome::Verdict(
             rep.verdict.clone(),
             rep.findings.iter().map(|f| f.effect.clone()).collect(),
+            rows,
         ),
         Err(e) => Outcome::Error(e),
     }
@@ -100,12 +102,14 @@ fn run_frf(case: &Case) -> Outcome {
             ..Default::default()
         };
         let (measured, _) = measured_from_frfs(&[set], &ema).map_err(|e| e.to_string())?;
-        diagnose(&measured, &base, &options(case)).map_err(|e| e.to_string())
+        let rep = diagnose(&measured, &base, &options(case)).map_err(|e| e.to_string())?;
+        Ok((rep, measured.rows.len()))
     })();
     match r {
-        Ok(rep) => Outcome::Verdict(
+        Ok((rep, rows)) => Outcome::Verdict(
             rep.verdict.clone(),
             rep.findings.iter().map(|f| f.effect.clone()).collect(),
+            rows,
         ),
         Err(e) => Outcome::Error(e),
     }
@@ -152,8 +156,12 @@ fn hit_table(
         for r in &mine {
             *verdicts.entry(r.5.label()).or_default() += 1;
             if !r.5.hit(cause) {
+                let rows = match &r.5 {
+                    Outcome::Verdict(_, _, n) => format!(", {n} rows"),
+                    Outcome::Error(_) => String::new(),
+                };
                 misses.push(format!(
-                    "{} seed {} ({}, noise {:.4}, t {:.2}): {}",
+                    "{} seed {} ({}, noise {:.4}, t {:.2}{rows}): {}",
                     cause.name(),
                     r.1,
                     r.2,
@@ -247,6 +255,7 @@ fn generator_modes(tire: &TireSpec, p: f64) -> Vec<(usize, u8, f64)> {
 /// < 1e-6; 1e-4 is a tenth of the smallest noise the cases carry, so null data are null.
 #[test]
 fn nominal_tyres_parse_and_the_two_formulations_agree() {
+    let mut worst = 0.0f64;
     for tire in TireSpec::all() {
         let params = TireParams::from_toml_str(&tire.to_core_toml())
             .unwrap_or_else(|e| panic!("{}: {e}", tire.name));
@@ -261,6 +270,7 @@ fn nominal_tyres_parse_and_the_two_formulations_agree() {
                     .find(|m| m.n == n && m.family == fam)
                     .unwrap_or_else(|| panic!("{}: no core mode n={n} family {fam}", tire.name));
                 let rel = f / c.freq_hz - 1.0;
+                worst = worst.max(rel.abs());
                 assert!(
                     rel.abs() < 1e-4,
                     "{} at {p} Pa, n={n} family {fam}: generator {f:.5} Hz, core {:.5} Hz ({rel:.2e})",
@@ -270,6 +280,7 @@ fn nominal_tyres_parse_and_the_two_formulations_agree() {
             }
         }
     }
+    println!("largest relative difference generator vs core: {worst:.2e}");
 }
 
 /// The CSV text of every kind of case is a valid modal table for the core's reader (empty `n`,
@@ -358,4 +369,47 @@ fn every_kind_of_case_runs_and_null_data_gets_no_cause() {
     }
     let null = &results.iter().find(|r| r.0 == Cause::Null).unwrap().1;
     assert!(null.hit(Cause::Null), "null data: {}", null.label());
+}
+
+/// The generator's two truck tyres are also shipped as parameter files of the core's format
+/// (`crates/ringtire-testgen/tires/`, written by `testgen --tires`), so the CLI can be given the
+/// nominal tyre of a generated case; the files read by the core's loader carry the generator's
+/// values exactly (shortest round-trip numbers).
+#[test]
+fn shipped_truck_tyre_files_carry_the_generator_values() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../ringtire-testgen/tires");
+    for tire in [TireSpec::truck_315_80r22_5(), TireSpec::truck_12r22_5()] {
+        let path = dir.join(format!("{}.toml", tire.file_stem()));
+        let p = TireParams::from_toml_file(&path).unwrap_or_else(|e| panic!("{e}"));
+        let [k1, k2, k3, k4] = tire.springs_n_per_m2;
+        let [aa, bb, cc, dd] = tire.pressure_coefs;
+        for (sym, want) in [
+            ("R", tire.radius_m),
+            ("R_s", tire.radius_m),
+            ("b", tire.belt_width_m),
+            ("rhoA", tire.belt_mass_per_length),
+            ("m_s", tire.side_mass_per_length),
+            ("EI", tire.belt_ei_nm2),
+            ("EsIs", tire.side_ei_nm2),
+            ("EA", tire.belt_ea_n),
+            ("k_sr1", k1),
+            ("k_sr2", k2),
+            ("k_st1", k3),
+            ("k_st2", k4),
+            ("p0", tire.reference_pressure_pa),
+            ("AA", aa),
+            ("BB", bb),
+            ("CC", cc),
+            ("DD", dd),
+            ("m_w", tire.wheel_mass_kg),
+            ("I_w", tire.wheel_inertia_kg_m2),
+        ] {
+            assert_eq!(
+                p.get_symbol(sym).unwrap(),
+                want,
+                "{}: {sym}",
+                path.display()
+            );
+        }
+    }
 }

@@ -115,6 +115,26 @@ impl TireSpec {
         ]
     }
 
+    /// File name stem of the tyre's parameter file: the name in lower case, letters and digits
+    /// kept, everything else `_`, of its first word (`315/80R22.5` → `315_80r22_5`).
+    pub fn file_stem(&self) -> String {
+        let s: String = self
+            .name
+            .split_whitespace()
+            .next()
+            .unwrap_or(&self.name)
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() {
+                    c.to_ascii_lowercase()
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        s
+    }
+
     /// Spring stiffnesses of the linear pressure law (Eq. 47) at `pressure_pa`, N/m².
     pub fn linear_springs(&self, pressure_pa: f64) -> [f64; 4] {
         std::array::from_fn(|i| {

@@ -3,7 +3,8 @@
 //! `--frf`, `hammer.uff` (UFF58 receptances, 16 belt + 16 sidewall radial sensors, 0-400 Hz).
 //!
 //! Usage: `testgen --cause <none|cavity|hub_compliance|nonuniformity|pressure_nonlinearity|
-//! sidewall_pretension> --seed <u64> --out <dir> [--frf]`
+//! sidewall_pretension> --seed <u64> --out <dir> [--frf]`, or `testgen --tires <dir>` to write
+//! the generator's tyres as core parameter files (`<dir>/<file stem>.toml`).
 
 use ringtire_testgen::frf::{hammer_test, to_uff58};
 use ringtire_testgen::{CaseOptions, Cause, generate};
@@ -20,6 +21,7 @@ fn run() -> Result<(), String> {
     let mut seed = None;
     let mut out = None;
     let mut frf = false;
+    let mut tires = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value"));
@@ -42,8 +44,17 @@ fn run() -> Result<(), String> {
             }
             "--out" => out = Some(std::path::PathBuf::from(value("--out")?)),
             "--frf" => frf = true,
+            "--tires" => tires = Some(std::path::PathBuf::from(value("--tires")?)),
             other => return Err(format!("unknown option '{other}'")),
         }
+    }
+    if let Some(dir) = tires {
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for t in ringtire_testgen::TireSpec::all() {
+            let p = dir.join(format!("{}.toml", t.file_stem()));
+            std::fs::write(&p, t.to_core_toml()).map_err(|e| format!("{}: {e}", p.display()))?;
+        }
+        return Ok(());
     }
     let (cause, seed, out) = (
         cause.ok_or("--cause is required")?,
