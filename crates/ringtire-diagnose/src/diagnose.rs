@@ -1,11 +1,23 @@
 //! The diagnosis: baseline fit, per-cause extended fits, held-out comparison, significance test,
-//! greedy forward selection, gain with bootstrap uncertainty.
+//! greedy forward selection, gain with bootstrap uncertainty, and whether the misfit is
+//! explained at all.
 //!
-//! Statistics (all on relative frequency residuals r = (f_pred − f_meas)/f_meas):
-//! - noise known (σ from `--noise`): likelihood ratio Λ = (RSS_before − RSS_after)/σ² ~ χ²_q under
-//!   "no effect" (q = number of added parameters);
-//! - noise unknown: F = [(RSS_before − RSS_after)/q] / [RSS_after/(N − p − q)] ~ F(q, N − p − q),
-//!   the noise then being estimated from the residuals with their degrees of freedom.
+//! Residuals: relative frequency residuals r = (f_pred − f_meas)/f_meas of the labelled
+//! structural rows, then of the extra measured modes (family 0 or not assigned), matched as in
+//! `fitting`. A gross outlier of the first baseline fit (`screen_outliers`) is left out with a
+//! warning.
+//!
+//! Noise σ (`choose_noise`), never the rms of the residuals of a model under test (that would
+//! absorb a model error): `--noise`; else the identification's per-mode uncertainty; else the
+//! roughness of the baseline residuals along n ([`stats::roughness_noise`]: a smooth model error
+//! cancels in second differences); else an assumed hammer-test repeatability.
+//! - σ known: likelihood ratio Λ = (RSS_before − RSS_after)/σ² ~ χ²_q under "no effect"
+//!   (q = number of added parameters);
+//! - σ estimated (with ν degrees of freedom): F = [(RSS_before − RSS_after)/q]/σ² ~ F(q, ν).
+//!
+//! Verdict: a cause only when the extended model explains the data (goodness of fit and residual
+//! trends within the noise, every extra mode matched); `none` when the baseline does; else
+//! `unexplained`, with the reasons in `warnings`.
 //!
 //! A cause is significant when p < α/(number of candidates) (Bonferroni) AND the held-out gain
 //! 1 − rms_after/rms_before exceeds `min_gain` with its bootstrap 5 % quantile above 0.
@@ -30,7 +42,7 @@ use crate::fitting::{Budget, FitOut, FreeParam, Problem, fit, fit_profiled};
 use crate::model::{ModelKind, TireModel};
 use crate::report::*;
 use crate::stats;
-use crate::table::{Measured, ModalRow, same};
+use crate::table::{Measured, ModalRow, UnassignedRow, same};
 
 /// Options of [`diagnose`].
 #[derive(Clone, Debug)]
@@ -51,6 +63,13 @@ pub struct DiagnoseOptions {
     pub budget: Budget,
     /// Folds of the mode split when there are fewer than 3 pressures.
     pub mode_folds: usize,
+    /// Relative 1-σ noise assumed when it is neither given nor estimable (too few modes per
+    /// family and operating point for the roughness estimate): the repeatability of
+    /// hammer-test frequencies, 0.2-0.5 %.
+    pub default_noise: f64,
+    /// A baseline residual this many MAD-scales from the median (and more than 5 % off, and
+    /// unlike the same mode at the other operating points) is an outlier, left out with a warning.
+    pub outlier_z: f64,
 }
 
 impl Default for DiagnoseOptions {
@@ -64,6 +83,8 @@ impl Default for DiagnoseOptions {
             max_findings: 3,
             budget: Budget::default(),
             mode_folds: 4,
+            default_noise: 0.003,
+            outlier_z: 10.0,
         }
     }
 }
@@ -109,14 +130,7 @@ pub fn baseline_free(base: &TireModel, data: &DataSummary) -> Vec<FreeParam> {
     v
 }
 
-fn summarize(rows: &[ModalRow]) -> DataSummary {
-    let prob = Problem::new(rows.to_vec());
-    let mut pressures: Vec<f64> = Vec::new();
-    for r in rows {
-        if !pressures.iter().any(|&p| same(p, r.pressure_pa)) {
-            pressures.push(r.pressure_pa);
-        }
-    }
+fn summarize(rows: &[ModalRow], extras: &[UnassignedRow]) -> DataSummary {
     let has_doublets = rows.iter().enumerate().any(|(i, a)| {
         rows.iter().enumerate().any(|(j, b)| {
             j != i
@@ -125,14 +139,167 @@ fn summarize(rows: &[ModalRow]) -> DataSummary {
                 && (a.n, a.family, a.direction) == (b.n, b.family, b.direction)
         })
     });
-    let _ = prob;
     DataSummary {
-        pressures: pressures.len(),
+        pressures: distinct_pressures(rows).len(),
         rows: rows.len(),
         has_doublets,
-        has_n0: rows.iter().any(|r| r.n == 0),
+        // An extra at n = 0 (or of unknown n) may be the wheel's torsion mode.
+        has_n0: rows.iter().any(|r| r.n == 0) || extras.iter().any(|x| x.n.is_none_or(|n| n == 0)),
         has_n1: rows.iter().any(|r| r.n == 1),
         max_n: rows.iter().map(|r| r.n).max().unwrap_or(0),
+    }
+}
+
+/// A structural row far outside the spread of the baseline residuals.
+struct Outlier {
+    /// Index into the structural rows.
+    local: usize,
+    rel_error: f64,
+    robust_z: f64,
+}
+
+/// Rows whose baseline residual lies more than `opts.outlier_z` MAD-scales from the median AND
+/// more than 5 % from it (no plausible noise level), and that are isolated: the rows of the
+/// same mode key at the other operating points deviate by less than a quarter as much (a
+/// physical effect, e.g. a soft hub lowering n = 1, moves the mode at every pressure).
+fn screen_outliers(rows: &[ModalRow], res: &[f64], opts: &DiagnoseOptions) -> Vec<Outlier> {
+    let Some((med, scale)) = stats::median_mad(res) else {
+        return Vec::new();
+    };
+    let scale = scale.max(1e-9);
+    (0..rows.len())
+        .filter_map(|i| {
+            let dev = (res[i] - med).abs();
+            let z = dev / scale;
+            if !(z > opts.outlier_z && dev > 0.05) {
+                return None;
+            }
+            let r = &rows[i];
+            let mut peers: Vec<f64> = (0..rows.len())
+                .filter(|&j| {
+                    j != i
+                        && (rows[j].n, rows[j].family, rows[j].direction)
+                            == (r.n, r.family, r.direction)
+                })
+                .map(|j| (res[j] - med).abs())
+                .collect();
+            peers.sort_by(f64::total_cmp);
+            let isolated = peers.get(peers.len() / 2).is_none_or(|&m| m < 0.25 * dev);
+            isolated.then_some(Outlier {
+                local: i,
+                rel_error: res[i],
+                robust_z: z,
+            })
+        })
+        .collect()
+}
+
+/// The noise level the tests use and where it comes from.
+struct NoiseChoice {
+    sigma: f64,
+    known: bool,
+    /// Degrees of freedom of an estimated σ² (infinite when known).
+    dof: f64,
+    source: String,
+    roughness: Option<stats::RoughnessNoise>,
+}
+
+/// Lowest relative noise the diagnosis assumes for tyre modal frequencies: test-to-test
+/// repeatability (temperature, mounting) is rarely better, and an identification's own
+/// scatter (or a roughness estimate of nearly noise-free data) would otherwise turn every
+/// numerical difference between two models into a "misfit".
+pub const NOISE_FLOOR: f64 = 0.001;
+/// Upper end of the plausible repeatability of hammer-test frequencies (0.2-0.5 %): an
+/// estimate above it is reported with a warning.
+pub const HAMMER_NOISE_MAX: f64 = 0.005;
+
+/// The noise level: `--noise` if given; else the rms of the per-row identification
+/// uncertainties when every structural row has one; else the roughness estimate of the
+/// baseline residuals ([`stats::roughness_noise`], robust to a smooth model error, with its own
+/// degrees of freedom); else `opts.default_noise` (too few modes for an estimate). Never below
+/// [`NOISE_FLOOR`] unless given; never the rms of the residuals, which would absorb a model error.
+fn choose_noise(
+    measured: &Measured,
+    struct_index: &[usize],
+    structural: &[ModalRow],
+    res: &[f64],
+    opts: &DiagnoseOptions,
+    warnings: &mut Vec<String>,
+) -> NoiseChoice {
+    let rough = stats::roughness_noise(structural, res);
+    let pct = |x: f64| format!("{:.3} %", 100.0 * x);
+    if let Some(s) = opts.noise {
+        if let Some(r) = rough
+            && r.sigma > 2.0 * s
+        {
+            warnings.push(format!(
+                "the residuals scatter from mode to mode by {} (roughness estimate), more than twice the given noise {}",
+                pct(r.sigma),
+                pct(s)
+            ));
+        }
+        return NoiseChoice {
+            sigma: s,
+            known: true,
+            dof: f64::INFINITY,
+            source: "given".into(),
+            roughness: rough,
+        };
+    }
+    let ident: Option<Vec<f64>> = (!measured.freq_rel_sigma.is_empty())
+        .then(|| {
+            struct_index
+                .iter()
+                .map(|&i| measured.freq_rel_sigma[i])
+                .collect::<Vec<f64>>()
+        })
+        .filter(|v| !v.is_empty() && v.iter().all(|s| s.is_finite()));
+    if let Some(v) = ident {
+        let s = rms(&v);
+        return NoiseChoice {
+            sigma: s.max(NOISE_FLOOR),
+            known: true,
+            dof: f64::INFINITY,
+            source: format!(
+                "identification uncertainty: rms of {} per-mode values {} (floor {})",
+                v.len(),
+                pct(s),
+                pct(NOISE_FLOOR)
+            ),
+            roughness: rough,
+        };
+    }
+    if let Some(r) = rough {
+        if r.sigma > HAMMER_NOISE_MAX {
+            warnings.push(format!(
+                "estimated noise {} is above the plausible repeatability of hammer-test frequencies (0.2-0.5 %); if the data are better than that, pass --noise",
+                pct(r.sigma)
+            ));
+        }
+        return NoiseChoice {
+            sigma: r.sigma.max(NOISE_FLOOR),
+            known: false,
+            dof: r.dof,
+            source: format!(
+                "estimated from the roughness of the baseline residuals along n ({} second differences, {} left out as localised misfit; {:.0} dof; floor {})",
+                r.terms,
+                r.trimmed,
+                r.dof,
+                pct(NOISE_FLOOR)
+            ),
+            roughness: rough,
+        };
+    }
+    warnings.push(format!(
+        "too few modes per family and operating point to estimate the noise: assuming {} (hammer-test repeatability); pass --noise to override",
+        pct(opts.default_noise)
+    ));
+    NoiseChoice {
+        sigma: opts.default_noise,
+        known: true,
+        dof: f64::INFINITY,
+        source: "assumed (hammer-test repeatability)".into(),
+        roughness: None,
     }
 }
 
@@ -148,20 +315,20 @@ struct State {
 /// Held-out folds. With ≥ 3 pressures two schemes are pooled: leave-one-pressure-out over the
 /// interior pressures (judges prediction at an unmeasured pressure) and the interleaved split of modes (judges interpolation over n
 /// with every pressure in training, which a pressure-curvature term needs when only 3-4 pressures
-/// exist). Every row is then held out once per scheme; its held-out errors sit at `scheme·N + row`.
+/// exist). Every residual (labelled rows, then extras) is held out once per scheme; its held-out
+/// errors sit at `scheme·N + index`.
 struct Folds {
     scheme: String,
     /// Number of pooled schemes (1 or 2).
     schemes: usize,
-    /// Row indices of each fold's held-out set.
+    /// Residual indices (labelled rows, then extras at `rows.len() + e`) of each fold's held-out set, sorted.
     test: Vec<Vec<usize>>,
     /// Scheme of each fold.
     fold_scheme: Vec<usize>,
     train: Vec<Problem>,
-    test_prob: Vec<Problem>,
 }
 
-fn pressure_folds(rows: &[ModalRow]) -> Vec<Vec<usize>> {
+fn distinct_pressures(rows: &[ModalRow]) -> Vec<f64> {
     let mut ps: Vec<f64> = Vec::new();
     for r in rows {
         if !ps.iter().any(|&p| same(p, r.pressure_pa)) {
@@ -169,6 +336,11 @@ fn pressure_folds(rows: &[ModalRow]) -> Vec<Vec<usize>> {
         }
     }
     ps.sort_by(f64::total_cmp);
+    ps
+}
+
+fn pressure_folds(rows: &[ModalRow], extras: &[UnassignedRow]) -> Vec<Vec<usize>> {
+    let ps = distinct_pressures(rows);
     // Interior pressures only: the extended model claims to interpolate within the measured
     // range, not to extrapolate beyond it (a quadratic pressure law fitted to 3 of 4 pressures
     // and evaluated outside them judges the extrapolation, not the physics). The end pressures
@@ -178,83 +350,100 @@ fn pressure_folds(rows: &[ModalRow]) -> Vec<Vec<usize>> {
         .map(|p| {
             (0..rows.len())
                 .filter(|&i| same(rows[i].pressure_pa, *p))
+                .chain(
+                    (0..extras.len())
+                        .filter(|&e| same(extras[e].pressure_pa, *p))
+                        .map(|e| rows.len() + e),
+                )
                 .collect()
         })
         .collect()
 }
 
-fn mode_folds(rows: &[ModalRow], k_modes: usize) -> Vec<Vec<usize>> {
+fn mode_folds(rows: &[ModalRow], extras: &[UnassignedRow], k_modes: usize) -> Vec<Vec<usize>> {
     // Interleaved (Latin-square) split: fold = (rank of the mode key (family, n, direction) +
     // rank of the operating point) mod k. Every fold then holds every family, the whole n range
     // and every operating point, and no mode key or pressure is held out entirely; rows of one
-    // doublet stay together.
+    // doublet stay together. Extras: (their index + rank of the operating point) mod k.
     let k = k_modes.max(2);
     let mut keys: Vec<(u8, usize, i8)> =
         rows.iter().map(|r| (r.family, r.n, r.direction)).collect();
     keys.sort();
     keys.dedup();
     let mut ops: Vec<(f64, f64)> = Vec::new();
-    for r in rows {
-        if !ops
-            .iter()
-            .any(|&(p, v)| same(p, r.pressure_pa) && same(v, r.speed_mps))
-        {
-            ops.push((r.pressure_pa, r.speed_mps));
+    for (p, v) in rows
+        .iter()
+        .map(|r| (r.pressure_pa, r.speed_mps))
+        .chain(extras.iter().map(|r| (r.pressure_pa, r.speed_mps)))
+    {
+        if !ops.iter().any(|&(a, b)| same(a, p) && same(b, v)) {
+            ops.push((p, v));
         }
     }
     ops.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let op_rank = |p: f64, v: f64| {
+        ops.iter()
+            .position(|&(a, b)| same(a, p) && same(b, v))
+            .unwrap_or(0)
+    };
     let mut test = vec![Vec::new(); k];
     for (i, r) in rows.iter().enumerate() {
         let kr = keys
             .binary_search(&(r.family, r.n, r.direction))
             .unwrap_or(0);
-        let or = ops
-            .iter()
-            .position(|&(p, v)| same(p, r.pressure_pa) && same(v, r.speed_mps))
-            .unwrap_or(0);
-        test[(kr + or) % k].push(i);
+        test[(kr + op_rank(r.pressure_pa, r.speed_mps)) % k].push(i);
+    }
+    for (e, x) in extras.iter().enumerate() {
+        test[(e + op_rank(x.pressure_pa, x.speed_mps)) % k].push(rows.len() + e);
     }
     test.retain(|t| !t.is_empty());
     test
 }
 
-fn make_folds(rows: &[ModalRow], data: &DataSummary, k_modes: usize) -> Folds {
+fn make_folds(
+    rows: &[ModalRow],
+    extras: &[UnassignedRow],
+    data: &DataSummary,
+    k_modes: usize,
+) -> Folds {
     let mut sets: Vec<Vec<Vec<usize>>> = Vec::new();
     let mut names = Vec::new();
     if data.pressures >= 3 {
-        let t = pressure_folds(rows);
+        let t = pressure_folds(rows, extras);
         names.push(format!(
             "leave-one-pressure-out over the {} interior pressures",
             t.len()
         ));
         sets.push(t);
     }
-    let t = mode_folds(rows, k_modes);
+    let t = mode_folds(rows, extras, k_modes);
     names.push(format!("split of modes ({} interleaved folds)", t.len()));
     sets.push(t);
     let schemes = sets.len();
     let mut test = Vec::new();
     let mut fold_scheme = Vec::new();
     for (s, set) in sets.into_iter().enumerate() {
-        for t in set {
+        for mut t in set {
+            t.sort_unstable();
             test.push(t);
             fold_scheme.push(s);
         }
     }
+    let ns = rows.len();
     let train = test
         .iter()
         .map(|t| {
-            Problem::new(
-                (0..rows.len())
-                    .filter(|i| !t.contains(i))
+            Problem::with_extras(
+                (0..ns)
+                    .filter(|i| t.binary_search(i).is_err())
                     .map(|i| rows[i])
+                    .collect(),
+                (0..extras.len())
+                    .filter(|e| t.binary_search(&(ns + e)).is_err())
+                    .map(|e| extras[e])
                     .collect(),
             )
         })
-        .collect();
-    let test_prob = test
-        .iter()
-        .map(|t| Problem::new(t.iter().map(|&i| rows[i]).collect()))
         .collect();
     Folds {
         scheme: names.join(" + "),
@@ -262,7 +451,6 @@ fn make_folds(rows: &[ModalRow], data: &DataSummary, k_modes: usize) -> Folds {
         test,
         fold_scheme,
         train,
-        test_prob,
     }
 }
 
@@ -274,13 +462,17 @@ fn rms(v: &[f64]) -> f64 {
     }
 }
 
-fn heldout_errors(folds: &Folds, fits: &[FitOut], n_rows: usize) -> Vec<Option<f64>> {
-    let mut out = vec![None; folds.schemes * n_rows];
+/// Held-out errors of every fold's training fit. Evaluated on the whole data set and read at
+/// the fold's held-out indices, so an extra is matched only to a predicted mode that no
+/// labelled row (held out or not) claims.
+fn heldout_errors(folds: &Folds, fits: &[FitOut], full: &Problem) -> Vec<Option<f64>> {
+    let n = full.len();
+    let mut out = vec![None; folds.schemes * n];
     for (k, t) in folds.test.iter().enumerate() {
-        let e = folds.test_prob[k].rel_errors(&fits[k].model);
-        let off = folds.fold_scheme[k] * n_rows;
-        for (j, &i) in t.iter().enumerate() {
-            out[off + i] = e[j];
+        let e = full.rel_errors(&fits[k].model);
+        let off = folds.fold_scheme[k] * n;
+        for &i in t {
+            out[off + i] = e[i];
         }
     }
     out
@@ -320,7 +512,7 @@ fn extend(
         .par_iter()
         .map(|tr| fit(&full_fit.model, &free, tr, 0, seed, budget))
         .collect();
-    let heldout = heldout_errors(folds, &fold_fits, full.rows.len());
+    let heldout = heldout_errors(folds, &fold_fits, full);
     State {
         free,
         full: full_fit,
@@ -382,17 +574,21 @@ fn bootstrap_gain(
 
 /// The significance test of one nested extension `st` against `cur`, and its held-out gain.
 struct Judge<'a> {
+    /// Relative 1-σ noise the tests use (never the residuals of the models being compared).
     noise: f64,
+    /// The noise is known (given, identification uncertainty, or assumed): χ² tests; otherwise
+    /// estimated with `noise_dof` degrees of freedom: F tests.
     known_noise: bool,
-    /// Structural rows.
+    noise_dof: f64,
+    /// Residuals (labelled rows and extras).
     n: usize,
     opts: &'a DiagnoseOptions,
 }
 
 impl Judge<'_> {
-    /// χ² (known noise) or F (estimated noise) test of `st` against `cur`, paired held-out gain
-    /// with bootstrap interval; significant when p < `alpha` AND gain ≥ min_gain AND the gain's
-    /// bootstrap 5 % quantile is above 0.
+    /// χ² (known noise) or F (estimated noise, its own degrees of freedom) test of `st` against
+    /// `cur`, paired held-out gain with bootstrap interval; significant when p < `alpha` AND
+    /// gain ≥ min_gain AND the gain's bootstrap 5 % quantile is above 0.
     fn judge(
         &self,
         name: &str,
@@ -404,7 +600,6 @@ impl Judge<'_> {
     ) -> Candidate {
         let opts = self.opts;
         let q = st.free.len().saturating_sub(cur.free.len()).max(1);
-        let p_now = cur.free.len();
         let drss = (cur.full.rss - st.full.rss).max(0.0);
         let (test, statistic, d1, d2, pval) = if self.known_noise {
             let lr = drss / (self.noise * self.noise);
@@ -416,10 +611,10 @@ impl Judge<'_> {
                 stats::chi2_sf(lr, q as f64),
             )
         } else {
-            let d2 = self.n.saturating_sub(p_now + q).max(1) as f64;
-            let fstat = (drss / q as f64) / (st.full.rss / d2).max(1e-300);
+            let d2 = self.noise_dof.max(1.0);
+            let fstat = (drss / q as f64) / (self.noise * self.noise);
             (
-                "F test (noise estimated)",
+                "F test (noise estimated from the residual roughness)",
                 fstat,
                 q as f64,
                 d2,
@@ -526,22 +721,36 @@ pub fn diagnose(
             reason: format!("{s} must be a relative 1-sigma in (0, 0.5)"),
         });
     }
-    let structural: Vec<ModalRow> = measured
-        .rows
-        .iter()
-        .copied()
-        .filter(|r| r.family != 0)
+    let mut warnings: Vec<String> = Vec::new();
+    // Labelled structural rows (with their index in `measured.rows`) and extras: labelled
+    // family-0 rows, then the unassigned rows.
+    let mut struct_index: Vec<usize> = (0..measured.rows.len())
+        .filter(|&i| measured.rows[i].family != 0)
         .collect();
-    let other: Vec<ModalRow> = measured
+    let extras: Vec<UnassignedRow> = measured
         .rows
         .iter()
-        .copied()
         .filter(|r| r.family == 0)
+        .map(|r| UnassignedRow {
+            pressure_pa: r.pressure_pa,
+            speed_mps: r.speed_mps,
+            n: Some(r.n),
+            family: Some(0),
+            direction: r.direction,
+            freq_hz: r.freq_hz,
+            damping_ratio: r.damping_ratio,
+        })
+        .chain(measured.unassigned.iter().copied())
         .collect();
-    let data = summarize(&structural);
+    let mut structural: Vec<ModalRow> = struct_index.iter().map(|&i| measured.rows[i]).collect();
+    let mut data = summarize(&structural, &extras);
     let mut base = base.clone();
-    base.harmonics = data.max_n.max(1);
-    let free0 = baseline_free(&base, &data);
+    // Every harmonic up to the highest measured one (validated ≤ MAX_HARMONIC above).
+    base.harmonics = data
+        .max_n
+        .max(extras.iter().filter_map(|x| x.n).max().unwrap_or(0))
+        .max(1);
+    let mut free0 = baseline_free(&base, &data);
     let p = free0.len();
     if structural.len() < 2 {
         return Err(DiagnoseError::TooLittleData(format!(
@@ -558,8 +767,55 @@ pub fn diagnose(
             p + 4
         )));
     }
-    let full = Problem::new(structural.clone());
-    let folds = make_folds(&structural, &data, opts.mode_folds);
+    let mut full = Problem::with_extras(structural.clone(), extras.clone());
+    let mut b_full = fit(&base, &free0, &full, 0, opts.seed, opts.budget);
+
+    // Gross outliers (a typing error, a mislabelled peak): far outside the spread of the
+    // baseline residuals and unlike the rows of the same mode at the other operating points.
+    // Left out with a warning (at most one in 20 rows; more is a misfit for the tests below).
+    let outliers = screen_outliers(&structural, &b_full.residuals[..structural.len()], opts);
+    let left_out = !outliers.is_empty() && outliers.len() * 20 <= structural.len();
+    let outlier_rows: Vec<OutlierRow> = outliers
+        .iter()
+        .filter(|_| left_out)
+        .map(|o| OutlierRow {
+            measured_row: struct_index[o.local],
+            row: structural[o.local],
+            rel_error: o.rel_error,
+            robust_z: o.robust_z,
+        })
+        .collect();
+    if left_out {
+        for o in &outlier_rows {
+            warnings.push(format!(
+                "measured row {} (p = {} Pa, n = {}, family {}, {} Hz) left out as an outlier: baseline residual {:+.3e}, robust z = {:.1}",
+                o.measured_row, o.row.pressure_pa, o.row.n, o.row.family, o.row.freq_hz, o.rel_error, o.robust_z
+            ));
+        }
+        struct_index.retain(|i| !outlier_rows.iter().any(|o| o.measured_row == *i));
+        structural = struct_index.iter().map(|&i| measured.rows[i]).collect();
+        data = summarize(&structural, &extras);
+        free0 = baseline_free(&base, &data);
+        if structural.len() < free0.len() + 4 {
+            return Err(DiagnoseError::TooLittleData(format!(
+                "{} structural modes left after {} outlier(s) for {} free baseline parameters",
+                structural.len(),
+                outlier_rows.len(),
+                free0.len()
+            )));
+        }
+        full = Problem::with_extras(structural.clone(), extras.clone());
+        b_full = fit(&base, &free0, &full, 0, opts.seed, opts.budget);
+    } else if !outliers.is_empty() {
+        warnings.push(format!(
+            "{} of {} rows lie far outside the spread of the baseline residuals (robust z > {}); too many to leave out as outliers, so they are kept: check the labels (n, family) and units",
+            outliers.len(),
+            structural.len(),
+            opts.outlier_z
+        ));
+    }
+    let p = free0.len();
+    let folds = make_folds(&structural, &extras, &data, opts.mode_folds);
     for (k, tr) in folds.train.iter().enumerate() {
         if tr.rows.len() < p + 2 {
             return Err(DiagnoseError::TooLittleData(format!(
@@ -570,29 +826,29 @@ pub fn diagnose(
     }
 
     // Baseline: LM from the base parameters, then each fold from the full-data optimum.
-    let b_full = fit(&base, &free0, &full, 0, opts.seed, opts.budget);
     let b_folds: Vec<FitOut> = folds
         .train
         .par_iter()
         .map(|tr| fit(&b_full.model, &free0, tr, 0, opts.seed, opts.budget))
         .collect();
-    let b_heldout = heldout_errors(&folds, &b_folds, structural.len());
+    let b_heldout = heldout_errors(&folds, &b_folds, &full);
     let baseline_state = State {
         free: free0.clone(),
         full: b_full,
         heldout: b_heldout,
     };
 
-    let n = structural.len();
-    let dof = n.saturating_sub(p).max(1);
-    let (noise, noise_source) = match opts.noise {
-        Some(s) => (s, "given".to_string()),
-        None => (
-            (baseline_state.full.rss / dof as f64).sqrt(),
-            format!("estimated from baseline residuals, {dof} dof"),
-        ),
-    };
-
+    let n = full.len();
+    let ns = structural.len();
+    let noise_est = choose_noise(
+        measured,
+        &struct_index,
+        &structural,
+        &baseline_state.full.residuals[..ns],
+        opts,
+        &mut warnings,
+    );
+    let noise = noise_est.sigma;
     let causes = catalogue();
     let applicable: Vec<usize> = (0..causes.len())
         .filter(|&i| causes[i].applies(&base, &data))
@@ -600,7 +856,8 @@ pub fn diagnose(
     let alpha_each = opts.alpha / applicable.len().max(1) as f64;
     let ctx = Judge {
         noise,
-        known_noise: opts.noise.is_some(),
+        known_noise: noise_est.known,
+        noise_dof: noise_est.dof,
         n,
         opts,
     };
@@ -821,17 +1078,89 @@ pub fn diagnose(
         }
     }
 
-    let baseline = baseline_section(
-        &baseline_state.full.model,
+    let baseline = baseline_section(&baseline_state.full.model, &baseline_state, &full);
+    let extended_rows = mode_rows(&cur.full.model, &full);
+
+    // Is the misfit explained? Goodness of fit and residual trends of the baseline and of the
+    // final model against the noise, and the extra measured modes left without a partner.
+    let alpha_gof = opts.alpha / 2.0;
+    let gof_base = goodness(&baseline_state.full, p, ns, &noise_est, alpha_gof);
+    let trend_base = trend_test(
         &structural,
-        &other,
-        &baseline_state,
-        &full,
+        &baseline_state.full.residuals[..ns],
+        &noise_est,
+        alpha_gof,
     );
-    let extended_rows = mode_rows(&cur.full.model, &structural);
-    let verdict = findings
-        .first()
-        .map_or("none".to_string(), |f| f.effect.clone());
+    let gof_ext = goodness(&cur.full, cur.free.len(), ns, &noise_est, alpha_gof);
+    let trend_ext = trend_test(
+        &structural,
+        &cur.full.residuals[..ns],
+        &noise_est,
+        alpha_gof,
+    );
+    let extra_modes = extra_section(&full, &baseline_state.full.model, &cur.full.model);
+    // A row left out as an outlier is a measured mode the model does not explain either.
+    let base_misses = gof_base.misfit
+        || trend_base.misfit
+        || extra_modes.unexplained_by_baseline > 0
+        || !outlier_rows.is_empty();
+    let ext_misses = gof_ext.misfit || trend_ext.misfit || extra_modes.unexplained > 0;
+    let explained = !findings.is_empty() && !ext_misses;
+    let verdict = if explained {
+        findings[0].effect.clone()
+    } else if base_misses || !findings.is_empty() {
+        "unexplained".to_string()
+    } else {
+        "none".to_string()
+    };
+    let why = |g: &Gof, t: &Gof, unmatched: usize, who: &str| {
+        let mut v = Vec::new();
+        if g.misfit {
+            v.push(format!(
+                "{who} misses the data beyond the noise: {}",
+                g.text
+            ));
+        }
+        if t.misfit {
+            v.push(format!("{who} leaves a trend in the residuals: {}", t.text));
+        }
+        if unmatched > 0 {
+            v.push(format!(
+                "{who} has no mode for {unmatched} of the {} extra measured modes (family 0 or not assigned)",
+                extra_modes.given
+            ));
+        }
+        v
+    };
+    if verdict == "unexplained" {
+        if findings.is_empty() {
+            if !outlier_rows.is_empty() {
+                warnings.push(format!(
+                    "{} measured row(s) left out as outliers (above): the rest is within the noise, but no model explains those rows",
+                    outlier_rows.len()
+                ));
+            }
+            warnings.extend(why(
+                &gof_base,
+                &trend_base,
+                extra_modes.unexplained_by_baseline,
+                "the baseline",
+            ));
+            warnings.push("no cause of the catalogue explains it (none passes the significance and held-out tests)".into());
+        } else {
+            let names: Vec<&str> = findings.iter().map(|f| f.effect.as_str()).collect();
+            warnings.extend(why(
+                &gof_ext,
+                &trend_ext,
+                extra_modes.unexplained,
+                &format!("the model extended by {}", names.join(" + ")),
+            ));
+            warnings.push(format!(
+                "{} improve(s) the fit significantly but do(es) not explain the data: the misfit is not (only) a cause of the catalogue",
+                names.join(" + ")
+            ));
+        }
+    }
     let fitted: Vec<(String, f64)> = baseline_state
         .free
         .iter()
@@ -849,6 +1178,7 @@ pub fn diagnose(
     let (hb, ha) = paired(&baseline_state.heldout, &cur.heldout);
     Ok(Report {
         verdict,
+        warnings,
         model: match base.kind {
             ModelKind::Ring => "ring".into(),
             ModelKind::Beam => "beam".into(),
@@ -856,15 +1186,26 @@ pub fn diagnose(
         tire: base.name.clone(),
         noise: NoiseInfo {
             rel_sigma: noise,
-            source: noise_source,
+            source: noise_est.source.clone(),
             rows: n,
             baseline_parameters: p,
+            known: noise_est.known,
+            dof: noise_est.dof,
+            roughness_rel_sigma: noise_est.roughness.map(|r| r.sigma),
         },
         heldout_scheme: folds.scheme.clone(),
         baseline: Baseline {
             fitted_parameters: fitted.into_iter().collect(),
             ..baseline
         },
+        goodness_of_fit: GoodnessOfFit {
+            baseline: gof_base,
+            baseline_trend: trend_base,
+            extended: gof_ext,
+            extended_trend: trend_ext,
+        },
+        extra_modes,
+        outliers: outlier_rows,
         findings,
         candidates,
         extended: Extended {
@@ -889,8 +1230,165 @@ pub fn diagnose(
     })
 }
 
-fn mode_rows(model: &TireModel, rows: &[ModalRow]) -> Vec<ModeComparison> {
-    let prob = Problem::new(rows.to_vec());
+/// Goodness of fit of `fit` (with `params` free parameters) against the noise: χ² of RSS/σ²
+/// on N − p dof (known noise) or F = [RSS/(N − p)]/σ² on (N − p, dof of σ²) (estimated).
+/// A misfit is p < `alpha` AND an rms per dof above 1.2 σ (a 44 % excess variance: smaller
+/// excesses are within what a noise level is known to).
+fn goodness(
+    fit: &FitOut,
+    params: usize,
+    structural: usize,
+    noise: &NoiseChoice,
+    alpha: f64,
+) -> Gof {
+    let n_res = fit.residuals.len();
+    let dof1 = n_res.saturating_sub(params).max(1) as f64;
+    let s2 = noise.sigma * noise.sigma;
+    let (test, statistic, dof2, p_value) = if noise.known {
+        let x = fit.rss / s2;
+        ("chi2 of RSS/sigma^2", x, f64::NAN, stats::chi2_sf(x, dof1))
+    } else {
+        let f = fit.rss / dof1 / s2;
+        (
+            "F of (RSS/dof)/sigma^2",
+            f,
+            noise.dof,
+            stats::f_sf(f, dof1, noise.dof),
+        )
+    };
+    let ratio = (fit.rss / dof1).sqrt() / noise.sigma;
+    let misfit = p_value < alpha && ratio > 1.2;
+    Gof {
+        test: test.into(),
+        statistic,
+        dof1,
+        dof2,
+        p_value,
+        rms_over_noise: ratio,
+        misfit,
+        text: format!(
+            "rms residual {:.3} % per dof over {structural} structural and {} extra modes = {ratio:.2} x the noise {:.3} %; {test} = {statistic:.1}, p = {p_value:.1e} (threshold {alpha:.1e})",
+            100.0 * (fit.rss / dof1).sqrt(),
+            n_res - structural,
+            100.0 * noise.sigma
+        ),
+    }
+}
+
+/// Structure left in the structural residuals: their least-squares fit by, per family, a
+/// constant, a linear and a quadratic term in n and a linear term in pressure (the trends a
+/// missing effect leaves; white noise has none). Explained sum of squares / σ² ~ χ²_k (known
+/// noise) or its mean over k in F(k, dof of σ²). A misfit is p < `alpha` AND the trend's rms
+/// over the rows above 0.3 σ.
+fn trend_test(rows: &[ModalRow], res: &[f64], noise: &NoiseChoice, alpha: f64) -> Gof {
+    let mean_sd = |v: &[f64]| {
+        let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len().max(1) as f64).sqrt();
+        (m, if sd > 0.0 { sd } else { 1.0 })
+    };
+    let ns: Vec<f64> = rows.iter().map(|r| r.n as f64).collect();
+    let ps: Vec<f64> = rows.iter().map(|r| r.pressure_pa).collect();
+    let (nm, nsd) = mean_sd(&ns);
+    let (pm, psd) = mean_sd(&ps);
+    let several_p = distinct_pressures(rows).len() >= 2;
+    let mut cols: Vec<Vec<f64>> = Vec::new();
+    for fam in [1u8, 2] {
+        let idx: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].family == fam).collect();
+        if idx.len() < 6 {
+            continue;
+        }
+        let ind = |f: &dyn Fn(usize) -> f64| -> Vec<f64> {
+            (0..rows.len())
+                .map(|i| if rows[i].family == fam { f(i) } else { 0.0 })
+                .collect()
+        };
+        cols.push(ind(&|_| 1.0));
+        cols.push(ind(&|i| (ns[i] - nm) / nsd));
+        cols.push(ind(&|i| ((ns[i] - nm) / nsd).powi(2)));
+        if several_p {
+            cols.push(ind(&|i| (ps[i] - pm) / psd));
+        }
+    }
+    let k = cols.len();
+    let s2 = noise.sigma * noise.sigma;
+    let mut explained = 0.0;
+    if k > 0 && rows.len() > k {
+        let x = nalgebra::DMatrix::from_fn(rows.len(), k, |i, j| cols[j][i]);
+        let y = nalgebra::DVector::from_column_slice(res);
+        if let Ok(beta) = x.clone().svd(true, true).solve(&y, 1e-12) {
+            explained = (&x * beta).norm_squared();
+        }
+    }
+    let kf = k.max(1) as f64;
+    let (test, statistic, dof2, p_value) = if k == 0 {
+        ("trend (too few rows)", 0.0, f64::NAN, 1.0)
+    } else if noise.known {
+        let x = explained / s2;
+        (
+            "chi2 of the trend's sum of squares / sigma^2",
+            x,
+            f64::NAN,
+            stats::chi2_sf(x, kf),
+        )
+    } else {
+        let f = explained / kf / s2;
+        (
+            "F of the trend's mean square / sigma^2",
+            f,
+            noise.dof,
+            stats::f_sf(f, kf, noise.dof),
+        )
+    };
+    let trend_rms = (explained / rows.len().max(1) as f64).sqrt();
+    let ratio = trend_rms / noise.sigma;
+    let misfit = p_value < alpha && ratio > 0.3;
+    Gof {
+        test: test.into(),
+        statistic,
+        dof1: kf,
+        dof2,
+        p_value,
+        rms_over_noise: ratio,
+        misfit,
+        text: format!(
+            "trend in n and pressure ({k} terms) of rms {:.3} % = {ratio:.2} x the noise; {test} = {statistic:.1}, p = {p_value:.1e} (threshold {alpha:.1e})",
+            100.0 * trend_rms
+        ),
+    }
+}
+
+/// Extra measured modes against the baseline and the final model.
+fn extra_section(full: &Problem, baseline: &TireModel, extended: &TireModel) -> ExtraModes {
+    let pb = full.extra_partners(&full.predict(baseline));
+    let pe = full.extra_partners(&full.predict(extended));
+    let modes: Vec<ExtraComparison> = full
+        .extras
+        .iter()
+        .zip(pb.iter().zip(&pe))
+        .map(|(x, (b, e))| ExtraComparison {
+            pressure_pa: x.pressure_pa,
+            speed_mps: x.speed_mps,
+            n: x.n,
+            family: x.family,
+            direction: x.direction,
+            freq_measured_hz: x.freq_hz,
+            freq_baseline_hz: *b,
+            freq_extended_hz: *e,
+        })
+        .collect();
+    ExtraModes {
+        given: modes.len(),
+        matched_by_baseline: pb.iter().filter(|f| f.is_some()).count(),
+        matched_by_extended: pe.iter().filter(|f| f.is_some()).count(),
+        unexplained_by_baseline: pb.iter().filter(|f| f.is_none()).count(),
+        unexplained: pe.iter().filter(|f| f.is_none()).count(),
+        window_rel: crate::fitting::EXTRA_WINDOW,
+        modes,
+    }
+}
+
+fn mode_rows(model: &TireModel, prob: &Problem) -> Vec<ModeComparison> {
+    let rows = &prob.rows;
     let preds = prob.predict(model);
     let partners = prob.partners(&preds);
     // Rayleigh damping ζ = α/(2ω) + βω/2 fitted by linear least squares to the measured damping.
@@ -942,49 +1440,43 @@ fn rayleigh_fit(d: &[(f64, f64)]) -> (f64, f64) {
     ((sa * sbb - sb * sab) / det, (saa * sb - sab * sa) / det)
 }
 
-fn baseline_section(
-    model: &TireModel,
-    rows: &[ModalRow],
-    other: &[ModalRow],
-    st: &State,
-    full: &Problem,
-) -> Baseline {
-    let modes = mode_rows(model, rows);
+fn baseline_section(model: &TireModel, st: &State, full: &Problem) -> Baseline {
+    let modes = mode_rows(model, full);
     let errs: Vec<f64> = modes.iter().filter_map(|m| m.rel_error).collect();
     let preds = full.predict(model);
+    let extra_f = full.extra_partners(&preds);
     let mut unmatched: Vec<ModalRow> = modes
         .iter()
-        .zip(rows)
+        .zip(&full.rows)
         .filter(|(m, _)| m.rel_error.is_none())
         .map(|(_, r)| *r)
         .collect();
-    // Family-0 measured rows (wheel, cavity peaks): matched to a family-0 prediction within 5 %.
-    for r in other {
-        let hit = full
-            .ops
-            .iter()
-            .position(|&(p, s)| same(p, r.pressure_pa) && same(s, r.speed_mps))
-            .map(|k| {
-                preds[k].iter().any(|m| {
-                    m.n == r.n
-                        && m.family == 0
-                        && ((m.freq_hz - r.freq_hz) / r.freq_hz).abs() < 0.05
-                })
-            })
-            .unwrap_or(false);
-        if !hit {
-            unmatched.push(*r);
+    // Labelled family-0 extras (wheel, cavity) without a partner (the unassigned ones are in
+    // the report's `extra_modes`).
+    for (x, f) in full.extras.iter().zip(&extra_f) {
+        if let (None, Some(n), Some(family)) = (f, x.n, x.family) {
+            unmatched.push(ModalRow {
+                pressure_pa: x.pressure_pa,
+                speed_mps: x.speed_mps,
+                n,
+                family,
+                direction: x.direction,
+                freq_hz: x.freq_hz,
+                damping_ratio: x.damping_ratio,
+            });
         }
     }
     let mut orphan = Vec::new();
     for (k, &(p, s)) in full.ops.iter().enumerate() {
         for m in &preds[k] {
-            let partnered = rows.iter().chain(other).any(|r| {
+            let partnered = full.rows.iter().any(|r| {
                 same(r.pressure_pa, p)
                     && same(r.speed_mps, s)
                     && r.n == m.n
                     && r.family == m.family
                     && r.direction == m.direction
+            }) || full.extras.iter().zip(&extra_f).any(|(x, f)| {
+                same(x.pressure_pa, p) && same(x.speed_mps, s) && *f == Some(m.freq_hz)
             });
             if !partnered && m.freq_hz.is_finite() {
                 orphan.push(ModalRow {

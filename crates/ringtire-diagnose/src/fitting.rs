@@ -9,15 +9,29 @@
 //! ranked by frequency and paired with the predicted modes of that key in frequency order; a
 //! single measured row facing a predicted doublet is compared with the doublet's mean (an
 //! unresolved split). A degenerate (axisymmetric) prediction serves every measured row of its key.
+//!
+//! Extra modes (measured rows of family 0 or with an empty `n`/`family`: cavity and wheel/hub
+//! peaks, the second member of a split doublet) are matched one-to-one, nearest relative
+//! frequency first, to the predicted modes that no labelled row claims (same `n` and `family`
+//! where given, same direction). A labelled row facing an unresolved doublet claims its nearer
+//! member; when an extra takes the other member the labelled row is compared with its own member
+//! instead of the doublet's mean. An extra with no free predicted mode within [`EXTRA_WINDOW`]
+//! gets the residual [`EXTRA_WINDOW`] (the model does not have that mode): the squared residual
+//! is continuous at the window's edge, and a model that predicts the mode lowers it.
 
 use serde::{Deserialize, Serialize};
 
 use crate::model::{PredMode, TireModel};
 use crate::optim;
-use crate::table::{ModalRow, same};
+use crate::table::{ModalRow, UnassignedRow, same};
 
 /// Relative-error penalty for a row the model cannot predict (100 %).
 pub const MISSING_PENALTY: f64 = 1.0;
+
+/// Largest relative distance at which an extra measured mode is matched to a free predicted
+/// mode; also its residual when none is that close. 8 %: about the spacing of neighbouring
+/// orders of one family (5-15 % at n ≥ 2), so an extra cannot borrow a far-away mode.
+pub const EXTRA_WINDOW: f64 = 0.08;
 
 /// A free parameter addressed by its symbol, with bounds. `log_scale` bounds must be > 0.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -67,31 +81,55 @@ impl FreeParam {
 /// The rows of one fit (or one held-out set), pre-grouped by operating point and key.
 #[derive(Clone, Debug)]
 pub struct Problem {
+    /// Labelled structural rows (family 1 or 2).
     pub rows: Vec<ModalRow>,
+    /// Extra measured modes (family 0 or not assigned), matched as described in the module doc.
+    pub extras: Vec<UnassignedRow>,
     /// Distinct operating points (pressure Pa, speed m/s).
     pub ops: Vec<(f64, f64)>,
     row_op: Vec<usize>,
+    extra_op: Vec<usize>,
     /// (rank within key, number of measured rows with that key).
     rank: Vec<(usize, usize)>,
 }
 
+/// One optional predicted frequency (Hz) per measured row.
+type Partners = Vec<Option<f64>>;
+
+fn op_index(ops: &mut Vec<(f64, f64)>, p: f64, v: f64) -> usize {
+    match ops.iter().position(|&(a, b)| same(a, p) && same(b, v)) {
+        Some(i) => i,
+        None => {
+            ops.push((p, v));
+            ops.len() - 1
+        }
+    }
+}
+
 impl Problem {
     pub fn new(rows: Vec<ModalRow>) -> Self {
+        Self::with_extras(rows, Vec::new())
+    }
+
+    /// Residual count: labelled rows, then extras.
+    pub fn len(&self) -> usize {
+        self.rows.len() + self.extras.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub fn with_extras(rows: Vec<ModalRow>, extras: Vec<UnassignedRow>) -> Self {
         let mut ops: Vec<(f64, f64)> = Vec::new();
-        let mut row_op = Vec::with_capacity(rows.len());
-        for r in &rows {
-            let i = match ops
-                .iter()
-                .position(|&(p, s)| same(p, r.pressure_pa) && same(s, r.speed_mps))
-            {
-                Some(i) => i,
-                None => {
-                    ops.push((r.pressure_pa, r.speed_mps));
-                    ops.len() - 1
-                }
-            };
-            row_op.push(i);
-        }
+        let row_op: Vec<usize> = rows
+            .iter()
+            .map(|r| op_index(&mut ops, r.pressure_pa, r.speed_mps))
+            .collect();
+        let extra_op: Vec<usize> = extras
+            .iter()
+            .map(|r| op_index(&mut ops, r.pressure_pa, r.speed_mps))
+            .collect();
         let mut rank = vec![(0, 1); rows.len()];
         for i in 0..rows.len() {
             let peers: Vec<usize> = (0..rows.len())
@@ -105,8 +143,10 @@ impl Problem {
         }
         Self {
             rows,
+            extras,
             ops,
             row_op,
+            extra_op,
             rank,
         }
     }
@@ -116,38 +156,177 @@ impl Problem {
         model.modes_at(&self.ops)
     }
 
-    /// Predicted partner frequency of every row (None: no partner).
+    /// Predicted partner frequency of every labelled row (None: no partner).
     pub fn partners(&self, preds: &[Vec<PredMode>]) -> Vec<Option<f64>> {
-        self.rows
+        self.assign(preds).0
+    }
+
+    /// Predicted partner frequency of every extra (None: no free mode within [`EXTRA_WINDOW`]).
+    pub fn extra_partners(&self, preds: &[Vec<PredMode>]) -> Vec<Option<f64>> {
+        self.assign(preds).1
+    }
+
+    /// Partners of the labelled rows and of the extras (module doc).
+    fn assign(&self, preds: &[Vec<PredMode>]) -> (Vec<Option<f64>>, Vec<Option<f64>>) {
+        let (r, e, _) = self.assign_with_nearest(preds);
+        (r, e)
+    }
+
+    /// [`Problem::assign`] plus, for every unmatched extra, the nearest predicted mode left free
+    /// after the matching (any distance; None when there is none), for the optimiser's tail.
+    fn assign_with_nearest(
+        &self,
+        preds: &[Vec<PredMode>],
+    ) -> (Partners, Partners, Partners) {
+        let mut row_f: Vec<Option<f64>> = self
+            .rows
             .iter()
             .enumerate()
             .map(|(i, r)| partner(r, self.rank[i], &preds[self.row_op[i]]))
-            .collect()
+            .collect();
+        let mut extra_f = vec![None; self.extras.len()];
+        let mut nearest = vec![None; self.extras.len()];
+        if self.extras.is_empty() {
+            return (row_f, extra_f, nearest);
+        }
+        for (k, pk) in preds.iter().enumerate() {
+            let ex: Vec<usize> = (0..self.extras.len())
+                .filter(|&e| self.extra_op[e] == k)
+                .collect();
+            if ex.is_empty() {
+                continue;
+            }
+            let mut used = vec![false; pk.len()];
+            // (row, its claimed member, the other member) of rows facing an unresolved doublet.
+            let mut halves: Vec<(usize, usize, usize)> = Vec::new();
+            for (i, r) in self.rows.iter().enumerate() {
+                if self.row_op[i] != k {
+                    continue;
+                }
+                let mut key_modes: Vec<usize> = (0..pk.len())
+                    .filter(|&j| {
+                        let m = &pk[j];
+                        m.n == r.n && m.family == r.family && m.direction == r.direction
+                    })
+                    .collect();
+                if key_modes.is_empty() {
+                    continue;
+                }
+                key_modes.sort_by(|&a, &b| pk[a].freq_hz.total_cmp(&pk[b].freq_hz));
+                let (rank, count) = self.rank[i];
+                if count == 1 && key_modes.len() >= 2 {
+                    let (a, b) = (key_modes[0], key_modes[1]);
+                    let near = |j: usize| (pk[j].freq_hz - r.freq_hz).abs();
+                    let (mine, other) = if near(a) <= near(b) { (a, b) } else { (b, a) };
+                    used[mine] = true;
+                    halves.push((i, mine, other));
+                } else {
+                    used[key_modes[rank.min(key_modes.len() - 1)]] = true;
+                }
+            }
+            let fits = |x: &UnassignedRow, m: &PredMode| {
+                m.freq_hz.is_finite()
+                    && x.n.is_none_or(|n| n == m.n)
+                    && x.family.is_none_or(|f| f == m.family)
+                    && x.direction == m.direction
+            };
+            let mut cand: Vec<(f64, usize, usize)> = Vec::new();
+            for &e in &ex {
+                let x = &self.extras[e];
+                for (j, m) in pk.iter().enumerate() {
+                    if used[j] || !fits(x, m) {
+                        continue;
+                    }
+                    let d = ((m.freq_hz - x.freq_hz) / x.freq_hz).abs();
+                    if d < EXTRA_WINDOW {
+                        cand.push((d, e, j));
+                    }
+                }
+            }
+            cand.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for (_, e, j) in cand {
+                if extra_f[e].is_none() && !used[j] {
+                    used[j] = true;
+                    extra_f[e] = Some(pk[j].freq_hz);
+                }
+            }
+            for &e in &ex {
+                if extra_f[e].is_some() {
+                    continue;
+                }
+                let x = &self.extras[e];
+                nearest[e] = pk
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, m)| !used[*j] && fits(x, m))
+                    .map(|(_, m)| m.freq_hz)
+                    .min_by(|a, b| (a - x.freq_hz).abs().total_cmp(&(b - x.freq_hz).abs()));
+            }
+            // A doublet resolved by an extra: the labelled row is compared with its own member.
+            for (i, mine, other) in halves {
+                if used[other] {
+                    row_f[i] = Some(pk[mine].freq_hz);
+                }
+            }
+        }
+        (row_f, extra_f, nearest)
     }
 
-    /// Relative residuals of the structural rows (penalty where no partner).
-    pub fn residuals(&self, model: &TireModel, out: &mut Vec<f64>) {
+    /// The optimiser's residuals: [`Problem::residuals`], except that an unmatched extra gets
+    /// W·(1 + 0.2·ln(d/W)) with d the relative distance to the nearest free predicted mode
+    /// (capped at 10; W = [`EXTRA_WINDOW`]): continuous at the window's edge and sloped
+    /// outside it, so DE and LM are drawn towards a mode that can take the extra. The reported
+    /// RSS and every statistic use [`Problem::residuals`].
+    pub fn residuals_for_search(&self, model: &TireModel, out: &mut Vec<f64>) {
         out.clear();
         let preds = self.predict(model);
-        for (i, r) in self.rows.iter().enumerate() {
-            let f = partner(r, self.rank[i], &preds[self.row_op[i]]);
+        let (rf, ef, near) = self.assign_with_nearest(&preds);
+        for (f, r) in rf.into_iter().zip(&self.rows) {
             out.push(match f {
                 Some(f) if f.is_finite() => (f - r.freq_hz) / r.freq_hz,
                 _ => MISSING_PENALTY,
             });
         }
+        for ((f, nf), x) in ef.into_iter().zip(near).zip(&self.extras) {
+            out.push(match (f, nf) {
+                (Some(f), _) => (f - x.freq_hz) / x.freq_hz,
+                (None, Some(nf)) => {
+                    let d = ((nf - x.freq_hz) / x.freq_hz)
+                        .abs()
+                        .clamp(EXTRA_WINDOW, 10.0);
+                    EXTRA_WINDOW * (1.0 + 0.2 * (d / EXTRA_WINDOW).ln())
+                }
+                (None, None) => EXTRA_WINDOW * (1.0 + 0.2 * (10.0 / EXTRA_WINDOW).ln()),
+            });
+        }
     }
 
-    /// Per-row relative error, None where the model has no finite partner.
+    /// Relative residuals: labelled rows (penalty where no partner), then extras
+    /// ([`EXTRA_WINDOW`] where no partner).
+    pub fn residuals(&self, model: &TireModel, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(
+            self.rel_errors(model)
+                .into_iter()
+                .map(|e| e.unwrap_or(MISSING_PENALTY)),
+        );
+    }
+
+    /// Per-row relative error of the labelled rows (None where the model has no finite
+    /// partner), then of the extras (always given: [`EXTRA_WINDOW`] where unmatched).
     pub fn rel_errors(&self, model: &TireModel) -> Vec<Option<f64>> {
         let preds = self.predict(model);
-        self.partners(&preds)
-            .into_iter()
+        let (rf, ef) = self.assign(&preds);
+        let rel =
+            |f: Option<f64>, meas: f64| f.filter(|f| f.is_finite()).map(|f| (f - meas) / meas);
+        rf.into_iter()
             .zip(&self.rows)
-            .map(|(f, r)| {
-                f.filter(|f| f.is_finite())
-                    .map(|f| (f - r.freq_hz) / r.freq_hz)
-            })
+            .map(|(f, r)| rel(f, r.freq_hz))
+            .chain(
+                ef.into_iter()
+                    .zip(&self.extras)
+                    .map(|(f, x)| Some(rel(f, x.freq_hz).unwrap_or(EXTRA_WINDOW))),
+            )
             .collect()
     }
 }
@@ -325,7 +504,7 @@ fn fit_pass(
     seed: u64,
     budget: Budget,
 ) -> FitOut {
-    let m = prob.rows.len();
+    let m = prob.len();
     let mut z0: Vec<f64> = free
         .iter()
         .map(|p| p.to_unit(start.get_symbol(&p.symbol).unwrap_or(p.lower)))
@@ -340,7 +519,7 @@ fn fit_pass(
             z[off..].copy_from_slice(zc);
             apply(&mut model, free, &z);
             let mut r = Vec::with_capacity(m);
-            prob.residuals(&model, &mut r);
+            prob.residuals_for_search(&model, &mut r);
             r.iter().map(|v| v * v).sum::<f64>()
         };
         let (best, _, de_evals) = optim::differential_evolution(
@@ -358,7 +537,7 @@ fn fit_pass(
         let mut model = start.clone();
         apply(&mut model, free, z);
         let mut r = Vec::with_capacity(m);
-        prob.residuals(&model, &mut r);
+        prob.residuals_for_search(&model, &mut r);
         out.copy_from_slice(&r);
     };
     // The ident LM counts rejected steps as iterations (the old private one retried up to 12
@@ -366,10 +545,17 @@ fn fit_pass(
     let res = optim::levenberg_marquardt(f, m, &z0, 2 * budget.lm_iter);
     let mut model = start.clone();
     apply(&mut model, free, &res.x);
+    let (rss, residuals) = if prob.extras.is_empty() {
+        (2.0 * res.cost, res.residuals)
+    } else {
+        let mut r = Vec::with_capacity(m);
+        prob.residuals(&model, &mut r);
+        (r.iter().map(|v| v * v).sum(), r)
+    };
     FitOut {
         model,
-        rss: 2.0 * res.cost,
-        residuals: res.residuals,
+        rss,
+        residuals,
         evaluations: evals + res.evaluations,
     }
 }

@@ -11,6 +11,73 @@ use crate::error::DiagnoseError;
 use crate::model::{ModelKind, TireModel};
 use crate::table::{Measured, ModalRow};
 
+/// Goodness of fit of a model, or the residual-trend test, against the noise.
+#[derive(Clone, Debug, Serialize)]
+pub struct Gof {
+    pub test: String,
+    pub statistic: f64,
+    pub dof1: f64,
+    /// NaN (null in JSON) for a χ² test.
+    pub dof2: f64,
+    pub p_value: f64,
+    /// rms residual per degree of freedom (trend: rms of the fitted trend) over the noise σ.
+    pub rms_over_noise: f64,
+    /// The model misses the data beyond the noise (significant and not negligible).
+    pub misfit: bool,
+    pub text: String,
+}
+
+/// Is the misfit explained? Baseline and final (extended) model against the noise.
+#[derive(Clone, Debug, Serialize)]
+pub struct GoodnessOfFit {
+    pub baseline: Gof,
+    pub baseline_trend: Gof,
+    pub extended: Gof,
+    pub extended_trend: Gof,
+}
+
+/// One extra measured mode (family 0, or n/family not assigned) and its partners.
+#[derive(Clone, Debug, Serialize)]
+pub struct ExtraComparison {
+    pub pressure_pa: f64,
+    pub speed_mps: f64,
+    /// null: not assigned in the table.
+    pub n: Option<usize>,
+    pub family: Option<u8>,
+    pub direction: i8,
+    pub freq_measured_hz: f64,
+    /// Matched predicted mode of the baseline / of the final model (null: none free within the window).
+    pub freq_baseline_hz: Option<f64>,
+    pub freq_extended_hz: Option<f64>,
+}
+
+/// The extra measured modes: how many the models explain.
+#[derive(Clone, Debug, Serialize)]
+pub struct ExtraModes {
+    /// Extra modes in the data.
+    pub given: usize,
+    pub matched_by_baseline: usize,
+    pub matched_by_extended: usize,
+    pub unexplained_by_baseline: usize,
+    /// Left without a partner by the final model.
+    pub unexplained: usize,
+    /// Matching window (relative frequency distance).
+    pub window_rel: f64,
+    pub modes: Vec<ExtraComparison>,
+}
+
+/// A measured row left out of the diagnosis as an outlier.
+#[derive(Clone, Debug, Serialize)]
+pub struct OutlierRow {
+    /// Index into the measured (labelled) rows.
+    pub measured_row: usize,
+    pub row: ModalRow,
+    /// Its relative residual under the first baseline fit.
+    pub rel_error: f64,
+    /// |residual − median| / (1.4826·MAD).
+    pub robust_z: f64,
+}
+
 /// Measured vs predicted, one row per measured structural mode.
 #[derive(Clone, Debug, Serialize)]
 pub struct ModeComparison {
@@ -92,6 +159,12 @@ pub struct NoiseInfo {
     pub source: String,
     pub rows: usize,
     pub baseline_parameters: usize,
+    /// σ is known (given, identification uncertainty, assumed): χ² tests; else F tests.
+    pub known: bool,
+    /// Degrees of freedom of an estimated σ² (null when known).
+    pub dof: f64,
+    /// The roughness estimate of the baseline residuals, when there are enough modes for it.
+    pub roughness_rel_sigma: Option<f64>,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -106,13 +179,20 @@ pub struct Extended {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct Report {
-    /// Name of the first (strongest) finding, or "none".
+    /// Name of the first (strongest) finding when the extended model explains the data; "none"
+    /// when the baseline is within the noise; "unexplained" when the baseline misses the data
+    /// beyond the noise and no cause of the catalogue explains it.
     pub verdict: String,
+    /// Why the verdict is not clean: misfit left, outliers left out, noise assumptions.
+    pub warnings: Vec<String>,
     pub model: String,
     pub tire: String,
     pub noise: NoiseInfo,
     pub heldout_scheme: String,
     pub baseline: Baseline,
+    pub goodness_of_fit: GoodnessOfFit,
+    pub extra_modes: ExtraModes,
+    pub outliers: Vec<OutlierRow>,
     /// Ranked in greedy forward-selection order: each was the largest significant held-out gain
     /// of its round, on top of the findings before it.
     pub findings: Vec<Finding>,
@@ -181,6 +261,16 @@ impl Report {
             self.tire, self.model
         ));
         s.push_str(&format!("**Verdict: `{}`**\n\n", self.verdict));
+        if self.verdict == "unexplained" {
+            s.push_str("The baseline misses the data beyond the noise and no cause of the catalogue explains the misfit: the data need physics (or a check) this tool does not have.\n\n");
+        }
+        if !self.warnings.is_empty() {
+            s.push_str("Warnings:\n\n");
+            for w in &self.warnings {
+                s.push_str(&format!("- {w}\n"));
+            }
+            s.push('\n');
+        }
         s.push_str("## What the baseline gets wrong\n\n");
         s.push_str(&format!(
             "The fitted {} model misses the measured frequencies by {} rms (worst {}) in-sample and {} on held-out data ({}). The noise level is {} ({}).\n\n",
@@ -222,9 +312,53 @@ impl Report {
             self.baseline.unmatched_measured.len(),
             self.baseline.predicted_without_partner.len()
         ));
+        let g = &self.goodness_of_fit;
+        s.push_str(&format!(
+            "Against the noise: baseline {}; {}. Final model {}; {}.\n\n",
+            g.baseline.text, g.baseline_trend.text, g.extended.text, g.extended_trend.text
+        ));
+        let x = &self.extra_modes;
+        if x.given > 0 {
+            s.push_str(&format!(
+                "Extra measured modes (family 0 or not assigned in the table): {}; matched (within {:.0} %) by the baseline {}, by the final model {}; unexplained {}.\n\n",
+                x.given,
+                100.0 * x.window_rel,
+                x.matched_by_baseline,
+                x.matched_by_extended,
+                x.unexplained
+            ));
+            s.push_str("| p [MPa] | n | family | measured [Hz] | baseline [Hz] | final [Hz] |\n|---|---|---|---|---|---|\n");
+            let opt = |v: Option<f64>| v.map_or("-".to_string(), |f| format!("{f:.2}"));
+            for m in &x.modes {
+                s.push_str(&format!(
+                    "| {:.2} | {} | {} | {:.2} | {} | {} |\n",
+                    m.pressure_pa / 1e6,
+                    m.n.map_or("".to_string(), |n| n.to_string()),
+                    m.family.map_or("".to_string(), |f| f.to_string()),
+                    m.freq_measured_hz,
+                    opt(m.freq_baseline_hz),
+                    opt(m.freq_extended_hz)
+                ));
+            }
+            s.push('\n');
+        }
+        if !self.outliers.is_empty() {
+            s.push_str(&format!(
+                "Rows left out as outliers: {}.\n\n",
+                self.outliers
+                    .iter()
+                    .map(|o| format!("{} ({} Hz)", o.measured_row, o.row.freq_hz))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
         s.push_str("## Named causes\n\n");
         if self.findings.is_empty() {
-            s.push_str("No candidate beats the noise: every extension's in-sample improvement is explained by noise, or it does not predict held-out data better. The baseline model is adequate for this data.\n\n");
+            if self.verdict == "none" {
+                s.push_str("No candidate beats the noise, and the baseline is within the noise (goodness of fit and residual trends above): the baseline model is adequate for this data.\n\n");
+            } else {
+                s.push_str("No candidate passes the significance and held-out tests, yet the baseline is not within the noise (see the warnings): the misfit is unexplained.\n\n");
+            }
         }
         for (i, f) in self.findings.iter().enumerate() {
             s.push_str(&format!(

@@ -152,3 +152,103 @@ mod tests {
         assert!((chi2_sf(0.0, 3.0) - 1.0).abs() < 1e-12);
     }
 }
+
+/// Noise level estimated from the roughness of residuals along n, robust to a smooth model
+/// error: the second differences d = r[n−1] − 2r[n] + r[n+1] of the relative residuals within
+/// one operating point, family, direction and doublet member (ordered by n) have variance 6σ²
+/// for white noise, while a trend in n (quadratic or slower) cancels in them. Differences beyond
+/// 3.5 MAD-scales (a localised misfit, an outlier) are left out; the trimmed mean square is
+/// divided by 6·0.989 (the trimming's bias for normal noise).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RoughnessNoise {
+    /// Relative 1-σ frequency noise.
+    pub sigma: f64,
+    /// Effective χ² degrees of freedom of σ² (0.52 per kept difference: their overlap and the
+    /// trimming, from simulation of normal noise), for the F tests.
+    pub dof: f64,
+    /// Second differences used.
+    pub terms: usize,
+    /// Second differences left out as localised misfit.
+    pub trimmed: usize,
+}
+
+/// [`RoughnessNoise`] of the residuals `res` (one per row of `rows`); None with fewer than 12
+/// second differences.
+pub fn roughness_noise(rows: &[crate::table::ModalRow], res: &[f64]) -> Option<RoughnessNoise> {
+    use crate::table::same;
+    // Member index within (op, n, family, direction): 0 for single rows, 0/1 for doublets.
+    let member: Vec<usize> = (0..rows.len())
+        .map(|i| {
+            let r = &rows[i];
+            (0..rows.len())
+                .filter(|&j| {
+                    let q = &rows[j];
+                    same(q.pressure_pa, r.pressure_pa)
+                        && same(q.speed_mps, r.speed_mps)
+                        && (q.n, q.family, q.direction) == (r.n, r.family, r.direction)
+                        && (q.freq_hz, j) < (r.freq_hz, i)
+                })
+                .count()
+        })
+        .collect();
+    let mut done = vec![false; rows.len()];
+    let mut d2: Vec<f64> = Vec::new();
+    for i in 0..rows.len() {
+        if done[i] {
+            continue;
+        }
+        let r = &rows[i];
+        let mut seq: Vec<usize> = (0..rows.len())
+            .filter(|&j| {
+                let q = &rows[j];
+                same(q.pressure_pa, r.pressure_pa)
+                    && same(q.speed_mps, r.speed_mps)
+                    && (q.family, q.direction, member[j]) == (r.family, r.direction, member[i])
+            })
+            .collect();
+        for &j in &seq {
+            done[j] = true;
+        }
+        seq.sort_by_key(|&j| rows[j].n);
+        for w in seq.windows(3) {
+            let d = res[w[0]] - 2.0 * res[w[1]] + res[w[2]];
+            if d.is_finite() {
+                d2.push(d);
+            }
+        }
+    }
+    if d2.len() < 12 {
+        return None;
+    }
+    let mut abs: Vec<f64> = d2.iter().map(|d| d.abs()).collect();
+    abs.sort_by(f64::total_cmp);
+    let mad_scale = 1.4826 * abs[abs.len() / 2];
+    let kept: Vec<f64> = d2
+        .iter()
+        .copied()
+        .filter(|d| d.abs() <= 3.5 * mad_scale)
+        .collect();
+    if kept.is_empty() {
+        return None;
+    }
+    let ms = kept.iter().map(|d| d * d).sum::<f64>() / kept.len() as f64;
+    Some(RoughnessNoise {
+        sigma: (ms / (6.0 * 0.989)).sqrt(),
+        dof: 0.52 * kept.len() as f64,
+        terms: kept.len(),
+        trimmed: d2.len() - kept.len(),
+    })
+}
+
+/// Median and MAD-scale (1.4826·MAD, the σ of normal data) of `v`; None when empty.
+pub fn median_mad(v: &[f64]) -> Option<(f64, f64)> {
+    let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if s.is_empty() {
+        return None;
+    }
+    s.sort_by(f64::total_cmp);
+    let med = s[s.len() / 2];
+    let mut dev: Vec<f64> = s.iter().map(|x| (x - med).abs()).collect();
+    dev.sort_by(f64::total_cmp);
+    Some((med, 1.4826 * dev[dev.len() / 2]))
+}

@@ -99,6 +99,10 @@ pub struct SynthOptions {
     /// drawn then: a spinning irregularity makes the fixed-frame system time-periodic, which the
     /// modal model (and the core's simulator) does not represent.
     pub rotating: bool,
+    /// Also write the truth's non-structural modes (family 0: cavity, wheel/hub) as
+    /// [`Measured::unassigned`] rows with an empty family, every second one also with an empty
+    /// n, with the same relative noise; standing operating points only.
+    pub extras: bool,
 }
 
 /// Sets a cause's parameters from a strength s ∈ [0, 1] along a random but fixed direction.
@@ -168,6 +172,7 @@ pub fn generate(seed: u64, hidden: &Hidden, with_frf: Option<bool>) -> SynthCase
         &SynthOptions {
             frf: with_frf,
             rotating: false,
+            extras: false,
         },
     )
 }
@@ -340,6 +345,26 @@ pub fn generate_with(seed: u64, hidden: &Hidden, opts: &SynthOptions) -> SynthCa
         r.damping_ratio =
             ((2.0 / (2.0 * w) + 4e-5 * w / 2.0) * (1.0 + 0.05 * gauss(&mut rng))).max(1e-4);
     }
+    let mut unassigned = Vec::new();
+    if opts.extras {
+        for &(p, v) in ops.iter().filter(|o| o.1 == 0.0) {
+            for m in truth.modes(p, v) {
+                if m.family != 0 || m.n < n_min || !m.freq_hz.is_finite() {
+                    continue;
+                }
+                let k = unassigned.len();
+                unassigned.push(crate::table::UnassignedRow {
+                    pressure_pa: p,
+                    speed_mps: v,
+                    n: (k % 2 == 0).then_some(m.n),
+                    family: None,
+                    direction: m.direction,
+                    freq_hz: m.freq_hz * (1.0 + noise * gauss(&mut rng)),
+                    damping_ratio: f64::NAN,
+                });
+            }
+        }
+    }
     let frf_on = with_frf.unwrap_or_else(|| rng.gen_bool(0.3));
     let mut frfs = Vec::new();
     if frf_on {
@@ -365,7 +390,12 @@ pub fn generate_with(seed: u64, hidden: &Hidden, opts: &SynthOptions) -> SynthCa
         truth_parameters,
         noise,
         strength,
-        measured: Measured { rows, frfs },
+        measured: Measured {
+            rows,
+            frfs,
+            unassigned,
+            freq_rel_sigma: Vec::new(),
+        },
     }
 }
 

@@ -34,32 +34,67 @@ pub struct Frf {
     pub magnitude: Vec<f64>,
 }
 
+/// A measured mode whose harmonic number or family the table leaves empty ("not assigned" in
+/// the modal-table format): typically a cavity or wheel/hub peak, or the second member of a
+/// split doublet. The diagnosis matches it to a mode of each candidate model that no labelled
+/// row claims (see `fitting`). Units as [`ModalRow`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct UnassignedRow {
+    pub pressure_pa: f64,
+    pub speed_mps: f64,
+    /// Circumferential order, if known.
+    pub n: Option<usize>,
+    /// 1 in phase, 2 anti-phase, 0 other (wheel, cavity), if known.
+    pub family: Option<u8>,
+    /// 0 standing, +1 forward, −1 backward.
+    pub direction: i8,
+    pub freq_hz: f64,
+    /// Modal damping ratio; NaN when not identified.
+    pub damping_ratio: f64,
+}
+
+/// Highest circumferential order the diagnosis evaluates: a measured `n` above it is refused
+/// (the model assembles every harmonic up to the highest measured one). Tyre modal tests resolve
+/// n ≲ 12; 64 matches the `harmonics` limit of the parameter TOML.
+pub const MAX_HARMONIC: usize = 64;
+// The validation message spells the limit out.
+const _: () = assert!(MAX_HARMONIC == 64);
+
 /// What the diagnosis consumes: a modal table (from a test or from the identification module's
 /// LSCE of an FRF set) and, optionally, the FRFs it came from.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Measured {
+    /// Labelled modes (n and family given).
     pub rows: Vec<ModalRow>,
     pub frfs: Vec<Frf>,
+    /// Modes with an empty `n` or `family`, in file order.
+    #[serde(default)]
+    pub unassigned: Vec<UnassignedRow>,
+    /// Relative 1-σ frequency uncertainty of each row of `rows` (same order), e.g. the
+    /// identification's pole uncertainty; empty when not known, NaN for a row without one.
+    #[serde(default)]
+    pub freq_rel_sigma: Vec<f64>,
 }
 
 impl Measured {
     pub fn from_rows(rows: Vec<ModalRow>) -> Self {
         Self {
             rows,
-            frfs: Vec::new(),
+            ..Default::default()
         }
     }
 
     /// Parses the exchange CSV with the core's reader (`ringtire::modal_table`, the
-    /// identification module's output format). `file` is used in error messages only. The
-    /// diagnosis needs labelled modes: an empty `n` or `family` is an error naming the line.
+    /// identification module's output format). `file` is used in error messages only. Rows
+    /// with an empty `n` or `family` go to [`Measured::unassigned`].
     pub fn from_csv_str(text: &str, file: &str) -> Result<Self, DiagnoseError> {
         let table = ModalTable::from_csv_str(text, file).map_err(|e| table_error(e, file))?;
         Self::from_table(&table, file, text)
     }
 
-    /// Converts a core modal table (unknown damping ↦ NaN). `file` and `text` only locate an
-    /// unlabelled row in the error message (pass "" when there is no text).
+    /// Converts a core modal table (unknown damping ↦ NaN); rows with an empty `n` or `family`
+    /// become [`UnassignedRow`]s. `file` and `text` locate a row whose `n` exceeds
+    /// [`MAX_HARMONIC`] in the error message (pass "" when there is no text).
     pub fn from_table(table: &ModalTable, file: &str, text: &str) -> Result<Self, DiagnoseError> {
         // Line numbers of the data rows (the core skips blank, comment and header lines).
         let data_lines: Vec<usize> = text
@@ -72,47 +107,71 @@ impl Measured {
             .skip(1)
             .map(|(i, _)| i + 1)
             .collect();
-        let mut rows = Vec::with_capacity(table.rows.len());
+        let mut out = Self::default();
         for (k, r) in table.rows.iter().enumerate() {
-            let (Some(n), Some(family)) = (r.n, r.family) else {
+            if let Some(n) = r.n
+                && n as usize > MAX_HARMONIC
+            {
                 return Err(DiagnoseError::Parse {
                     file: file.into(),
                     line: data_lines.get(k).copied().unwrap_or(0),
                     reason: format!(
-                        "row {k}: 'n' and 'family' must be given (the diagnosis compares labelled modes)"
+                        "row {k}: n = {n} exceeds the highest harmonic the model evaluates ({MAX_HARMONIC})"
                     ),
                 });
-            };
-            rows.push(ModalRow {
-                pressure_pa: r.pressure_pa,
-                speed_mps: r.speed_mps,
-                n: n as usize,
-                family,
-                direction: r.direction,
-                freq_hz: r.freq_hz,
-                damping_ratio: r.damping_ratio.unwrap_or(f64::NAN),
-            });
-        }
-        Ok(Self::from_rows(rows))
-    }
-
-    /// The rows as a core modal table (NaN damping ↦ unknown).
-    pub fn to_table(&self) -> ModalTable {
-        ModalTable {
-            rows: self
-                .rows
-                .iter()
-                .map(|r| CoreRow {
+            }
+            let damping_ratio = r.damping_ratio.unwrap_or(f64::NAN);
+            match (r.n, r.family) {
+                (Some(n), Some(family)) => out.rows.push(ModalRow {
                     pressure_pa: r.pressure_pa,
                     speed_mps: r.speed_mps,
-                    n: Some(r.n as u32),
-                    family: Some(r.family),
+                    n: n as usize,
+                    family,
                     direction: r.direction,
                     freq_hz: r.freq_hz,
-                    damping_ratio: r.damping_ratio.is_finite().then_some(r.damping_ratio),
-                })
-                .collect(),
+                    damping_ratio,
+                }),
+                (n, family) => out.unassigned.push(UnassignedRow {
+                    pressure_pa: r.pressure_pa,
+                    speed_mps: r.speed_mps,
+                    n: n.map(|n| n as usize),
+                    family,
+                    direction: r.direction,
+                    freq_hz: r.freq_hz,
+                    damping_ratio,
+                }),
+            }
         }
+        Ok(out)
+    }
+
+    /// The rows as a core modal table (NaN damping ↦ unknown): labelled rows, then the
+    /// unassigned ones with their empty fields.
+    pub fn to_table(&self) -> ModalTable {
+        let damp = |z: f64| z.is_finite().then_some(z);
+        let mut rows: Vec<CoreRow> = self
+            .rows
+            .iter()
+            .map(|r| CoreRow {
+                pressure_pa: r.pressure_pa,
+                speed_mps: r.speed_mps,
+                n: Some(r.n as u32),
+                family: Some(r.family),
+                direction: r.direction,
+                freq_hz: r.freq_hz,
+                damping_ratio: damp(r.damping_ratio),
+            })
+            .collect();
+        rows.extend(self.unassigned.iter().map(|r| CoreRow {
+            pressure_pa: r.pressure_pa,
+            speed_mps: r.speed_mps,
+            n: r.n.map(|n| n as u32),
+            family: r.family,
+            direction: r.direction,
+            freq_hz: r.freq_hz,
+            damping_ratio: damp(r.damping_ratio),
+        }));
+        ModalTable { rows }
     }
 
     /// Writes the exchange CSV (the core's writer: shortest round-trip numbers).
@@ -120,9 +179,43 @@ impl Measured {
         self.to_table().to_csv_string()
     }
 
-    /// Checks every row (finite, positive frequency and pressure; damping NaN or in [0, 1)).
+    /// Checks every row (finite, positive frequency and pressure; damping NaN or in [0, 1);
+    /// n ≤ [`MAX_HARMONIC`]; family 0, 1 or 2). Row indices count the labelled rows first, then
+    /// the unassigned ones (the order of [`Measured::to_table`]).
     pub fn validate(&self) -> Result<(), DiagnoseError> {
-        for (i, r) in self.rows.iter().enumerate() {
+        let all = self
+            .rows
+            .iter()
+            .map(|r| {
+                (
+                    r.pressure_pa,
+                    r.speed_mps,
+                    Some(r.n),
+                    Some(r.family),
+                    r.freq_hz,
+                    r.damping_ratio,
+                )
+            })
+            .chain(self.unassigned.iter().map(|r| {
+                (
+                    r.pressure_pa,
+                    r.speed_mps,
+                    r.n,
+                    r.family,
+                    r.freq_hz,
+                    r.damping_ratio,
+                )
+            }));
+        for (i, (pressure_pa, speed_mps, n, family, freq_hz, damping_ratio)) in all.enumerate() {
+            let r = ModalRow {
+                pressure_pa,
+                speed_mps,
+                n: n.unwrap_or(0),
+                family: family.unwrap_or(0),
+                direction: 0,
+                freq_hz,
+                damping_ratio,
+            };
             let bad = |field, value, reason| {
                 Err(DiagnoseError::BadValue {
                     row: i,
@@ -131,6 +224,16 @@ impl Measured {
                     reason,
                 })
             };
+            if r.n > MAX_HARMONIC {
+                return bad(
+                    "n",
+                    r.n as f64,
+                    "exceeds the highest harmonic the model evaluates (64)",
+                );
+            }
+            if r.family > 2 {
+                return bad("family", r.family as f64, "must be 0, 1 or 2");
+            }
             if !r.freq_hz.is_finite() || r.freq_hz <= 0.0 {
                 return bad("freq_Hz", r.freq_hz, "must be finite and > 0");
             }
@@ -150,6 +253,27 @@ impl Measured {
                     r.damping_ratio,
                     "must be in [0, 1) or empty",
                 );
+            }
+        }
+        if !self.freq_rel_sigma.is_empty() {
+            if self.freq_rel_sigma.len() != self.rows.len() {
+                return Err(DiagnoseError::TooLittleData(format!(
+                    "{} frequency uncertainties for {} labelled rows",
+                    self.freq_rel_sigma.len(),
+                    self.rows.len()
+                )));
+            }
+            if let Some(i) = self
+                .freq_rel_sigma
+                .iter()
+                .position(|s| !(s.is_nan() || (s.is_finite() && *s >= 0.0)))
+            {
+                return Err(DiagnoseError::BadValue {
+                    row: i,
+                    field: "freq_rel_sigma",
+                    value: self.freq_rel_sigma[i],
+                    reason: "must be >= 0 and finite, or NaN (unknown)",
+                });
             }
         }
         for (k, f) in self.frfs.iter().enumerate() {
@@ -177,12 +301,14 @@ impl Measured {
     /// Distinct operating points (pressure, speed), sorted.
     pub fn operating_points(&self) -> Vec<(f64, f64)> {
         let mut v: Vec<(f64, f64)> = Vec::new();
-        for r in &self.rows {
-            if !v
-                .iter()
-                .any(|&(p, s)| same(p, r.pressure_pa) && same(s, r.speed_mps))
-            {
-                v.push((r.pressure_pa, r.speed_mps));
+        let ops = self
+            .rows
+            .iter()
+            .map(|r| (r.pressure_pa, r.speed_mps))
+            .chain(self.unassigned.iter().map(|r| (r.pressure_pa, r.speed_mps)));
+        for (pr, sp) in ops {
+            if !v.iter().any(|&(p, s)| same(p, pr) && same(s, sp)) {
+                v.push((pr, sp));
             }
         }
         v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));

@@ -16,6 +16,7 @@ fn null_data_yields_none_for_every_seed() {
             let opts = SynthOptions {
                 frf: Some(false),
                 rotating: seed >= 1064,
+                ..Default::default()
             };
             let case = generate_with(seed, &Hidden::Null, &opts);
             match diagnose(&case.measured, &case.base, &common::options_for(&case)) {

@@ -20,6 +20,7 @@ fn hidden_effect_is_named_with_rotating_data() {
     let opts = SynthOptions {
         frf: Some(false),
         rotating: true,
+        ..Default::default()
     };
     let bad: Vec<String> = SEEDS
         .into_par_iter()

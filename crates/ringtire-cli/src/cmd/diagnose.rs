@@ -140,6 +140,9 @@ pub fn run(a: &DiagnoseArgs) -> Result<()> {
                 f.description
             );
         }
+        for w in &r.warnings {
+            println!("  warning: {w}");
+        }
         for f in files {
             eprintln!("wrote {}", f.display());
         }

@@ -31,9 +31,11 @@ impl Cause for CavityCause {
     }
     fn parameters(&self, base: &TireModel, _d: &DataSummary) -> Vec<FreeParam> {
         // R_cav and the air mass are fixed: only c/R_cav and k²/m are identifiable from frequencies.
+        // Up to the positive-definiteness limit itself (k_max without its 0.8 margin): the
+        // measured tyre's springs may be stiffer than the base values, which allows more.
         vec![
             FreeParam::linear("cav_c", 200.0, 520.0),
-            FreeParam::linear("cav_k", 0.0, Self::k_max(base)),
+            FreeParam::linear("cav_k", 0.0, Self::k_max(base) / 0.8),
         ]
     }
     fn profile(&self) -> Option<(usize, Vec<f64>)> {
