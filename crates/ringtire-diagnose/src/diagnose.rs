@@ -139,10 +139,22 @@ fn summarize(rows: &[ModalRow], extras: &[UnassignedRow]) -> DataSummary {
                 && (a.n, a.family, a.direction) == (b.n, b.family, b.direction)
         })
     });
+    // An extra that is not labelled family 0 and lies next to a labelled row of its order may
+    // be the other member of a split pair.
+    let doublet_extra = extras.iter().any(|x| {
+        x.family != Some(0)
+            && rows.iter().any(|r| {
+                same(r.pressure_pa, x.pressure_pa)
+                    && same(r.speed_mps, x.speed_mps)
+                    && x.n.is_none_or(|n| n == r.n)
+                    && x.family.is_none_or(|f| f == r.family)
+                    && ((r.freq_hz - x.freq_hz) / x.freq_hz).abs() < crate::fitting::EXTRA_WINDOW
+            })
+    });
     DataSummary {
         pressures: distinct_pressures(rows).len(),
         rows: rows.len(),
-        has_doublets,
+        has_doublets: has_doublets || doublet_extra,
         // An extra at n = 0 (or of unknown n) may be the wheel's torsion mode.
         has_n0: rows.iter().any(|r| r.n == 0) || extras.iter().any(|x| x.n.is_none_or(|n| n == 0)),
         has_n1: rows.iter().any(|r| r.n == 1),

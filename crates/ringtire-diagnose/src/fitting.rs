@@ -174,10 +174,7 @@ impl Problem {
 
     /// [`Problem::assign`] plus, for every unmatched extra, the nearest predicted mode left free
     /// after the matching (any distance; None when there is none), for the optimiser's tail.
-    fn assign_with_nearest(
-        &self,
-        preds: &[Vec<PredMode>],
-    ) -> (Partners, Partners, Partners) {
+    fn assign_with_nearest(&self, preds: &[Vec<PredMode>]) -> (Partners, Partners, Partners) {
         let mut row_f: Vec<Option<f64>> = self
             .rows
             .iter()

@@ -1,10 +1,11 @@
-//! Extra modes with an empty `family` (and some with an empty `n`) are read and used as
-//! evidence; misfit is never explained away: garbage gets `unexplained` (or a refusal), never
+//! Extra modes with an empty `family` (and some with an empty `n`: cavity, wheel/hub, a split
+//! doublet's other member) are read and used as evidence; misfit is never explained away: garbage gets `unexplained` (or a refusal), never
 //! `none` or a cause; a harmonic number beyond the model's harmonics is refused by row.
 
 use rayon::prelude::*;
 use ringtire_diagnose::stats::roughness_noise;
 use ringtire_diagnose::synth::{Hidden, SynthOptions, generate_with};
+use ringtire_diagnose::table::UnassignedRow;
 use ringtire_diagnose::{DiagnoseError, DiagnoseOptions, Measured, ModalRow, diagnose};
 
 const CATALOGUE: &[&str] = &[
@@ -70,6 +71,70 @@ fn empty_family_extras_are_read_and_name_cavity_and_hub() {
                     x.given,
                     x.matched_by_extended,
                     x.matched_by_baseline,
+                    r.warnings
+                )
+            })
+        })
+        .collect();
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// A nonuniformity case whose upper doublet members are written with an empty family (every
+/// second one also with an empty n): the only labelled rows are then single per key, and the
+/// split is seen only through the unassigned rows. The nonuniformity must still be named and
+/// every unassigned row matched by the extended model (the doublet's other member).
+#[test]
+fn doublet_members_without_family_name_the_nonuniformity() {
+    let bad: Vec<String> = [300u64, 301]
+        .par_iter()
+        .filter_map(|&seed| {
+            let case = generate_with(
+                seed,
+                &Hidden::Given(vec!["nonuniformity".into()]),
+                &SynthOptions {
+                    frf: Some(false),
+                    ..Default::default()
+                },
+            );
+            let rows = &case.measured.rows;
+            let mut m = Measured::default();
+            for (i, r) in rows.iter().enumerate() {
+                let upper = rows.iter().enumerate().any(|(j, q)| {
+                    j != i
+                        && q.pressure_pa == r.pressure_pa
+                        && (q.n, q.family, q.direction) == (r.n, r.family, r.direction)
+                        && q.freq_hz < r.freq_hz
+                });
+                if upper {
+                    let k = m.unassigned.len();
+                    m.unassigned.push(UnassignedRow {
+                        pressure_pa: r.pressure_pa,
+                        speed_mps: r.speed_mps,
+                        n: k.is_multiple_of(2).then_some(r.n),
+                        family: None,
+                        direction: r.direction,
+                        freq_hz: r.freq_hz,
+                        damping_ratio: r.damping_ratio,
+                    });
+                } else {
+                    m.rows.push(*r);
+                }
+            }
+            assert!(m.unassigned.len() >= 8, "seed {seed}: too few doublets");
+            let opts = DiagnoseOptions {
+                noise: seed.is_multiple_of(2).then_some(case.noise),
+                seed,
+                ..Default::default()
+            };
+            let r = diagnose(&m, &case.base, &opts).expect("diagnosis");
+            let x = &r.extra_modes;
+            (r.verdict != "nonuniformity" || x.matched_by_extended != x.given).then(|| {
+                format!(
+                    "seed {seed}: verdict {} findings {:?}, {} of {} unassigned matched; {:?}",
+                    r.verdict,
+                    r.findings.iter().map(|f| &f.effect).collect::<Vec<_>>(),
+                    x.matched_by_extended,
+                    x.given,
                     r.warnings
                 )
             })
