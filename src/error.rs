@@ -84,6 +84,44 @@ pub enum TableError {
         /// File name.
         file: String,
     },
+    /// A row cannot be a tire measurement (see `ModalTable::check_plausible`). `at` is
+    /// `file:line` for a table read from a file, `row k` otherwise.
+    #[error("{at}: {field} = {value}: {reason}")]
+    Implausible {
+        /// `file:line` or `row k` (1-based).
+        at: String,
+        /// Column name.
+        field: &'static str,
+        /// The value found, as text.
+        value: String,
+        /// Why it cannot be a tire measurement, and the likely cause.
+        reason: String,
+    },
+    /// The table has rows at non-zero speed but does not say in which frame its frequencies are.
+    #[error(
+        "{file}:{line}: speed_mps = {speed_mps} but the table has no `# frame: fixed` or `# frame: rotating` line: \
+give --frame fixed|rotating or add the marker (fixed- and rotating-frame frequencies differ by n·Ω/2π)"
+    )]
+    FrameUnknown {
+        /// File name.
+        file: String,
+        /// Line of the first row at non-zero speed.
+        line: usize,
+        /// Its speed [m/s].
+        speed_mps: f64,
+    },
+    /// The frame given on the command line contradicts the table's `# frame:` line.
+    #[error("{file}:{line}: the table says `# frame: {table}` but {given} was requested")]
+    FrameConflict {
+        /// File name.
+        file: String,
+        /// Line of the `# frame:` marker.
+        line: usize,
+        /// The table's frame (`fixed` / `rotating`).
+        table: &'static str,
+        /// What was requested (e.g. `--frame rotating`).
+        given: String,
+    },
     /// The file could not be read.
     #[error("cannot read modal table {path}: {message}")]
     Io {

@@ -1,14 +1,24 @@
 //! The modal-table exchange format (CSV).
 //!
-//! Header exactly `pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio`; lines starting
-//! with `#` and blank lines are ignored; `n`, `family` and `damping_ratio` may be empty (unknown).
+//! Header exactly `pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio`; blank lines
+//! are ignored; `n`, `family` and `damping_ratio` may be empty (unknown, not assigned).
 //! `direction` is 0 (standing), 1 (forward, travelling with +θ) or −1 (backward).
+//!
+//! Lines starting with `#` are comments, except two markers that say what the data are:
+//! `# tire: FILE` (the tire's parameter TOML, a path relative to the table's folder) and
+//! `# frame: fixed` or `# frame: rotating` (the frame of the frequencies: a sensor on the ground
+//! sees fixed-frame frequencies). [`TableFile`] reads them, [`ModalTable::to_csv_string_with`]
+//! writes them; every other `#` line stays a comment.
+//!
+//! [`ModalTable::check_plausible`] / [`TableFile::check_plausible`] refuse rows that cannot be a
+//! tire measurement (units, ranges, swapped family labels) before anything is fitted to them.
 
 use crate::error::TableError;
+use crate::harmonic::Frame;
 use crate::modal::Mode;
 use crate::params::OperatingPoint;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The exact header line.
 pub const HEADER: &str = "pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio";
@@ -40,14 +50,182 @@ pub struct ModalTable {
 }
 
 impl ModalTable {
-    /// Parse CSV text; `file` is used in error messages.
+    /// Parse CSV text; `file` is used in error messages. The `# tire:` / `# frame:` markers are
+    /// checked but dropped (use [`TableFile::from_csv_str`] to keep them).
+    pub fn from_csv_str(text: &str, file: &str) -> Result<Self, TableError> {
+        TableFile::from_csv_str(text, file).map(|t| t.table)
+    }
+
+    /// Read a CSV file.
+    pub fn from_csv_file(path: &Path) -> Result<Self, TableError> {
+        let text = std::fs::read_to_string(path).map_err(|e| TableError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Self::from_csv_str(&text, &path.display().to_string())
+    }
+
+    /// CSV text with header (numbers in shortest round-trip form).
+    pub fn to_csv_string(&self) -> String {
+        let mut s = String::with_capacity(64 * (self.rows.len() + 1));
+        s.push_str(HEADER);
+        s.push('\n');
+        for r in &self.rows {
+            let n = r.n.map(|v| v.to_string()).unwrap_or_default();
+            let f = r.family.map(|v| v.to_string()).unwrap_or_default();
+            let z = r.damping_ratio.map(|v| v.to_string()).unwrap_or_default();
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{}",
+                r.pressure_pa, r.speed_mps, n, f, r.direction, r.freq_hz, z
+            );
+        }
+        s
+    }
+
+    /// Write a CSV file.
+    pub fn write_csv_file(&self, path: &Path) -> Result<(), TableError> {
+        std::fs::write(path, self.to_csv_string()).map_err(|e| TableError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
+    }
+
+    /// CSV text with the `# tire:` / `# frame:` markers of `meta` (those that are set) before the
+    /// header, then the rows as [`ModalTable::to_csv_string`].
+    pub fn to_csv_string_with(&self, meta: &TableMeta) -> String {
+        let mut s = String::new();
+        if let Some(t) = &meta.tire {
+            let _ = writeln!(s, "# tire: {t}");
+        }
+        if let Some(f) = meta.frame {
+            let _ = writeln!(s, "# frame: {}", frame_name(f));
+        }
+        s.push_str(&self.to_csv_string());
+        s
+    }
+
+    /// Write a CSV file with the markers of `meta`.
+    pub fn write_csv_file_with(&self, path: &Path, meta: &TableMeta) -> Result<(), TableError> {
+        std::fs::write(path, self.to_csv_string_with(meta)).map_err(|e| TableError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Refuses rows that cannot be a tire measurement (see [`Limits`]); the error names the row
+    /// as `row k` (1-based, file order). Returns the warnings about rows that are possible but
+    /// unusual. A table read from a file is better checked with [`TableFile::check_plausible`],
+    /// which names `file:line`.
+    pub fn check_plausible(&self, limits: &Limits) -> Result<Vec<Warning>, TableError> {
+        check_rows(&self.rows, limits, &|i| format!("row {}", i + 1))
+    }
+
+    /// Rows from computed modes at one operating point.
+    pub fn from_modes(op: &OperatingPoint, modes: &[Mode]) -> Self {
+        Self {
+            rows: modes
+                .iter()
+                .map(|m| ModalRow {
+                    pressure_pa: op.pressure_pa,
+                    speed_mps: op.speed_mps,
+                    n: Some(m.n as u32),
+                    family: Some(m.family),
+                    direction: m.direction,
+                    freq_hz: m.freq_hz,
+                    damping_ratio: Some(m.damping_ratio),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Name of a frame as written in the `# frame:` marker.
+pub fn frame_name(f: Frame) -> &'static str {
+    match f {
+        Frame::Fixed => "fixed",
+        Frame::Rotating => "rotating",
+    }
+}
+
+/// What a table says about itself: the `# tire: FILE` and `# frame: fixed|rotating` markers.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TableMeta {
+    /// The tire's parameter file as written (relative paths are relative to the table's folder).
+    pub tire: Option<String>,
+    /// Frame of the frequencies.
+    pub frame: Option<Frame>,
+    /// 1-based lines of the `# tire:` and `# frame:` markers (0 = none or not read from text).
+    pub tire_line: usize,
+    /// See `tire_line`.
+    pub frame_line: usize,
+}
+
+impl TableMeta {
+    /// Reads one comment (the text after `#`, trimmed) as a marker; other comments are ignored.
+    fn read_marker(&mut self, comment: &str, file: &str, line: usize) -> Result<(), TableError> {
+        let bad = |field: &'static str, text: &str, reason: &'static str| TableError::Field {
+            file: file.to_string(),
+            line,
+            field,
+            text: text.chars().take(100).collect(),
+            reason,
+        };
+        if let Some(v) = comment.strip_prefix("tire:") {
+            let v = v.trim();
+            if v.is_empty() {
+                return Err(bad("# tire", v, "empty: expected `# tire: FILE`"));
+            }
+            if self.tire.as_deref().is_some_and(|t| t != v) {
+                return Err(bad("# tire", v, "a second, different `# tire:` line"));
+            }
+            self.tire = Some(v.to_string());
+            self.tire_line = line;
+        } else if let Some(v) = comment.strip_prefix("frame:") {
+            let v = v.trim();
+            let f = match v {
+                "fixed" => Frame::Fixed,
+                "rotating" => Frame::Rotating,
+                _ => return Err(bad("# frame", v, "expected `fixed` or `rotating`")),
+            };
+            if self.frame.is_some_and(|g| g != f) {
+                return Err(bad("# frame", v, "a second, different `# frame:` line"));
+            }
+            self.frame = Some(f);
+            self.frame_line = line;
+        }
+        Ok(())
+    }
+}
+
+/// A modal table as read from a file: the rows, the markers, and the line of every row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableFile {
+    /// File name used in messages.
+    pub file: String,
+    /// The rows.
+    pub table: ModalTable,
+    /// `# tire:` / `# frame:` markers.
+    pub meta: TableMeta,
+    /// 1-based line of each row (same order as `table.rows`).
+    pub lines: Vec<usize>,
+}
+
+impl TableFile {
+    /// Parse CSV text; `file` is used in error messages and to resolve a relative `# tire:`.
     pub fn from_csv_str(text: &str, file: &str) -> Result<Self, TableError> {
         let mut rows = Vec::new();
+        let mut lines = Vec::new();
+        let mut meta = TableMeta::default();
         let mut header_seen = false;
         for (idx, raw) in text.lines().enumerate() {
             let line_no = idx + 1;
             let line = raw.trim();
-            if line.is_empty() || line.starts_with('#') {
+            if line.is_empty() {
+                continue;
+            }
+            if let Some(comment) = line.strip_prefix('#') {
+                meta.read_marker(comment.trim(), file, line_no)?;
                 continue;
             }
             if !header_seen {
@@ -129,6 +307,7 @@ impl ModalTable {
                 }
                 Some(z)
             };
+            lines.push(line_no);
             rows.push(ModalRow {
                 pressure_pa,
                 speed_mps,
@@ -144,7 +323,12 @@ impl ModalTable {
                 file: file.to_string(),
             });
         }
-        Ok(Self { rows })
+        Ok(Self {
+            file: file.to_string(),
+            table: ModalTable { rows },
+            meta,
+            lines,
+        })
     }
 
     /// Read a CSV file.
@@ -156,47 +340,271 @@ impl ModalTable {
         Self::from_csv_str(&text, &path.display().to_string())
     }
 
-    /// CSV text with header (numbers in shortest round-trip form).
-    pub fn to_csv_string(&self) -> String {
-        let mut s = String::with_capacity(64 * (self.rows.len() + 1));
-        s.push_str(HEADER);
-        s.push('\n');
-        for r in &self.rows {
-            let n = r.n.map(|v| v.to_string()).unwrap_or_default();
-            let f = r.family.map(|v| v.to_string()).unwrap_or_default();
-            let z = r.damping_ratio.map(|v| v.to_string()).unwrap_or_default();
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{}",
-                r.pressure_pa, r.speed_mps, n, f, r.direction, r.freq_hz, z
-            );
-        }
-        s
-    }
-
-    /// Write a CSV file.
-    pub fn write_csv_file(&self, path: &Path) -> Result<(), TableError> {
-        std::fs::write(path, self.to_csv_string()).map_err(|e| TableError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
+    /// [`ModalTable::check_plausible`], errors and warnings naming `file:line`.
+    pub fn check_plausible(&self, limits: &Limits) -> Result<Vec<Warning>, TableError> {
+        check_rows(&self.table.rows, limits, &|i| {
+            format!("{}:{}", self.file, self.lines.get(i).copied().unwrap_or(0))
         })
     }
 
-    /// Rows from computed modes at one operating point.
-    pub fn from_modes(op: &OperatingPoint, modes: &[Mode]) -> Self {
-        Self {
-            rows: modes
-                .iter()
-                .map(|m| ModalRow {
-                    pressure_pa: op.pressure_pa,
-                    speed_mps: op.speed_mps,
-                    n: Some(m.n as u32),
-                    family: Some(m.family),
-                    direction: m.direction,
-                    freq_hz: m.freq_hz,
-                    damping_ratio: Some(m.damping_ratio),
-                })
-                .collect(),
+    /// The `# tire:` file, relative to the folder of the table (absolute paths as they are).
+    pub fn tire_path(&self) -> Option<PathBuf> {
+        let t = Path::new(self.meta.tire.as_deref()?);
+        if t.is_absolute() {
+            return Some(t.to_path_buf());
+        }
+        let dir = Path::new(&self.file)
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        Some(dir.join(t))
+    }
+
+    /// The frame of the frequencies: `requested` (e.g. a `--frame` option, named by `option` in
+    /// messages) or the `# frame:` marker. At zero speed both frames coincide and the fixed frame
+    /// is returned; a table with a moving row and neither is refused, as is a request that
+    /// contradicts the marker.
+    pub fn resolve_frame(
+        &self,
+        requested: Option<Frame>,
+        option: &str,
+    ) -> Result<Frame, TableError> {
+        if let (Some(r), Some(t)) = (requested, self.meta.frame) {
+            if r != t {
+                return Err(TableError::FrameConflict {
+                    file: self.file.clone(),
+                    line: self.meta.frame_line,
+                    table: frame_name(t),
+                    given: format!("{option} {}", frame_name(r)),
+                });
+            }
+        }
+        if let Some(f) = requested.or(self.meta.frame) {
+            return Ok(f);
+        }
+        match self.table.rows.iter().position(|r| r.speed_mps != 0.0) {
+            Some(i) => Err(TableError::FrameUnknown {
+                file: self.file.clone(),
+                line: self.lines.get(i).copied().unwrap_or(0),
+                speed_mps: self.table.rows[i].speed_mps,
+            }),
+            None => Ok(Frame::Fixed),
         }
     }
+}
+
+/// Highest circumferential harmonic the tools accept (`--harmonics`, `n` in a table). A tire's
+/// structural modes below the 10 kHz of [`Limits::freq_hz`] have n of a few tens; a cap keeps
+/// every per-harmonic loop bounded.
+pub const MAX_HARMONICS: usize = 200;
+
+/// Default speed rating: 300 km/h (speed symbol Y), above the rating of any road tire's use.
+pub const DEFAULT_MAX_SPEED_MPS: f64 = 300.0 / 3.6;
+
+/// Ranges outside which a row cannot be a tire measurement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    /// Admissible gauge inflation pressure [Pa], inclusive (default 1e4..2e6).
+    pub pressure_pa: (f64, f64),
+    /// Admissible frequency [Hz], inclusive (default 1..1e4).
+    pub freq_hz: (f64, f64),
+    /// Largest |speed| [m/s] (default [`DEFAULT_MAX_SPEED_MPS`]).
+    pub max_speed_mps: f64,
+    /// Largest harmonic number n (default [`MAX_HARMONICS`]; a fit uses its model's N).
+    pub max_n: u32,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            pressure_pa: (1e4, 2e6),
+            freq_hz: (1.0, 1e4),
+            max_speed_mps: DEFAULT_MAX_SPEED_MPS,
+            max_n: MAX_HARMONICS as u32,
+        }
+    }
+}
+
+/// A row that is possible but unusual; `at` as in [`TableError::Implausible`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning {
+    /// `file:line` or `row k`.
+    pub at: String,
+    /// What is unusual.
+    pub message: String,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.at, self.message)
+    }
+}
+
+/// Damping ratio above which a tire mode is unusual (tires: a few per cent).
+const HIGH_DAMPING_RATIO: f64 = 0.3;
+
+/// Why a pressure outside the admissible range is not a gauge pressure in Pa.
+fn pressure_reason(p: f64, (lo, hi): (f64, f64)) -> String {
+    if p > hi {
+        format!("above {hi} Pa: not a tire's gauge inflation pressure")
+    } else if p <= 0.0 {
+        format!("a tire measurement needs an inflation pressure of {lo}..{hi} Pa (gauge)")
+    } else if p <= 2.5 {
+        format!(
+            "looks like MPa ({p} MPa = {} Pa): the column is in Pa, {lo}..{hi}",
+            p * 1e6
+        )
+    } else if p < 100.0 {
+        format!(
+            "looks like bar ({p} bar = {} Pa): the column is in Pa, {lo}..{hi}",
+            p * 1e5
+        )
+    } else {
+        format!(
+            "looks like kPa ({p} kPa = {} Pa): the column is in Pa, {lo}..{hi}",
+            p * 1e3
+        )
+    }
+}
+
+/// A number as a person reads it: plain in 1e-4..1e7, else with an exponent.
+fn short_number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
+fn check_rows(
+    rows: &[ModalRow],
+    lim: &Limits,
+    at: &dyn Fn(usize) -> String,
+) -> Result<Vec<Warning>, TableError> {
+    let bad = |i: usize, field: &'static str, value: String, reason: String| {
+        Err(TableError::Implausible {
+            at: at(i),
+            field,
+            value,
+            reason,
+        })
+    };
+    let mut warnings = Vec::new();
+    for (i, r) in rows.iter().enumerate() {
+        for (field, v) in [
+            ("pressure_Pa", r.pressure_pa),
+            ("speed_mps", r.speed_mps),
+            ("freq_Hz", r.freq_hz),
+            ("damping_ratio", r.damping_ratio.unwrap_or(0.0)),
+        ] {
+            if !v.is_finite() {
+                return bad(i, field, short_number(v), "must be finite".into());
+            }
+        }
+        let (plo, phi) = lim.pressure_pa;
+        if !(r.pressure_pa >= plo && r.pressure_pa <= phi) {
+            return bad(
+                i,
+                "pressure_Pa",
+                short_number(r.pressure_pa),
+                pressure_reason(r.pressure_pa, lim.pressure_pa),
+            );
+        }
+        if r.speed_mps.abs() > lim.max_speed_mps {
+            return bad(
+                i,
+                "speed_mps",
+                short_number(r.speed_mps),
+                format!(
+                    "beyond the tire's speed rating {:.1} m/s ({:.0} km/h); km/h instead of m/s? \
+(the rating is an option, e.g. --max-speed-mps)",
+                    lim.max_speed_mps,
+                    lim.max_speed_mps * 3.6
+                ),
+            );
+        }
+        let (flo, fhi) = lim.freq_hz;
+        if !(r.freq_hz >= flo && r.freq_hz <= fhi) {
+            return bad(
+                i,
+                "freq_Hz",
+                short_number(r.freq_hz),
+                format!("outside {flo}..{fhi} Hz, the band of a tire's structural modes"),
+            );
+        }
+        if let Some(n) = r.n {
+            if n > lim.max_n {
+                return bad(
+                    i,
+                    "n",
+                    n.to_string(),
+                    if (lim.max_n as usize) < MAX_HARMONICS {
+                        format!(
+                            "above the model's highest harmonic {} (raise --harmonics, at most {MAX_HARMONICS})",
+                            lim.max_n
+                        )
+                    } else {
+                        format!("above {}, the highest harmonic ringtire handles", lim.max_n)
+                    },
+                );
+            }
+        }
+        if let Some(z) = r.damping_ratio {
+            if z > HIGH_DAMPING_RATIO {
+                warnings.push(Warning {
+                    at: at(i),
+                    message: format!(
+                        "damping_ratio = {z} is unusually high for a tire mode (> {HIGH_DAMPING_RATIO})"
+                    ),
+                });
+            }
+        }
+    }
+    // Family 2 (anti-phase) lies above family 1 (in phase) at the same n, operating point and
+    // direction (Eq. 39: the anti-phase branch adds the belt-sidewall springs). One pass keeps,
+    // per key, the highest family-1 and the lowest family-2 row.
+    type Key = (u64, u64, u32, i8);
+    let mut extremes: std::collections::HashMap<Key, (Option<usize>, Option<usize>)> =
+        std::collections::HashMap::new();
+    for (i, r) in rows.iter().enumerate() {
+        let (Some(n), Some(fam @ (1 | 2))) = (r.n, r.family) else {
+            continue;
+        };
+        let key = (
+            r.pressure_pa.to_bits(),
+            r.speed_mps.to_bits(),
+            n,
+            r.direction,
+        );
+        let e = extremes.entry(key).or_default();
+        if fam == 1 {
+            if e.0.is_none_or(|j| rows[j].freq_hz < r.freq_hz) {
+                e.0 = Some(i);
+            }
+        } else if e.1.is_none_or(|j| rows[j].freq_hz > r.freq_hz) {
+            e.1 = Some(i);
+        }
+    }
+    let mut swapped: Vec<(usize, usize)> = extremes
+        .values()
+        .filter_map(|e| match *e {
+            (Some(i1), Some(i2)) if rows[i2].freq_hz < rows[i1].freq_hz => Some((i2, i1)),
+            _ => None,
+        })
+        .collect();
+    swapped.sort_unstable();
+    if let Some(&(i2, i1)) = swapped.first() {
+        return bad(
+            i2,
+            "freq_Hz",
+            short_number(rows[i2].freq_hz),
+            format!(
+                "family 2 (anti-phase) below family 1 at {} Hz ({}) for n = {}: family labels 1 and 2 swapped?",
+                rows[i1].freq_hz,
+                at(i1),
+                rows[i2].n.unwrap_or(0)
+            ),
+        );
+    }
+    Ok(warnings)
 }
