@@ -14,6 +14,10 @@
 //! crossover 0.7, mutation 0.1) and [`Method::DeLm`] (differential evolution, then
 //! Levenberg-Marquardt polish on the residual vector).
 //!
+//! Before anything is fitted, the table is checked (`ModalTable::check_plausible` with
+//! [`FitConfig::limits`], n capped at the model's N), the free symbols must be distinct and the
+//! table must have at least one row more than there are free parameters (s² below needs m > p).
+//!
 //! Uncertainty: with J the Jacobian of r in x at the optimum and s² = |r|²/(m − p), the
 //! covariance of x is s² (JᵀJ)⁺ (SVD pseudo-inverse); σ_value = |dvalue/dx| σ_x.
 //! Correlations from the same covariance. A parameter is *unidentifiable* when it has a weight
@@ -28,15 +32,19 @@ use crate::optim::{
 };
 use nalgebra::DMatrix;
 use ringtire::beam::BeamParams;
+use ringtire::error::TableError;
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
 use ringtire::modal::{ModeKey, modes, structural_frequencies};
-use ringtire::modal_table::{ModalRow, ModalTable};
+use ringtire::modal_table::{Limits, MAX_HARMONICS, ModalRow, ModalTable};
 use ringtire::params::{OperatingPoint, TireParams};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use thiserror::Error;
 
 /// Residual of a measured row the model cannot pair (a relative error of 100 %).
 pub const UNMATCHED_PENALTY: f64 = 1.0;
+
+/// Iteration cap of the Jacobian's SVD (a p-column matrix needs a few sweeps per value).
+const SVD_MAX_ITERATIONS: usize = 10_000;
 
 /// Table 1's unknowns (the default free parameters).
 pub const TABLE1_UNKNOWNS: [&str; 6] = ["k_sr1", "k_sr2", "k_st1", "k_st2", "EI", "EsIs"];
@@ -177,6 +185,8 @@ pub struct FitConfig {
     pub frame: Frame,
     pub wheel: WheelBc,
     pub inextensible: bool,
+    /// Plausibility limits of the measured rows (`max_n` is further capped at the model's N).
+    pub limits: Limits,
 }
 
 impl Default for FitConfig {
@@ -196,6 +206,7 @@ impl Default for FitConfig {
             frame: Frame::Fixed,
             wheel: WheelBc::Fixed,
             inextensible: true,
+            limits: Limits::default(),
         }
     }
 }
@@ -232,6 +243,28 @@ pub enum FitError {
     Param(String),
     #[error("the fitted model pairs none of the measured rows (check n, family, direction labels)")]
     NoMatch,
+    /// The table holds a row that cannot be a tire measurement.
+    #[error(transparent)]
+    Table(#[from] TableError),
+    /// Fewer usable rows than the fit needs.
+    #[error(
+        "the modal table has {rows} usable row(s); fitting {free} free parameter(s) needs at least {needed} \
+(one more than the free parameters, for the residual variance of the uncertainties)"
+    )]
+    TooFewRows {
+        rows: usize,
+        free: usize,
+        needed: usize,
+    },
+    /// A symbol named twice among the free parameters.
+    #[error("free parameter `{0}` is given twice")]
+    DuplicateFree(String),
+    /// The model's highest harmonic is above [`MAX_HARMONICS`].
+    #[error("harmonics = {0}: at most {MAX_HARMONICS}")]
+    Harmonics(usize),
+    /// The uncertainty analysis met non-finite numbers or did not converge.
+    #[error("uncertainty analysis: {0}")]
+    Numerics(String),
 }
 
 /// The objective: parameters → predictions → residuals. Counts its evaluations.
@@ -254,6 +287,19 @@ impl<'a> Objective<'a> {
         spec: &'a FitSpec,
         cfg: &FitConfig,
     ) -> Result<Self, FitError> {
+        if spec.harmonics > MAX_HARMONICS {
+            return Err(FitError::Harmonics(spec.harmonics));
+        }
+        let limits = Limits {
+            max_n: cfg.limits.max_n.min(spec.harmonics as u32),
+            ..cfg.limits.clone()
+        };
+        table.check_plausible(&limits)?;
+        for (k, fp) in spec.free.iter().enumerate() {
+            if spec.free[..k].iter().any(|q| q.symbol == fp.symbol) {
+                return Err(FitError::DuplicateFree(fp.symbol.clone()));
+            }
+        }
         let rows: Vec<ModalRow> = table
             .rows
             .iter()
@@ -262,6 +308,14 @@ impl<'a> Objective<'a> {
             .collect();
         if rows.is_empty() {
             return Err(FitError::EmptyTable);
+        }
+        let needed = spec.free.len() + 1;
+        if rows.len() < needed {
+            return Err(FitError::TooFewRows {
+                rows: rows.len(),
+                free: spec.free.len(),
+                needed,
+            });
         }
         let mut groups: Vec<(OperatingPoint, Vec<usize>)> = Vec::new();
         for (i, r) in rows.iter().enumerate() {
@@ -529,13 +583,25 @@ fn summarize(obj: &Objective, x: &[f64], cfg: &FitConfig) -> Result<FitResult, F
     let rel = obj.residuals(x, &mut r);
     let p = x.len();
     let j = &lm0.jacobian;
+    if !j.iter().chain(&r).all(|v| v.is_finite()) {
+        return Err(FitError::Numerics(
+            "non-finite residuals or Jacobian at the optimum".into(),
+        ));
+    }
     let ss: f64 = r.iter().map(|v| v * v).sum();
     let dof = nres.saturating_sub(p);
     let s2 = if dof > 0 { ss / dof as f64 } else { f64::NAN };
     // Column-scaled SVD for identifiability and the pseudo-inverse.
     let colnorm: Vec<f64> = (0..p).map(|k| j.column(k).norm().max(1e-300)).collect();
     let js = DMatrix::from_fn(nres, p, |i, k| j[(i, k)] / colnorm[k]);
-    let svd = js.svd(false, true);
+    // Bounded: a matrix the iteration cannot reduce is an error, not a hang.
+    let svd = js
+        .try_svd(false, true, f64::EPSILON, SVD_MAX_ITERATIONS)
+        .ok_or_else(|| {
+            FitError::Numerics(format!(
+                "SVD of the Jacobian did not converge in {SVD_MAX_ITERATIONS} iterations"
+            ))
+        })?;
     let smax = svd.singular_values.max();
     let mut unident = vec![false; p];
     let mut cov_s = DMatrix::<f64>::zeros(p, p);

@@ -220,3 +220,96 @@ fn damping_residuals_fit_modal_damping_ratio() {
     let (_, z, _) = &r.values[0];
     assert!((z / 0.035 - 1.0).abs() < 1e-3, "zeta = {z}");
 }
+
+/// EsIs alone, log-scale around the GL073A value.
+fn esis_spec() -> FitSpec {
+    FitSpec {
+        free: vec![FreeParam::decade_around(&TireParams::gl073a(), "EsIs").unwrap()],
+        model: ModelKind::Ring,
+        method: Method::DeLm,
+        seed: 1,
+        harmonics: 8,
+    }
+}
+
+#[test]
+fn tables_the_fit_cannot_stand_behind_are_refused() {
+    use ringtire_ident::fit::FitError;
+    let base = TireParams::gl073a();
+    let good = model_table(&base, &[nominal()]);
+    // One row cannot carry six parameters and their uncertainties: the error says how many.
+    let one = ModalTable {
+        rows: good.rows[..1].to_vec(),
+    };
+    let e = fit(&base, &one, &FitSpec::table1(&base).unwrap(), None).unwrap_err();
+    assert_eq!(
+        e,
+        FitError::TooFewRows {
+            rows: 1,
+            free: 6,
+            needed: 7
+        }
+    );
+    assert!(e.to_string().contains("at least 7"));
+    // The same symbol twice.
+    let mut spec = esis_spec();
+    spec.free.push(spec.free[0].clone());
+    assert_eq!(
+        fit(&base, &good, &spec, None).unwrap_err(),
+        FitError::DuplicateFree("EsIs".into())
+    );
+    // More harmonics than any tool handles.
+    let spec = FitSpec {
+        harmonics: 100_000,
+        ..esis_spec()
+    };
+    assert!(matches!(
+        fit(&base, &good, &spec, None),
+        Err(FitError::Harmonics(100_000))
+    ));
+    // Rows the model cannot hold (n above its N) and subnormal frequencies: refused by the
+    // table checks, naming the row.
+    for (k, mutate) in [
+        (
+            3usize,
+            (|r: &mut ringtire::modal_table::ModalRow| r.n = Some(9)) as fn(&mut _),
+        ),
+        (5, |r| r.freq_hz = 1e-310),
+        (0, |r| r.pressure_pa = 0.8),
+    ] {
+        let mut t = good.clone();
+        mutate(&mut t.rows[k]);
+        let e = fit(&base, &t, &esis_spec(), None).unwrap_err();
+        assert!(
+            matches!(e, FitError::Table(_))
+                && e.to_string().starts_with(&format!("row {}:", k + 1)),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn subnormal_and_huge_frequencies_end_with_a_result_or_an_error() {
+    // With the table checks opened wide, the optimisers and the SVD still see the raw numbers:
+    // every stage is iteration-bounded, so each case ends (no hang), with an error or a result
+    // whose numbers are what they are (no panic). Bounded by construction: DE generations, LM
+    // iterations and the SVD's iteration cap.
+    use ringtire::modal_table::Limits;
+    use ringtire_ident::fit::{FitConfig, fit_with};
+    let base = TireParams::gl073a();
+    let cfg = FitConfig {
+        limits: Limits {
+            freq_hz: (0.0, f64::MAX),
+            ..Limits::default()
+        },
+        ..FitConfig::default()
+    };
+    for f in [1e-310, 5e-324, 1e300, f64::MAX] {
+        let mut t = model_table(&base, &[nominal()]);
+        t.rows[2].freq_hz = f;
+        match fit_with(&base, &t, &esis_spec(), &cfg, None) {
+            Ok(r) => assert!(r.values.len() == 1, "{f}"),
+            Err(e) => assert!(!e.to_string().is_empty(), "{f}"),
+        }
+    }
+}
