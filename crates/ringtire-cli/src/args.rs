@@ -107,6 +107,29 @@ fn parse_set(s: &str) -> Result<(String, f64), String> {
     Ok((k.to_string(), v))
 }
 
+/// `--harmonics N` of `frf` and `fit`: 0..=MAX_HARMONICS, so the per-harmonic work is bounded.
+fn parse_harmonics(s: &str) -> Result<usize, String> {
+    use ringtire::modal_table::MAX_HARMONICS;
+    let n: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a non-negative integer"))?;
+    if n > MAX_HARMONICS {
+        return Err(format!(
+            "{n} harmonics: at most {MAX_HARMONICS} (structural tire modes below 10 kHz have n of a few tens)"
+        ));
+    }
+    Ok(n)
+}
+
+/// `--max-speed-mps`: a positive, finite speed.
+fn parse_speed_rating(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("`{s}`: expected a positive speed in m/s")),
+    }
+}
+
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModelKind {
     /// Full extensible ring model, per-harmonic eigen-analysis (D§5-6).
@@ -258,11 +281,13 @@ pub struct FrfArgs {
     pub zeta: Option<f64>,
     #[arg(long, value_enum, default_value = "fixed")]
     pub wheel: WheelArg,
+    /// Highest circumferential harmonic n of the model (at most 200).
     #[arg(
         long,
         value_name = "N",
         allow_negative_numbers = true,
-        default_value_t = 8
+        default_value_t = 8,
+        value_parser = parse_harmonics
     )]
     pub harmonics: usize,
     /// Output directory for frf.csv and plots; without it the CSV goes to stdout.
@@ -394,6 +419,7 @@ pub enum FitModel {
 #[derive(Args, Debug)]
 pub struct FitArgs {
     /// Measured modal table CSV (pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio).
+    /// Without --params, the tire of its `# tire: FILE` line is fitted (path relative to the table).
     pub table: PathBuf,
     #[command(flatten)]
     pub p: ParamArgs,
@@ -406,16 +432,26 @@ pub struct FitArgs {
     pub model: FitModel,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Highest circumferential harmonic n of the model (at most 200).
     #[arg(
         long,
         value_name = "N",
         allow_negative_numbers = true,
-        default_value_t = 8
+        default_value_t = 8,
+        value_parser = parse_harmonics
     )]
     pub harmonics: usize,
     /// Write the fitted parameter set as TOML here.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// Frame of the table's frequencies (a sensor on the ground measures `fixed`). Needed when a
+    /// table at non-zero speed has no `# frame:` line; must agree with it otherwise.
+    #[arg(long, value_enum, value_name = "FRAME")]
+    pub frame: Option<FrameArg>,
+    /// Speed rating in m/s: rows faster than this are refused as implausible. Default 83.33
+    /// (300 km/h).
+    #[arg(long, value_name = "MPS", value_parser = parse_speed_rating)]
+    pub max_speed_mps: Option<f64>,
     #[arg(long)]
     pub json: bool,
 }
@@ -434,6 +470,14 @@ pub struct DiagnoseArgs {
     pub out: PathBuf,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Frame of the table's frequencies (a sensor on the ground measures `fixed`). Needed when a
+    /// table at non-zero speed has no `# frame:` line; must agree with it otherwise.
+    #[arg(long, value_enum, value_name = "FRAME")]
+    pub frame: Option<FrameArg>,
+    /// Speed rating in m/s: rows faster than this are refused as implausible. Default 83.33
+    /// (300 km/h).
+    #[arg(long, value_name = "MPS", value_parser = parse_speed_rating)]
+    pub max_speed_mps: Option<f64>,
     #[arg(long)]
     pub json: bool,
 }

@@ -5,9 +5,11 @@ use std::time::Duration;
 
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
+use ringtire::Frame;
+use ringtire::modal_table::{Limits, TableFile, Warning};
 use ringtire::params::TireParams;
 
-use crate::args::ParamArgs;
+use crate::args::{FrameArg, ParamArgs};
 
 /// Loads `--params FILE` (default: the bundled GL073A set) and applies every `--set SYMBOL=VALUE`
 /// in order. Errors name the file (with the TOML line) or the symbol.
@@ -25,6 +27,74 @@ pub fn load_with(file: Option<&Path>, set: &[(String, f64)]) -> Result<TireParam
             .with_context(|| format!("--set {sym}={v}"))?;
     }
     Ok(p)
+}
+
+/// The tire of a measured table and a name for it: `--params` when given, else the table's
+/// `# tire: FILE` (relative to the table's folder), else the bundled GL073A with a warning (the
+/// data do not say which tire they are). `--set` applies on top in every case. Which tire was
+/// taken goes to `notes` (stderr lines, printed once every check has passed).
+pub fn params_for_table(
+    a: &ParamArgs,
+    table: Option<&TableFile>,
+    data: &Path,
+    notes: &mut Vec<String>,
+) -> Result<(TireParams, String)> {
+    let stem = |f: &Path| {
+        f.file_stem()
+            .map_or("tire".to_string(), |s| s.to_string_lossy().into_owned())
+    };
+    if let Some(f) = a.params.as_deref() {
+        return Ok((load_params(a)?, stem(f)));
+    }
+    if let Some((t, tire)) = table.and_then(|t| t.tire_path().map(|p| (t, p))) {
+        let p = load_with(Some(&tire), &a.set).with_context(|| {
+            format!(
+                "{}:{}: the tire named by `# tire:`",
+                t.file, t.meta.tire_line
+            )
+        })?;
+        notes.push(format!(
+            "using the tire {} named by {}:{}",
+            tire.display(),
+            t.file,
+            t.meta.tire_line
+        ));
+        return Ok((p, stem(&tire)));
+    }
+    notes.push(format!(
+        "warning: no --params given and {} does not say which tire it is (no `# tire: FILE` line): \
+using the bundled GL073A parameters",
+        data.display()
+    ));
+    Ok((load_params(a)?, "GL073A".to_string()))
+}
+
+/// Reads a measured modal table and refuses it (`file:line`) when a row cannot be a tire
+/// measurement; the warnings about unusual rows are appended to `notes`.
+pub fn read_plausible_table(
+    path: &Path,
+    limits: &Limits,
+    notes: &mut Vec<String>,
+) -> Result<TableFile> {
+    let t = TableFile::from_csv_file(path)?;
+    let w: Vec<Warning> = t.check_plausible(limits)?;
+    notes.extend(w.iter().map(|w| format!("warning: {w}")));
+    Ok(t)
+}
+
+/// Core frame of a `--frame` option.
+pub fn frame_of(f: Option<FrameArg>) -> Option<Frame> {
+    f.map(|f| match f {
+        FrameArg::Fixed => Frame::Fixed,
+        FrameArg::Rotating => Frame::Rotating,
+    })
+}
+
+/// Prints the collected notes (`warning: ...` and others) on stderr.
+pub fn print_notes(notes: &[String]) {
+    for n in notes {
+        eprintln!("{n}");
+    }
 }
 
 /// A bar on stderr; indicatif hides it when stderr is not a terminal (tests, CI logs).

@@ -11,20 +11,35 @@ mod args;
 mod cmd;
 mod common;
 
+/// The stream and OS error of a failed `print!`/`println!` (or `eprint!`): std reports a write error on the
+/// standard streams (closed pipe, full disk) by panicking with "failed printing to stdout: ...".
+fn stream_failure(payload: &(dyn std::any::Any + Send)) -> Option<String> {
+    let msg = payload
+        .downcast_ref::<String>()
+        .map(String::as_str)
+        .or_else(|| payload.downcast_ref::<&str>().copied())?;
+    ["stdout", "stderr"].iter().find_map(|stream| {
+        msg.strip_prefix(&format!("failed printing to {stream}: "))
+            .map(|os| format!("{stream}: {os}"))
+    })
+}
+
+/// One `error: ...` line on stderr; a stderr that cannot be written to is ignored (the exit code
+/// still says it failed).
+fn report(msg: &str) -> ExitCode {
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr(), "error: {}", msg.replace('\n', " "));
+    ExitCode::from(1)
+}
+
 fn main() -> ExitCode {
-    // `ringtire modes | head`: a closed stdout makes println! panic; end quietly like other tools.
+    // Every subcommand prints with print!/println!; a failed write to stdout is caught here, once
+    // for all of them, and reported as an error (exit 1) instead of std's panic message.
     let default_hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        let msg = info
-            .payload()
-            .downcast_ref::<String>()
-            .map(String::as_str)
-            .or_else(|| info.payload().downcast_ref::<&str>().copied())
-            .unwrap_or("");
-        if msg.contains("Broken pipe") {
-            std::process::exit(141); // 128 + SIGPIPE, what a shell reports for a closed pipe
+        if stream_failure(info.payload()).is_none() {
+            default_hook(info);
         }
-        default_hook(info);
     }));
     let cli = match args::Cli::try_parse() {
         Ok(c) => c,
@@ -33,7 +48,9 @@ fn main() -> ExitCode {
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
                 || e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
             {
-                let _ = e.print();
+                if let Err(w) = e.print() {
+                    return report(&format!("cannot write to stdout: {w}"));
+                }
                 return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
                     ExitCode::from(2)
                 } else {
@@ -43,17 +60,26 @@ fn main() -> ExitCode {
             // One line: clap's first line already starts with "error: ".
             let text = e.render().to_string();
             let first = text.lines().next().unwrap_or("error: bad command line");
-            eprintln!("{first} (see `ringtire --help`)");
+            use std::io::Write as _;
+            let _ = writeln!(std::io::stderr(), "{first} (see `ringtire --help`)");
             return ExitCode::from(2);
         }
     };
-    match cmd::run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            // `{:#}` joins the context chain on one line: "reading X: line 3: ...".
-            let msg = format!("{e:#}").replace('\n', " ");
-            eprintln!("error: {msg}");
-            ExitCode::from(1)
-        }
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        cmd::run(cli)?;
+        // Output still buffered (a last line without newline) must reach its file too.
+        use std::io::Write as _;
+        std::io::stdout()
+            .flush()
+            .map_err(|e| anyhow::anyhow!("cannot write to stdout: {e}"))
+    }));
+    match run {
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        // `{:#}` joins the context chain on one line: "reading X: line 3: ...".
+        Ok(Err(e)) => report(&format!("{e:#}")),
+        Err(payload) => match stream_failure(payload.as_ref()) {
+            Some(what) => report(&format!("cannot write to {what}")),
+            None => std::panic::resume_unwind(payload),
+        },
     }
 }

@@ -7,7 +7,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use ringtire::TireParams;
+use ringtire::modal_table::{DEFAULT_MAX_SPEED_MPS, Limits, TableFile};
+use ringtire::{Frame, TireParams};
 use ringtire_diagnose::frf::measured_from_frfs;
 use ringtire_diagnose::{DiagnoseOptions, Measured, TireModel, diagnose};
 use ringtire_ident::ema::EmaOptions;
@@ -70,17 +71,29 @@ fn from_frfs(paths: &[PathBuf]) -> Result<Measured> {
 const FRF_DEFAULT_NOISE: f64 = 0.002;
 
 /// The measured data: a modal-table CSV, one FRF file, or a directory of FRF files; `true` when
-/// the data came from FRFs.
-fn load_measured(path: &Path) -> Result<(Measured, bool)> {
+/// the data came from FRFs. A table is refused when a row cannot be a tire measurement (its
+/// warnings go to `notes`) and comes back with its `# tire:` / `# frame:` markers.
+fn load_measured(
+    path: &Path,
+    limits: &Limits,
+    notes: &mut Vec<String>,
+) -> Result<(Measured, bool, Option<TableFile>)> {
     if path.is_dir() {
-        return Ok((from_frfs(&frf_files(path)?)?, true));
+        return Ok((from_frfs(&frf_files(path)?)?, true, None));
     }
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    match Measured::from_csv_str(&text, &path.display().to_string()) {
-        Ok(m) => Ok((m, false)),
+    let file = path.display().to_string();
+    if let Ok(t) = TableFile::from_csv_str(&text, &file) {
+        let w = t.check_plausible(limits)?;
+        notes.extend(w.iter().map(|w| format!("warning: {w}")));
+        let m = Measured::from_csv_str(&text, &file)?;
+        return Ok((m, false, Some(t)));
+    }
+    match Measured::from_csv_str(&text, &file) {
+        Ok(m) => Ok((m, false, None)),
         Err(table_err) => from_frfs(&[path.to_path_buf()])
-            .map(|m| (m, true))
+            .map(|m| (m, true, None))
             .map_err(|frf_err| {
                 anyhow::anyhow!(
                     "{} is neither a modal table ({table_err}) nor an FRF file ({frf_err:#})",
@@ -91,8 +104,31 @@ fn load_measured(path: &Path) -> Result<(Measured, bool)> {
 }
 
 pub fn run(a: &DiagnoseArgs) -> Result<()> {
-    let params = common::load_params(&a.p)?;
-    let (measured, from_frf) = load_measured(&a.data)?;
+    let mut notes = Vec::new();
+    let limits = Limits {
+        max_speed_mps: a.max_speed_mps.unwrap_or(DEFAULT_MAX_SPEED_MPS),
+        ..Limits::default()
+    };
+    let (measured, from_frf, table) = load_measured(&a.data, &limits, &mut notes)?;
+    // The diagnosis model predicts fixed-frame frequencies at speed (what a ground sensor sees).
+    let frame = match &table {
+        Some(t) => t.resolve_frame(common::frame_of(a.frame), "--frame")?,
+        None => common::frame_of(a.frame).unwrap_or(Frame::Fixed),
+    };
+    if frame == Frame::Rotating && measured.rows.iter().any(|r| r.speed_mps != 0.0) {
+        anyhow::bail!(
+            "{}: rotating-frame frequencies at non-zero speed: the diagnosis compares fixed-frame \
+frequencies (what a sensor on the ground measures)",
+            a.data.display()
+        );
+    }
+    let (params, name) = common::params_for_table(&a.p, table.as_ref(), &a.data, &mut notes)?;
+    if let Some(s) = a.noise {
+        // The diagnosis's own range, checked before the notes so the error stays one line.
+        if !(s > 0.0 && s < 0.5) {
+            anyhow::bail!("--noise = {s}: must be a relative 1-sigma in (0, 0.5)");
+        }
+    }
     // Frequencies identified from one FRF set scatter far less than the same tyre between tests
     // (temperature, mounting); estimating the noise from such residuals would let any cause
     // absorb identification bias (e.g. damped vs undamped frequency, ζ²/2 ≈ 2e-4). Without
@@ -112,13 +148,9 @@ pub fn run(a: &DiagnoseArgs) -> Result<()> {
         seed: a.seed,
         ..DiagnoseOptions::default()
     };
-    let sp = common::spinner("diagnosing (baseline fit, cause catalogue, held-out test)");
-    let name =
-        a.p.params
-            .as_deref()
-            .and_then(|f| f.file_stem())
-            .map_or("GL073A".to_string(), |s| s.to_string_lossy().into_owned());
     let base = model_from(&params, &name)?;
+    common::print_notes(&notes);
+    let sp = common::spinner("diagnosing (baseline fit, cause catalogue, held-out test)");
     let r = diagnose(&measured, &base, &opts);
     sp.finish_and_clear();
     let r = r.with_context(|| format!("diagnosing {}", a.data.display()))?;

@@ -1,9 +1,11 @@
 //! `ringtire fit`: identify tire parameters from a measured modal table with
-//! `ringtire_ident::fit` (the paper's GA, or DE + Levenberg-Marquardt).
+//! `ringtire_ident::fit` (the paper's GA, or DE + Levenberg-Marquardt). The table is refused
+//! when a row cannot be a tire measurement; its `# tire:` and `# frame:` lines say which tire
+//! and which frame the data are (`--params` / `--frame` otherwise).
 
 use anyhow::{Context, Result, bail};
-use ringtire::modal_table::ModalTable;
-use ringtire_ident::fit::{FitSpec, FreeParam, Method, ModelKind, fit};
+use ringtire::modal_table::{DEFAULT_MAX_SPEED_MPS, Limits};
+use ringtire_ident::fit::{FitConfig, FitSpec, FreeParam, Method, ModelKind, Objective, fit_with};
 
 use crate::args::{FitArgs, FitMethod, FitModel};
 use crate::common;
@@ -35,18 +37,33 @@ pub fn parse_free(s: &str) -> Result<FreeParam> {
 }
 
 pub fn run(a: &FitArgs) -> Result<()> {
-    let base = common::load_params(&a.p)?;
-    let table = ModalTable::from_csv_file(&a.table)?;
+    // Every check before any output: errors are one line, notes follow once all passed.
+    let mut notes = Vec::new();
+    let free = a
+        .free
+        .iter()
+        .map(|s| parse_free(s))
+        .collect::<Result<Vec<_>>>()?;
+    for (k, f) in free.iter().enumerate() {
+        if free[..k].iter().any(|g| g.symbol == f.symbol) {
+            bail!("--free {}: the symbol is given twice", f.symbol);
+        }
+    }
+    let limits = Limits {
+        max_speed_mps: a.max_speed_mps.unwrap_or(DEFAULT_MAX_SPEED_MPS),
+        max_n: a.harmonics as u32,
+        ..Limits::default()
+    };
+    let file = common::read_plausible_table(&a.table, &limits, &mut notes)?;
+    let frame = file.resolve_frame(common::frame_of(a.frame), "--frame")?;
+    let table = &file.table;
     if table.rows.is_empty() {
         bail!("{}: the modal table has no rows", a.table.display());
     }
+    let (base, _) = common::params_for_table(&a.p, Some(&file), &a.table, &mut notes)?;
     let mut spec = FitSpec::table1(&base).context("default free parameters")?;
-    if !a.free.is_empty() {
-        spec.free = a
-            .free
-            .iter()
-            .map(|s| parse_free(s))
-            .collect::<Result<_>>()?;
+    if !free.is_empty() {
+        spec.free = free;
         for f in &spec.free {
             base.get_symbol(&f.symbol)
                 .with_context(|| format!("--free {}", f.symbol))?;
@@ -62,6 +79,15 @@ pub fn run(a: &FitArgs) -> Result<()> {
     };
     spec.seed = a.seed;
     spec.harmonics = a.harmonics;
+    let cfg = FitConfig {
+        frame,
+        limits,
+        ..FitConfig::default()
+    };
+    // The fit's own checks (row count, bounds) before the notes, so an error stays one line.
+    Objective::new(&base, table, &spec, &cfg)
+        .with_context(|| format!("fitting {}", a.table.display()))?;
+    common::print_notes(&notes);
     // Generations of the chosen optimiser (ident's defaults: GA 1000, DE 120) for the bar.
     let gens = if spec.method == Method::Ga { 1000 } else { 120 };
     let pb = common::progress(gens, "fit");
@@ -69,7 +95,7 @@ pub fn run(a: &FitArgs) -> Result<()> {
         pb.set_position(g as u64);
         pb.set_message(format!("objective {best:.3e}"));
     };
-    let r = fit(&base, &table, &spec, Some(&cb));
+    let r = fit_with(&base, table, &spec, &cfg, Some(&cb));
     pb.finish_and_clear();
     let r = r.with_context(|| format!("fitting {}", a.table.display()))?;
     if let Some(out) = &a.out {

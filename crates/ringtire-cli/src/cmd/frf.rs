@@ -195,7 +195,13 @@ pub fn run(a: &FrfArgs) -> Result<()> {
     let res = res?;
     let csv = to_csv(&res);
     if let Some(path) = &a.export_uff {
-        export_uff(&params, &req, a.noise, a.seed, path)?;
+        // The tire is named only when it is exactly the file (no --set/--zeta on top of it).
+        let tire =
+            a.p.params
+                .as_deref()
+                .filter(|_| a.p.set.is_empty() && a.zeta.is_none());
+        let header = uff_header(tire, path)?;
+        export_uff(&params, &req, a.noise, a.seed, path, &header)?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(dir) = &a.out {
@@ -252,6 +258,7 @@ pub fn export_uff(
     noise: f64,
     seed: u64,
     path: &Path,
+    header: &str,
 ) -> Result<()> {
     use ringtire_ident::frf::{Direction, Point, Quantity, Ring};
     use ringtire_ident::synth::{add_noise, ring_points, synthesize};
@@ -282,5 +289,55 @@ pub fn export_uff(
     if noise > 0.0 {
         add_noise(&mut set, noise, seed);
     }
-    common::write_file(path, &ringtire_ident::io::write_uff_ascii(&set))
+    let mut text = header.to_string();
+    text.push_str(&ringtire_ident::io::write_uff_ascii(&set));
+    common::write_file(path, &text)
+}
+
+/// UFF dataset 151 (header) that says what the data are, in the markers of the modal-table
+/// format: model file name `tire: FILE` (relative to the UFF's folder when it lies below it;
+/// left out when there is no file or it does not fit the 80-character field) and description
+/// `frame: fixed` (the synthetic sensors are on the ground). Readers that do not know dataset
+/// 151 skip it.
+pub fn uff_header(tire: Option<&Path>, uff: &Path) -> Result<String> {
+    let tire_line = match tire {
+        None => String::new(),
+        Some(t) => {
+            let abs =
+                std::fs::canonicalize(t).with_context(|| format!("--params {}", t.display()))?;
+            let dir = uff
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            let rel = std::fs::create_dir_all(dir)
+                .ok()
+                .and_then(|_| std::fs::canonicalize(dir).ok())
+                .and_then(|d| abs.strip_prefix(d).ok().map(Path::to_path_buf))
+                .unwrap_or(abs);
+            let line = format!("tire: {}", rel.display());
+            if line.len() > 80 {
+                eprintln!(
+                    "warning: the tire path {} is too long for the UFF header (80 characters): not recorded",
+                    rel.display()
+                );
+                String::new()
+            } else {
+                line
+            }
+        }
+    };
+    let mut s = String::from("    -1\n   151\n");
+    for field in [
+        tire_line.as_str(),
+        "frame: fixed",
+        "ringtire frf --export-uff",
+    ] {
+        let _ = writeln!(s, "{field:<80}");
+    }
+    let _ = writeln!(s, "{:<10}{:<10}{:>10}{:>10}{:>10}", "", "", 0, 0, 0);
+    let _ = writeln!(s, "{:<20}", "");
+    let _ = writeln!(s, "{:<80}", "ringtire");
+    let _ = writeln!(s, "{:<20}", "");
+    s.push_str("    -1\n");
+    Ok(s)
 }

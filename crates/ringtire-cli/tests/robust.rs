@@ -1,0 +1,357 @@
+//! Garbage in, an error out: plausibility of measured tables before `fit` / `diagnose`, bounded
+//! work, stdout failures, and which tire and frame a table is (`# tire:` / `# frame:`).
+
+mod common;
+use common::*;
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+const HEADER: &str = "pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio";
+
+/// Closed-form modes of `args` (a model table, so every row is a possible measurement).
+fn model_table(dir: &Path, name: &str, args: &[&str]) -> String {
+    let mut a = vec!["modes", "--model", "closed-form"];
+    a.extend_from_slice(args);
+    let out = ok(&a);
+    let p = dir.join(name);
+    std::fs::write(&p, &out.stdout).unwrap();
+    p.display().to_string()
+}
+
+/// The table text with field `col` of data row `row` (0-based, after the header) replaced.
+fn mutate(text: &str, row: usize, col: usize, value: &str) -> String {
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let mut cols: Vec<String> = lines[row + 1].split(',').map(String::from).collect();
+    cols[col] = value.to_string();
+    lines[row + 1] = cols.join(",");
+    lines.join("\n") + "\n"
+}
+
+#[test]
+fn garbage_tables_are_refused_by_fit_and_diagnose_with_the_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = model_table(dir.path(), "good.csv", &["--pressure", "0.4e6,0.6e6,0.8e6"]);
+    let text = std::fs::read_to_string(&good).unwrap();
+    let out = dir.path().join("diag");
+    let out = out.to_str().unwrap();
+    // Swapping family labels 1 <-> 2 of every row.
+    let swapped: String = text
+        .lines()
+        .map(|l| {
+            let mut c: Vec<&str> = l.split(',').collect();
+            if c.len() == 7 && (c[3] == "1" || c[3] == "2") {
+                c[3] = if c[3] == "1" { "2" } else { "1" };
+            }
+            c.join(",") + "\n"
+        })
+        .collect();
+    // Data row 0 is line 2 of the file.
+    for (name, bad, needles) in [
+        ("mpa.csv", mutate(&text, 0, 0, "0.4"), &[":2:", "MPa"][..]),
+        ("bar.csv", mutate(&text, 0, 0, "4"), &[":2:", "bar"]),
+        ("swap.csv", swapped, &[":2:", "swapped"]),
+        (
+            "fast.csv",
+            mutate(&text, 4, 1, "1e6"),
+            &[":6:", "speed_mps"],
+        ),
+        ("hz.csv", mutate(&text, 2, 5, "1e30"), &[":4:", "freq_Hz"]),
+        (
+            "sub.csv",
+            mutate(&text, 2, 5, "1e-310"),
+            &[":4:", "freq_Hz"],
+        ),
+        (
+            "n.csv",
+            mutate(&text, 3, 2, "999999999"),
+            &[":5:", "n = 999999999"],
+        ),
+    ] {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bad).unwrap();
+        let p = p.to_str().unwrap();
+        let mut needles_f = vec![name];
+        needles_f.extend_from_slice(needles);
+        fails(&["fit", p], 1, &needles_f);
+        fails(&["diagnose", p, "--out", out], 1, &needles_f);
+    }
+    // The rating is an option.
+    let fast = dir.path().join("fast.csv");
+    fails(
+        &["fit", fast.to_str().unwrap(), "--max-speed-mps", "0"],
+        2,
+        &["--max-speed-mps"],
+    );
+}
+
+#[test]
+fn too_few_rows_duplicate_symbols_and_harmonic_caps_are_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = model_table(dir.path(), "good.csv", &[]);
+    let text = std::fs::read_to_string(&good).unwrap();
+    let one = dir.path().join("one.csv");
+    std::fs::write(&one, text.lines().take(2).collect::<Vec<_>>().join("\n")).unwrap();
+    // Six default free parameters need seven rows; one free parameter needs two.
+    fails(
+        &["fit", one.to_str().unwrap()],
+        1,
+        &["1 usable row", "at least 7"],
+    );
+    fails(
+        &["fit", one.to_str().unwrap(), "--free", "EsIs:5:200:log"],
+        1,
+        &["at least 2"],
+    );
+    fails(
+        &["fit", &good, "--free", "EI:10:100", "--free", "EI:20:200"],
+        1,
+        &["--free EI", "twice"],
+    );
+    for cmd in ["fit", "frf"] {
+        let mut a = vec![cmd];
+        if cmd == "fit" {
+            a.push(&good);
+        }
+        a.extend_from_slice(&["--harmonics", "100000"]);
+        fails(&a, 2, &["--harmonics", "at most 200"]);
+    }
+    // n above the fit's N is named with the option that would hold it.
+    let n9 = dir.path().join("n9.csv");
+    std::fs::write(&n9, mutate(&text, 0, 2, "9")).unwrap();
+    fails(
+        &["fit", n9.to_str().unwrap()],
+        1,
+        &["n9.csv:2", "--harmonics"],
+    );
+}
+
+/// A subcommand writing to `/dev/full` (disk full) and to a pipe whose reader is gone.
+fn stdout_fails(args: &[&str]) {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_ringtire"))
+        .args(args)
+        .current_dir(repo())
+        .stdout(full)
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{args:?} to /dev/full: {err}");
+    let last = err.lines().last().unwrap_or("");
+    assert!(
+        last.starts_with("error: cannot write to stdout") && !err.contains("panicked"),
+        "{args:?}: {err}"
+    );
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ringtire"))
+        .args(args)
+        .current_dir(repo())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before anything is written
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{args:?} to a closed pipe: {err}");
+    assert!(
+        err.lines()
+            .last()
+            .unwrap_or("")
+            .starts_with("error: cannot write to stdout")
+            && !err.contains("panicked"),
+        "{args:?}: {err}"
+    );
+}
+
+#[test]
+fn stdout_failures_are_errors_in_every_subcommand() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = model_table(dir.path(), "t.csv", &["--pressure", "0.4e6,0.6e6,0.8e6"]);
+    let uff = dir.path().join("h.uff");
+    ok(&[
+        "frf",
+        "--export-uff",
+        uff.to_str().unwrap(),
+        "--angles-deg",
+        "0",
+        "--df-hz",
+        "10",
+    ]);
+    let diag = dir.path().join("d");
+    for args in [
+        &["modes"][..],
+        &["modes", "--json"],
+        &["params", "default"],
+        &["params", "check", "data/tires/gl073a.toml"],
+        &["frf", "--df-hz", "5"],
+        &["frf", "--df-hz", "5", "--json"],
+        &["ema", uff.to_str().unwrap()],
+        &["fit", &table, "--free", "EsIs:5:200:log"],
+        &["fit", &table, "--free", "EsIs:5:200:log", "--json"],
+        &["diagnose", &table, "--out", diag.to_str().unwrap()],
+        &["pack", "--list-variables"],
+        &[
+            "simulate",
+            "static",
+            "--deflection-m",
+            "0.01",
+            "--json",
+            "--out",
+            diag.to_str().unwrap(),
+        ],
+        &["--help"],
+    ] {
+        stdout_fails(args);
+    }
+}
+
+#[test]
+fn the_tables_tire_is_fitted_and_a_missing_tire_is_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    // "Measured": the truck tyre's own modes. Its EI differs from GL073A's.
+    let truck = data("data/tires/example_truck_315.toml");
+    std::fs::copy(&truck, dir.path().join("tire.toml")).unwrap();
+    let chk = ok(&["params", "check", &truck, "--json"]);
+    let c: serde_json::Value = serde_json::from_str(&chk.stdout).unwrap();
+    let ei_truck = c["symbols"]["EI"].as_f64().unwrap();
+    let plain = model_table(dir.path(), "plain.csv", &["--params", &truck]);
+    let text = std::fs::read_to_string(&plain).unwrap();
+    let marked = dir.path().join("marked.csv");
+    // Relative to the table's folder (the test runs in the repository root).
+    std::fs::write(
+        &marked,
+        format!("# tire: tire.toml\n# frame: fixed\n{text}"),
+    )
+    .unwrap();
+    let free = format!("EI:{}:{}:log", ei_truck / 5.0, ei_truck * 5.0);
+    let fitted = |p: &str| {
+        let o = ok(&["fit", p, "--free", &free, "--json"]);
+        let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+        (v["values"][0]["value"].as_f64().unwrap(), o.stderr)
+    };
+    let (ei, err) = fitted(marked.to_str().unwrap());
+    // The data are the truck model itself: EI comes back to the optimiser's tolerance.
+    assert!((ei / ei_truck - 1.0).abs() < 1e-6, "EI {ei} vs {ei_truck}");
+    assert!(
+        err.contains("tire.toml") && !err.contains("warning"),
+        "{err}"
+    );
+    // Without the marker and without --params: the bundled GL073A, and a warning saying so.
+    let (ei_gl, err) = fitted(&plain);
+    assert!(err.contains("warning: no --params"), "{err}");
+    assert!((ei_gl / ei_truck - 1.0).abs() > 0.05, "{ei_gl}");
+    // --params wins and the warning goes.
+    let o = ok(&["fit", &plain, "--params", &truck, "--free", &free]);
+    assert!(!o.stderr.contains("warning"), "{}", o.stderr);
+    // A marker naming a missing file is an error naming the marker's line.
+    let gone = dir.path().join("gone.csv");
+    std::fs::write(&gone, format!("# tire: nowhere.toml\n{text}")).unwrap();
+    fails(
+        &["fit", gone.to_str().unwrap()],
+        1,
+        &["gone.csv:1", "nowhere.toml"],
+    );
+}
+
+#[test]
+fn a_rolling_table_must_say_its_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = model_table(dir.path(), "roll.csv", &["--speed", "16.6667"]);
+    let text = std::fs::read_to_string(&t).unwrap();
+    let out = dir.path().join("d");
+    let out = out.to_str().unwrap();
+    fails(
+        &["fit", &t, "--free", "EsIs:5:200:log"],
+        1,
+        &["roll.csv:2", "--frame"],
+    );
+    fails(
+        &["diagnose", &t, "--out", out],
+        1,
+        &["roll.csv:2", "--frame"],
+    );
+    let o = ok(&[
+        "fit",
+        &t,
+        "--free",
+        "EsIs:5:200:log",
+        "--frame",
+        "fixed",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+    // `modes` reports fixed-frame frequencies by default: fitted in that frame they are the
+    // model itself.
+    assert!(v["rms_rel_error"].as_f64().unwrap() < 1e-9);
+    // Read as rotating-frame data the same numbers are another tire: a worse fit.
+    let o = ok(&[
+        "fit",
+        &t,
+        "--free",
+        "EsIs:5:200:log",
+        "--frame",
+        "rotating",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+    assert!(v["rms_rel_error"].as_f64().unwrap() > 1e-4);
+    let marked = dir.path().join("marked.csv");
+    std::fs::write(&marked, format!("# frame: fixed\n{text}")).unwrap();
+    let m = marked.to_str().unwrap();
+    ok(&["fit", m, "--free", "EsIs:5:200:log"]);
+    fails(
+        &["fit", m, "--free", "EsIs:5:200:log", "--frame", "rotating"],
+        1,
+        &["marked.csv:1", "--frame rotating"],
+    );
+    fails(
+        &["diagnose", &t, "--frame", "rotating", "--out", out],
+        1,
+        &["rotating-frame"],
+    );
+}
+
+#[test]
+fn the_exported_uff_says_which_tire_and_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let tire = data("data/tires/gl073a.toml");
+    let uff = dir.path().join("h.uff");
+    ok(&[
+        "frf",
+        "--params",
+        &tire,
+        "--export-uff",
+        uff.to_str().unwrap(),
+        "--angles-deg",
+        "0",
+        "--df-hz",
+        "10",
+    ]);
+    let text = std::fs::read_to_string(&uff).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // Dataset 151: model file name and description records.
+    assert_eq!(lines[1].trim(), "151");
+    let canon = std::fs::canonicalize(&tire).unwrap();
+    assert_eq!(lines[2].trim(), format!("tire: {}", canon.display()));
+    assert_eq!(lines[3].trim(), "frame: fixed");
+    // The identification still reads the file.
+    let o = ok(&["ema", uff.to_str().unwrap()]);
+    assert!(o.stdout.starts_with(HEADER));
+    // With --set the data are not that file's tire any more: no tire recorded.
+    ok(&[
+        "frf",
+        "--params",
+        &tire,
+        "--set",
+        "EI=40",
+        "--export-uff",
+        uff.to_str().unwrap(),
+        "--angles-deg",
+        "0",
+    ]);
+    let text = std::fs::read_to_string(&uff).unwrap();
+    assert!(!text.contains("tire:") && text.contains("frame: fixed"));
+}
