@@ -236,6 +236,7 @@ fn derived_lengths_follow_r_and_r_s_unless_set() {
     let p = TireParams::from_toml_str(&text).unwrap();
     assert_eq!(p.l1_m(), 0.6);
     assert_eq!(p.l2_m(), p.geometry.sidewall_radius_m);
+}
 
 /// Valid pressure range of Eq. 47: its ends are where the limiting spring reaches exactly
 /// MIN_STIFFNESS_FRACTION of its p0 value (hand-solved from the linear law), every spring is
