@@ -28,6 +28,7 @@ pub mod linear;
 pub mod model;
 pub mod scenarios;
 pub mod slave;
+pub mod tread;
 
 pub use contact::{ContactParams, Road, RoadProfile};
 pub use error::SimError;
