@@ -34,6 +34,10 @@ pub struct Outputs {
     pub contact_center_m: f64,
     pub deflection_m: f64,
     pub total_energy_j: f64,
+    pub effective_rolling_radius_m: f64,
+    pub longitudinal_slip: f64,
+    pub contact_point_x_m: f64,
+    pub contact_point_z_m: f64,
     pub sensors: [Sensor; N_SENSORS],
 }
 

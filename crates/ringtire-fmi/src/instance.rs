@@ -305,7 +305,13 @@ fn is_hub_output(b: Binding) -> bool {
     match b {
         Binding::Output(f) => !matches!(
             f,
-            OutputField::ContactLength | OutputField::ContactCenter | OutputField::TotalEnergy
+            OutputField::ContactLength
+                | OutputField::ContactCenter
+                | OutputField::TotalEnergy
+                | OutputField::EffectiveRollingRadius
+                | OutputField::LongitudinalSlip
+                | OutputField::ContactPointX
+                | OutputField::ContactPointZ
         ),
         Binding::Sensor(..) => false,
         _ => true,
@@ -327,6 +333,10 @@ fn output_value(o: &Outputs, b: Binding) -> f64 {
             OutputField::ContactCenter => o.contact_center_m,
             OutputField::Deflection => o.deflection_m,
             OutputField::TotalEnergy => o.total_energy_j,
+            OutputField::EffectiveRollingRadius => o.effective_rolling_radius_m,
+            OutputField::LongitudinalSlip => o.longitudinal_slip,
+            OutputField::ContactPointX => o.contact_point_x_m,
+            OutputField::ContactPointZ => o.contact_point_z_m,
         },
         Binding::Sensor(i, f) => {
             let s = &o.sensors[i];

@@ -46,6 +46,8 @@ pub fn slave_config(s: &Setup<TireParams>) -> Result<SlaveConfig, EngineError> {
         points: usize::try_from(s.contact_points)
             .map_err(|_| format!("contact_points = {} must be >= 0", s.contact_points))?,
         window_half_angle_rad: s.window_half_angle_rad,
+        // the FMU exposes no tread shear parameter: the engine's default
+        ..ContactParams::default()
     };
     cfg.road = match &s.road_file {
         None => Road::Flat,
@@ -140,6 +142,10 @@ impl Engine for SimEngine {
             contact_center_m: o.contact_center_m,
             deflection_m: o.deflection_m,
             total_energy_j: o.total_energy_j,
+            effective_rolling_radius_m: o.effective_rolling_radius_m,
+            longitudinal_slip: o.longitudinal_slip,
+            contact_point_x_m: o.contact_point_x_m,
+            contact_point_z_m: o.contact_point_z_m,
             sensors: [Sensor::default(); 16],
         };
         for (d, s) in out.sensors.iter_mut().zip(o.sensors.iter()) {

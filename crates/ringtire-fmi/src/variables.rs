@@ -11,7 +11,7 @@
 //! |---|---|
 //! | Real 1..=13      | inputs (hub motion, hub forces, belt point load, road) |
 //! | Real 20..=25     | simulation parameters (pressure, internal step, load angle, contact) |
-//! | Real 100..=110   | global outputs |
+//! | Real 100..=114   | global outputs |
 //! | Real 200..=215   | `sensor_angle[i]` |
 //! | Real 300..=395   | sensor outputs, `300 + 16·k + (i−1)` for field k |
 //! | Real 500..       | tire parameters by the paper's symbol |
@@ -106,6 +106,10 @@ pub enum OutputField {
     ContactCenter,
     Deflection,
     TotalEnergy,
+    EffectiveRollingRadius,
+    LongitudinalSlip,
+    ContactPointX,
+    ContactPointZ,
 }
 
 /// One field of `ringtire_sim::SensorOutputs`.
@@ -650,7 +654,7 @@ pub fn variables() -> Vec<Var> {
             5,
             "rad/s",
             I::WheelOmega,
-            "wheel spin rate Omega, positive when rolling forward (hub_vx > 0); rolling speed = Omega*R; motion-in mode",
+            "wheel spin rate Omega, positive when rolling forward (hub_vx > 0); free rolling at Omega = hub_vx / effective_rolling_radius (not hub_vx / R); motion-in mode",
         ),
         input(
             "hub_fx",
@@ -767,7 +771,7 @@ pub fn variables() -> Vec<Var> {
             "m/s",
             0.05,
             Binding::Config(ConfigField::ContactSlipRegularisation),
-            "slip velocity at which the regularised friction reaches tanh(1) of mu times the pressure",
+            "not used: friction is limited by the brush tread (tread shear deflection, stick/slide at mu times the pressure), which needs no regularisation; kept so that value references stay stable",
         ),
         fixed_real(
             "contact_window_half_angle",
@@ -853,6 +857,34 @@ pub fn variables() -> Vec<Var> {
             "J",
             O::TotalEnergy,
             "ring kinetic + elastic energy (fixed-frame Hamiltonian) + tread energy",
+        ),
+        output(
+            "effective_rolling_radius",
+            111,
+            "m",
+            O::EffectiveRollingRadius,
+            "effective rolling radius r_e = hub_vx / wheel_omega at which Fx_hub = 0 for the current load and speed (steady brush patch, from the belt surface speed in the contact); R without contact",
+        ),
+        output(
+            "longitudinal_slip",
+            112,
+            "1",
+            O::LongitudinalSlip,
+            "longitudinal slip (wheel_omega * effective_rolling_radius - hub_vx) / |hub_vx|, drive positive (|hub_vx| below 0.1 m/s counts as 0.1 m/s)",
+        ),
+        output(
+            "contact_point_x",
+            113,
+            "m",
+            O::ContactPointX,
+            "contact point (pressure centroid of the road points under the patch) X, forward of the wheel centre, fixed frame; 0 without contact",
+        ),
+        output(
+            "contact_point_z",
+            114,
+            "m",
+            O::ContactPointZ,
+            "contact point (pressure centroid of the road points under the patch) Z relative to the wheel centre, Z up (about minus the loaded radius); 0 without contact",
         ),
     ];
     // Tire parameters from the core's symbol table.

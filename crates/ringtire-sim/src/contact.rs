@@ -1,6 +1,6 @@
-//! Planar road contact: distributed radial tread springs/dampers under the belt, a regularised
-//! Coulomb friction along the road, and the road itself (flat with height and slope, or a
-//! height-vs-distance profile such as a cleat).
+//! Planar road contact: distributed radial tread springs/dampers under the belt, a brush tread
+//! whose shear deflection carries the longitudinal force up to Coulomb friction, and the road
+//! itself (flat with height and slope, or a height-vs-distance profile such as a cleat).
 //!
 //! # Model
 //! The belt is sampled at `points` fixed-frame stations φ_j spread uniformly over
@@ -14,13 +14,17 @@
 //!   (`tread_stiffness_n_per_m2` k_t, `tread_damping_ns_per_m2` c_t). Unilateral: p ≥ 0 always,
 //!   so the road never pulls (no tension), the patch length follows from the deformation, and a
 //!   road that falls away unloads the tyre completely. p acts on the belt along −e_r.
-//! - friction per unit length along the road (X): `f_j = −μ p_j tanh(v_slip,j / v_reg)`, with the
-//!   slip velocity of the belt material against the road
+//! - the slip velocity of the belt material against the road
 //!   `v_slip = v_frame − sinφ (Ω(R + u_r) + u̇_t + Ω ∂u_t/∂φ) + cosφ u̇_r`
-//!   (material derivative; Ω the model spin, v_frame the forward speed of the fixed frame).
+//!   (material derivative; Ω the model spin, v_frame the forward speed of the fixed frame);
+//! - the tread shear force per unit length along the road (X), `f_j = c_px e_j` with the tread
+//!   deflection e_j that the elements passing the station have accumulated, `De/Dt = −v_slip`,
+//!   limited to `|f_j| ≤ μ p_j` (stick and slide, no regularisation): the brush model of
+//!   [`crate::tread`], whose deflection is part of the engine state.
 //!
 //! Station loads are projected on every harmonic with trapezoid weights R·Δφ (virtual work):
-//! `Q_ur,c,n = Σ_j w_j q_r,j cos nφ_j` etc., with `q_r = −p + f cosφ`, `q_t = −f sinφ`.
+//! `Q_ur,c,n = Σ_j w_j q_r,j cos nφ_j` etc., with `q_r = −p + f cosφ`, `q_t = −f sinφ` (the shear
+//! force on the belt lengths of [`crate::tread::effective_lengths`] at the patch ends).
 //!
 //! Road height at a station: `road_height_m + tan(road_slope_rad)·x_j + profile(X_j)` where
 //! `x_j = R cos φ_j` is forward of the wheel centre and `X_j = s + x_j` with the travelled
@@ -44,10 +48,15 @@ pub struct ContactParams {
     pub tread_stiffness_n_per_m2: f64,
     /// Radial tread damping per unit belt length c_t (N·s/m²).
     pub tread_damping_ns_per_m2: f64,
-    /// Friction coefficient μ (-).
+    /// Friction coefficient μ (-): the tread shear force per unit length is limited to μp.
     pub friction_mu: f64,
-    /// Slip velocity at which friction reaches tanh(1) = 76 % of μp (m/s).
+    /// Not used by the contact law (the brush tread's friction limit needs no regularisation,
+    /// [`crate::tread`]); accepted (> 0) so that existing configurations stay valid (m/s).
     pub slip_regularisation_mps: f64,
+    /// Longitudinal tread shear stiffness per unit contact area k_px (N/m³), the brush model's
+    /// bristle stiffness; per unit belt length c_px = k_px·b (b the belt width), which gives
+    /// the slip stiffness C_Fκ = 2·c_px·a² for a patch of half-length a.
+    pub tread_shear_stiffness_n_per_m3: f64,
     /// Number of stations over the contact window (≥ 3).
     pub points: usize,
     /// Half-angle α_w of the station window around φ = −π/2 (rad).
@@ -56,7 +65,12 @@ pub struct ContactParams {
 
 impl Default for ContactParams {
     /// k_t = 2e7 N/m² (a truck-tyre tread of ~20 mm on a 0.35 m wide belt), c_t = 1e4 N·s/m² (≈ 6 % of critical for the wheel-hop on the tread),
-    /// μ = 0.9, v_reg = 0.05 m/s, 64 stations over ±0.5 rad (≈ 10 mm spacing at R = 0.65 m).
+    /// μ = 0.9, v_reg = 0.05 m/s (unused), 64 stations over ±0.5 rad (≈ 10 mm spacing at R = 0.65 m).
+    /// k_px = 4.5e7 N/m³: the shear modulus of tread rubber (G ≈ 0.9 MPa) over an effective depth
+    /// of ≈ 20 mm (tread and undertread; k_px = G/t, the brush model's bristle stiffness), which on the GL073A belt
+    /// (b = 0.35 m) at 0.8 MPa and a 20 mm deflection (F_z ≈ 27 kN) gives a slip stiffness
+    /// C_Fκ ≈ 15·F_z (2 k_px b a² less the carcass' compliance in series), in the 10-20·F_z range
+    /// measured on heavy-truck tyres.
     fn default() -> Self {
         Self {
             enabled: true,
@@ -64,6 +78,7 @@ impl Default for ContactParams {
             tread_damping_ns_per_m2: 1.0e4,
             friction_mu: 0.9,
             slip_regularisation_mps: 0.05,
+            tread_shear_stiffness_n_per_m3: 4.5e7,
             points: 64,
             window_half_angle_rad: 0.5,
         }
@@ -97,6 +112,11 @@ impl ContactParams {
             "contact.friction_mu",
             self.friction_mu,
             self.friction_mu >= 0.0,
+        )?;
+        chk(
+            "contact.tread_shear_stiffness_n_per_m3",
+            self.tread_shear_stiffness_n_per_m3,
+            self.tread_shear_stiffness_n_per_m3 > 0.0,
         )?;
         chk(
             "contact.slip_regularisation_mps",
@@ -396,19 +416,22 @@ pub struct StationLoad {
     pub penetration_m: f64,
     /// Normal pressure p ≥ 0 (N/m).
     pub pressure_n_per_m: f64,
-    /// Load on the belt along e_r, q_r = −p + f cos φ (N/m).
+    /// Normal load on the belt along e_r, −p (N/m); the tread shear force f adds f cos φ along
+    /// e_r and −f sin φ along e_θ ([`crate::tread`]).
     pub radial_n_per_m: f64,
-    /// Load on the belt along e_θ, q_t = −f sin φ (N/m).
-    pub tangential_n_per_m: f64,
+    /// Slip velocity of the belt material against the road v_slip (m/s), which drives the tread
+    /// shear deflection.
+    pub slip_mps: f64,
     /// Tread spring energy ½ k_t δ⁺² (J/m).
     pub energy_j_per_m: f64,
 }
 
 /// The contact law at one station (module docs, "Model"): penetration δ = u_r + gap, its rate
 /// δ̇ = u̇_r − ḣ/sin φ with the road's rise under the station ḣ = h'·v; unilateral pressure
-/// p = max(0, k_t δ + c_t δ̇) where δ > 0, else 0; slip velocity of the belt against the road
-/// v_slip = v − sin φ (Ω(R + u_r) + w) + cos φ u̇_r and the regularised friction
-/// f = −μ p tanh(v_slip/v_reg); loads q_r = −p + f cos φ, q_t = −f sin φ on the belt.
+/// p = max(0, k_t δ + c_t δ̇) where δ > 0, else 0; the normal load −p on the belt; the slip
+/// velocity of the belt against the road v_slip = v − sin φ (Ω(R + u_r) + w) + cos φ u̇_r, which
+/// the tread law ([`crate::tread::station_tread`], a state of the patch) turns into the shear
+/// force.
 ///
 /// This is the law; the engine's contact pass evaluates the same operations lane-wise
 /// (tested equal station by station).
@@ -425,13 +448,12 @@ pub fn station_load(c: &ContactParams, m: &StationMotion, s: &StationState) -> S
     let slip = m.frame_speed_mps
         - s.sin_phi * (m.spin_radps * (m.belt_radius_m + s.belt_ur_m) + s.belt_w_mps)
         + s.cos_phi * s.belt_vr_mps;
-    let friction = -c.friction_mu * pressure * (slip / c.slip_regularisation_mps).tanh();
     let compressed = penetration.max(0.0);
     StationLoad {
         penetration_m: penetration,
         pressure_n_per_m: pressure,
-        radial_n_per_m: -pressure + friction * s.cos_phi,
-        tangential_n_per_m: -friction * s.sin_phi,
+        radial_n_per_m: -pressure,
+        slip_mps: slip,
         energy_j_per_m: 0.5 * c.tread_stiffness_n_per_m2 * compressed * compressed,
     }
 }

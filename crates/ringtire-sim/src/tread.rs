@@ -284,6 +284,164 @@ pub fn rolling_radius(
     }
 }
 
+/// The engine's tread over its station grid: the deflection state and the per-evaluation
+/// arrays (all `n` = station-stride long; stations out of contact carry 0).
+#[derive(Clone, Debug)]
+pub(crate) struct TreadPatch {
+    /// tread deflection per station (m, along +X): the state
+    deflection_m: Vec<f64>,
+    /// stations `live.0..live.1` are the only ones whose deflection may be nonzero
+    live: (usize, usize),
+    /// the deflection after this evaluation (m)
+    next_m: Vec<f64>,
+    /// shear force on the belt per unit length along +X (N/m) and the belt length it acts on
+    /// (m, [`effective_lengths`]), this evaluation
+    force_n_per_m: Vec<f64>,
+    length_m: Vec<f64>,
+    /// belt surface speed per unit wheel spin at the contact stations (m/rad, outputs only)
+    pub(crate) speed_m_per_rad: Vec<f64>,
+    scratch: Vec<f64>,
+}
+
+impl TreadPatch {
+    pub(crate) fn new(n: usize) -> Self {
+        Self {
+            deflection_m: vec![0.0; n],
+            live: (0, 0),
+            next_m: vec![0.0; n],
+            force_n_per_m: vec![0.0; n],
+            length_m: vec![0.0; n],
+            speed_m_per_rad: vec![0.0; n],
+            scratch: vec![0.0; n + 2],
+        }
+    }
+
+    /// Undeflected tread everywhere (reset).
+    pub(crate) fn clear(&mut self) {
+        self.deflection_m.fill(0.0);
+        self.live = (0, 0);
+    }
+
+    /// The deflection state of the first `np` stations (m).
+    pub(crate) fn state(&self, np: usize) -> &[f64] {
+        &self.deflection_m[..np]
+    }
+
+    /// Restore the deflection state of the first stations (m).
+    pub(crate) fn restore(&mut self, e: &[f64]) {
+        self.deflection_m.fill(0.0);
+        self.deflection_m[..e.len()].copy_from_slice(e);
+        self.live = (0, e.len());
+    }
+
+    /// The tread at the contact stations `lo..hi` (none if lo ≥ hi) given this evaluation's
+    /// penetration (m), pressure (N/m) and slip velocity (m/s): the shear force per unit length and its
+    /// belt length, added to the station loads along e_r and e_θ (`load_r`, `load_t`, N: the
+    /// force along +X is cos φ e_r − sin φ e_θ). With `advance_s` = Some(h) the deflection state
+    /// moves on by the sub-step h (material spin `spin` rad/s, station spacing `dphi` rad);
+    /// None evaluates the state as it is (outputs).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn apply(
+        &mut self,
+        delta: &[f64],
+        press: &[f64],
+        slip: &[f64],
+        cos_phi: &[f64],
+        sin_phi: &[f64],
+        weight_m: &[f64],
+        (lo, hi): (usize, usize),
+        spin: f64,
+        dphi: f64,
+        advance_s: Option<f64>,
+        c_px: f64,
+        mu: f64,
+        load_r: &mut [f64],
+        load_t: &mut [f64],
+    ) {
+        let h = advance_s.unwrap_or(0.0);
+        if lo < hi {
+            let st = PatchState {
+                delta,
+                press,
+                vslip: slip,
+            };
+            advance(
+                st,
+                &self.deflection_m,
+                &mut self.next_m,
+                &mut self.force_n_per_m,
+                lo,
+                hi,
+                spin * h / dphi,
+                h,
+                c_px,
+                mu,
+                &mut self.scratch,
+            );
+            let f = &self.force_n_per_m;
+            effective_lengths(
+                delta,
+                press,
+                f,
+                mu,
+                weight_m,
+                lo,
+                hi,
+                spin,
+                &mut self.length_m,
+            );
+            for j in lo..hi {
+                let fl = f[j] * self.length_m[j];
+                load_r[j] += fl * cos_phi[j];
+                load_t[j] = -fl * sin_phi[j];
+            }
+        }
+        if advance_s.is_some() {
+            let (a, b) = self.live;
+            self.deflection_m[a..b].fill(0.0);
+            if lo < hi {
+                self.deflection_m[lo..hi].copy_from_slice(&self.next_m[lo..hi]);
+                self.live = (lo, hi);
+            } else {
+                self.live = (0, 0);
+            }
+        }
+    }
+
+    /// Shear energy ½ f²/c_px over the belt lengths of the stations `lo..hi` of the last
+    /// evaluation (J).
+    pub(crate) fn energy_j(&self, (lo, hi): (usize, usize), c_px: f64) -> f64 {
+        let mut e = 0.0;
+        for j in lo..hi.max(lo) {
+            let f = self.force_n_per_m[j];
+            e += 0.5 * f * f / c_px * self.length_m[j];
+        }
+        e
+    }
+
+    /// [`rolling_radius`] of the last evaluation, with `speed_m_per_rad` filled at the contact
+    /// stations of `delta` (m).
+    pub(crate) fn rolling_radius(
+        &self,
+        delta: &[f64],
+        dphi: f64,
+        forward: bool,
+        fx_tread: f64,
+        c_px: f64,
+    ) -> Option<f64> {
+        let n = delta.len();
+        rolling_radius(
+            delta,
+            &self.speed_m_per_rad[..n],
+            &self.length_m[..n],
+            dphi,
+            forward,
+            fx_tread,
+            c_px,
+        )
+    }
+}
+
 /// The brush model with a parabolic pressure (Fiala): longitudinal force (N) at the theoretical
 /// slip `sigma_x` = (ω r_e − v)/(ω r_e) for shear stiffness `c_px` (N/m²), half patch length `a`
 /// (m), load `fz` (N) and friction `mu`; saturates at μ F_z.

@@ -389,16 +389,19 @@ fn cleat_run_physics_and_snapshot() {
             fz_min < fz0 - 0.02 * fz0,
             "{kmh}: Fz dip {fz_min} vs static {fz0}"
         );
+        // (1.5 % of Fz: with the brush tread sticking, the longitudinal cleat force is the X
+        // component of the cleat's radial load and the tread's adhesion response, 1.9-5.7 % of Fz
+        // here, not μ·ΔFz of a sliding tread)
         assert!(
-            fx_min < fx0 - 0.03 * fz0 && fx_max > fx0 + 0.03 * fz0,
+            fx_min < fx0 - 0.015 * fz0 && fx_max > fx0 + 0.015 * fz0,
             "{kmh}: Fx swing {fx_min}..{fx_max}"
         );
-        // the first significant Fx lobe (beyond 3 % of the static load) is backward: the cleat
+        // the first significant Fx lobe (beyond 1.5 % of the static load) is backward: the cleat
         // entering the front of the patch resists the rolling
         let first = fx[i_in..i_out]
             .iter()
             .map(|f| f - fx0)
-            .find(|d| d.abs() > 0.03 * fz0)
+            .find(|d| d.abs() > 0.015 * fz0)
             .unwrap();
         assert!(
             first < 0.0,
@@ -439,8 +442,8 @@ fn cleat_run_physics_and_snapshot() {
 
 /// Pinned (Fz0, Fz max, Fz min, Fx min, Fx max) in N at 30 and 60 km/h (GL073A defaults, N = 16).
 const SNAPSHOT: [[f64; 5]; 2] = [
-    [18501.0, 21118.0, 17376.0, -1098.3, 895.5],
-    [18498.8, 21666.8, 17585.1, -1178.6, 2020.1],
+    [18501.9, 21085.4, 17317.0, -443.6, 793.6],
+    [18499.7, 21581.2, 17635.1, -356.7, 1052.6],
 ];
 
 /// Pressure step 0.8 → 0.5 MPa on a standing loaded tyre: the matrices are rebuilt (Eq. 47 with

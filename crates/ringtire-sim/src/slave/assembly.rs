@@ -544,6 +544,9 @@ impl TireSlave {
             contact_energy_j: 0.0,
             station_eval_count: 0,
             skip_enabled: true,
+            station_slip_mps: vec![0.0; pp],
+            tread: crate::tread::TreadPatch::new(pp),
+            contact_range: (0, 0),
             blocks,
             cfg,
         }
@@ -554,8 +557,12 @@ impl TireSlave {
         let rho_a = self.cfg.params.belt.mass_per_length_kg_per_m;
         let mut h = self.cfg.internal_step_s;
         if c.enabled {
-            if c.tread_stiffness_n_per_m2 > 0.0 {
-                h = h.min(0.2 / (c.tread_stiffness_n_per_m2 / rho_a).sqrt());
+            // the radial tread spring and the tread shear spring c_px = k_px·b act on the belt
+            // at each station (their sum bounds the station's stiffness in any direction)
+            let c_px = c.tread_shear_stiffness_n_per_m3 * self.cfg.params.geometry.belt_width_m;
+            let k = c.tread_stiffness_n_per_m2 + c_px;
+            if k > 0.0 {
+                h = h.min(0.2 / (k / rho_a).sqrt());
             }
             if c.tread_damping_ns_per_m2 > 0.0 {
                 h = h.min(0.2 * rho_a / c.tread_damping_ns_per_m2);

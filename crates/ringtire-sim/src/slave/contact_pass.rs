@@ -1,9 +1,11 @@
-//! The contact pass of the engine: belt state at the stations → penetration, pressure,
-//! regularised friction → generalised loads q_r, q_t on the belt harmonics. The station law is
-//! evaluated lane-wise (`lanes`, 8 to 24 stations per pass, branch-free); it is the same law,
-//! operation for operation, as the plain per-station [`crate::contact::station_load`], which the
-//! tests of this file compare it against. On the hot path a conservative drift bound skips the
-//! stations that cannot touch.
+//! The contact pass of the engine: belt state at the stations → penetration, pressure and slip
+//! velocity (lane-wise), then the brush tread's shear force at the contact stations
+//! ([`crate::tread`]: deflection carried through the patch, friction-limited) → generalised
+//! loads q_r, q_t on the belt harmonics. The station law is evaluated lane-wise (`lanes`, 8 to
+//! 24 stations per pass, branch-free); it is the same law, operation for operation, as the plain
+//! per-station [`crate::contact::station_load`], which the tests of this file compare it
+//! against; the tread pass is the plain [`crate::tread::advance`] itself. On the hot path a
+//! conservative drift bound skips the stations that cannot touch.
 
 use super::*;
 use crate::contact::Road;
@@ -17,10 +19,6 @@ pub(super) struct Law {
     tread_stiffness_n_per_m2: f64,
     /// radial tread damping per unit belt length c_t (N·s/m²)
     tread_damping_ns_per_m2: f64,
-    /// friction coefficient μ (-)
-    friction_mu: f64,
-    /// 1/v_reg of the friction saturation (s/m)
-    inv_slip_regularisation_s_per_m: f64,
     /// model spin Ω = −wheel spin (rad/s)
     spin_radps: f64,
     /// forward speed of the fixed frame (m/s)
@@ -39,7 +37,7 @@ pub(super) struct Stations<'a> {
     ur_last_m: &'a mut [f64],
     drift_at_m: &'a mut [f64],
     station_load_r_n: &'a mut [f64],
-    station_load_t_n: &'a mut [f64],
+    station_slip_mps: &'a mut [f64],
     station_energy_j: &'a mut [f64],
     gap_m: &'a [f64],
     road_slope: &'a [f64],
@@ -58,8 +56,8 @@ pub(super) struct Stations<'a> {
 
 impl Stations<'_> {
     /// One branch-free pass over the W stations j0..j0 + W (W a multiple of 8, j0 + W ≤
-    /// station_stride): u_r, u̇_r and w, then the bound cache, δ, pressure, slip, tanh and the
-    /// station loads (selects, no branches; lanes that are not candidates keep their state).
+    /// station_stride): u_r, u̇_r and w, then the bound cache, δ, pressure, slip velocity and the
+    /// normal station loads (selects, no branches; lanes that are not candidates keep their state).
     /// AVX-512: trig values by recurrence from the table's cos φ, sin φ rows; AVX2: the same values
     /// from `trig_recurrence`, 8 stations per lane loop; baseline: from the table (its results are
     /// the committed reference; same per-station sums either way, and the same for any W). Returns
@@ -76,7 +74,7 @@ impl Stations<'_> {
             for h in 0..W / kern::LANES {
                 let j = j0 + h * kern::LANES;
                 let (u, v, wv) = kern::trig_tab8::<F>(self.trig_recurrence, pp, j, a_ur, a_vr, a_w);
-                evaluated += self.loads::<F, { kern::LANES }, true>(j, &u, &v, &wv, modal);
+                evaluated += self.loads::<F, { kern::LANES }>(j, &u, &v, &wv, modal);
             }
             return evaluated;
         }
@@ -93,13 +91,12 @@ impl Stations<'_> {
             }
             (u, v, wv)
         };
-        self.loads::<F, W, false>(j0, &u, &v, &wv, modal)
+        self.loads::<F, W>(j0, &u, &v, &wv, modal)
     }
 
-    /// The lane loop at the W stations j0..j0 + W given u_r, u̇_r and w there (`S`: tanh in a
-    /// loop of its own, see [`lanes`]).
+    /// The lane loop at the W stations j0..j0 + W given u_r, u̇_r and w there.
     #[inline(always)]
-    fn loads<const F: bool, const W: usize, const S: bool>(
+    fn loads<const F: bool, const W: usize>(
         &mut self,
         j0: usize,
         u: &[f64; W],
@@ -114,7 +111,7 @@ impl Stations<'_> {
         let ul: &mut [f64; W] = (&mut self.ur_last_m[s.clone()]).try_into().unwrap();
         let da: &mut [f64; W] = (&mut self.drift_at_m[s.clone()]).try_into().unwrap();
         let qr: &mut [f64; W] = (&mut self.station_load_r_n[s.clone()]).try_into().unwrap();
-        let qt: &mut [f64; W] = (&mut self.station_load_t_n[s.clone()]).try_into().unwrap();
+        let vs: &mut [f64; W] = (&mut self.station_slip_mps[s.clone()]).try_into().unwrap();
         let en: &mut [f64; W] = (&mut self.station_energy_j[s.clone()]).try_into().unwrap();
         let g: &[f64; W] = self.gap_m[s.clone()].try_into().unwrap();
         let dh: &[f64; W] = self.road_slope[s.clone()].try_into().unwrap();
@@ -122,8 +119,8 @@ impl Stations<'_> {
         let sp: &[f64; W] = self.station_sin[s.clone()].try_into().unwrap();
         let cp: &[f64; W] = self.station_cos[s.clone()].try_into().unwrap();
         let ww: &[f64; W] = self.station_weight_m[s].try_into().unwrap();
-        lanes::<F, W, S>(
-            u, v, wv, dl, pr, ul, da, qr, qt, en, g, dh, is, sp, cp, ww, self.law, modal,
+        lanes::<W>(
+            u, v, wv, dl, pr, ul, da, qr, vs, en, g, dh, is, sp, cp, ww, self.law, modal,
         )
     }
 }
@@ -163,7 +160,7 @@ fn positive_range(d: &[f64]) -> Option<(usize, usize)> {
 /// (~8 % of the sub-step).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn lanes<const F: bool, const W: usize, const S: bool>(
+fn lanes<const W: usize>(
     u: &[f64; W],
     v: &[f64; W],
     wv: &[f64; W],
@@ -172,7 +169,7 @@ fn lanes<const F: bool, const W: usize, const S: bool>(
     ul: &mut [f64; W],
     da: &mut [f64; W],
     qr: &mut [f64; W],
-    qt: &mut [f64; W],
+    vs: &mut [f64; W],
     en: &mut [f64; W],
     g: &[f64; W],
     dh: &[f64; W],
@@ -186,18 +183,12 @@ fn lanes<const F: bool, const W: usize, const S: bool>(
     let Law {
         tread_stiffness_n_per_m2: kt,
         tread_damping_ns_per_m2: ct,
-        friction_mu: mu,
-        inv_slip_regularisation_s_per_m: ireg,
         spin_radps: om,
         frame_speed_mps: vframe,
         belt_radius_m: r,
         drift_bound_m: dr,
     } = law;
     let mut evaluated = 0u64;
-    // baseline: tanh and the loads in lane loops of their own (only then does its
-    // tanh vectorise); AVX-512: all in one loop (measured faster); AVX2 (`S`, 8 stations):
-    // split as the baseline (measured slightly faster: the short tanh loop's chains overlap)
-    let (mut xs, mut ps) = ([0.0; W], [0.0; W]);
     for i in 0..W {
         let c = dl[i] > 0.0;
         evaluated += c as u64;
@@ -220,26 +211,10 @@ fn lanes<const F: bool, const W: usize, const S: bool>(
         pr[i] = p;
         let dp = d.max(0.0);
         en[i] = 0.5 * kt * dp * dp * ww[i];
-        let vslip = vframe - sp[i] * (om * (r + ur) + wv[i]) + cp[i] * vr;
-        if F && !S {
-            // friction saturation tanh(v_slip/v_reg) and the loads
-            let fr = -mu * p * kern::tanh::<F>(vslip * ireg);
-            qr[i] = (-p + fr * cp[i]) * ww[i];
-            qt[i] = (-fr * sp[i]) * ww[i];
-        } else {
-            (xs[i], ps[i]) = (vslip * ireg, p);
-        }
-    }
-    if !F || S {
-        let mut th = [0.0; W];
-        for i in 0..W {
-            th[i] = kern::tanh::<F>(xs[i]);
-        }
-        for i in 0..W {
-            let (p, fr) = (ps[i], -mu * ps[i] * th[i]);
-            qr[i] = (-p + fr * cp[i]) * ww[i];
-            qt[i] = (-fr * sp[i]) * ww[i];
-        }
+        // slip velocity of the belt material against the road (drives the tread shear) and the
+        // normal load; the tread pass adds the shear loads at the contact stations
+        vs[i] = vframe - sp[i] * (om * (r + ur) + wv[i]) + cp[i] * vr;
+        qr[i] = -p * ww[i];
     }
     evaluated
 }
@@ -248,10 +223,12 @@ impl TireSlave {
     /// Station loop: fills q_r, q_t (generalised coefficients), δ and the pressure. In
     /// phases, each a straight loop that vectorises: gather the belt coefficients; road gap per
     /// station; skip bound; one pass per 16 stations (24 for a 17..24 remainder) over the range
-    /// the bound leaves (u_r, u̇_r, w, δ, pressure, slip, tanh, station loads); projection of
-    /// the contact range.
+    /// the bound leaves (u_r, u̇_r, w, δ, pressure, slip velocity, normal loads); the tread
+    /// pass over the contact stations (shear loads; with `advance_s` = Some(h) the tread
+    /// deflection moves on by the sub-step h, None: the state as it is, for the outputs);
+    /// projection of the contact range.
     #[inline(always)]
-    pub(super) fn contact_forces<const F: bool>(&mut self, modal: bool) {
+    pub(super) fn contact_forces<const F: bool>(&mut self, modal: bool, advance_s: Option<f64>) {
         self.contact_energy_j = 0.0;
         if !self.cfg.contact.enabled {
             self.contact_off();
@@ -267,7 +244,7 @@ impl TireSlave {
             self.advance_drift_bound();
         }
         self.road_gaps(modal);
-        self.station_pass::<F>(modal);
+        self.station_pass::<F>(modal, advance_s);
     }
 
     /// Contact switched off: no loads, no station in contact.
@@ -382,21 +359,23 @@ impl TireSlave {
     }
 
     /// The station law at the candidate stations (16/24-station passes over the range the skip
-    /// bound leaves), then the projection of the station loads onto the belt harmonics q_r, q_t.
+    /// bound leaves), the tread at the contact stations, then the projection of the station
+    /// loads onto the belt harmonics q_r, q_t.
     #[inline(always)]
-    fn station_pass<const F: bool>(&mut self, modal: bool) {
+    fn station_pass<const F: bool>(&mut self, modal: bool, advance_s: Option<f64>) {
         let (kc, kp) = (self.n_coeffs, self.coeff_stride);
         let c = &self.cfg.contact;
         let r = self.cfg.params.geometry.belt_radius_m;
         let om = -self.inputs.wheel_omega_radps;
         let vframe = self.inputs.hub_vx_mps;
-        let (kt, ct, mu, ireg) = (
+        let (kt, ct, mu) = (
             c.tread_stiffness_n_per_m2,
             c.tread_damping_ns_per_m2,
             c.friction_mu,
-            1.0 / c.slip_regularisation_mps,
         );
+        let c_px = c.tread_shear_stiffness_n_per_m3 * self.cfg.params.geometry.belt_width_m;
         let np = self.station_angle_rad.len();
+        let dphi = 2.0 * c.window_half_angle_rad / (c.points - 1) as f64;
         // From here on only disjoint field borrows (pointers and lengths stay in registers).
         // Station arrays are pp long; the padding stations j ≥ np have gap = δ = −∞.
         let pp = self.station_stride;
@@ -409,9 +388,9 @@ impl TireSlave {
         let (gap, dhs) = (&self.gap_m[..pp], &self.road_slope[..pp]);
         let (sinp, cosp) = (&self.station_sin[..pp], &self.station_cos[..pp]);
         let (inv_sinp, wt) = (&self.station_inv_sin[..pp], &self.station_weight_m[..pp]);
-        let (c_qr, c_qt, c_en) = (
+        let (c_qr, c_vs, c_en) = (
             &mut self.station_load_r_n[..pp],
-            &mut self.station_load_t_n[..pp],
+            &mut self.station_slip_mps[..pp],
             &mut self.station_energy_j[..pp],
         );
         // candidates: δ > 0 before the station pass. Hot path: δ = the bound (an excluded
@@ -439,7 +418,7 @@ impl TireSlave {
             ur_last_m: ur_last,
             drift_at_m: drift_at,
             station_load_r_n: c_qr,
-            station_load_t_n: c_qt,
+            station_slip_mps: c_vs,
             station_energy_j: c_en,
             gap_m: gap,
             road_slope: dhs,
@@ -456,8 +435,6 @@ impl TireSlave {
             law: Law {
                 tread_stiffness_n_per_m2: kt,
                 tread_damping_ns_per_m2: ct,
-                friction_mu: mu,
-                inv_slip_regularisation_s_per_m: ireg,
                 spin_radps: om,
                 frame_speed_mps: vframe,
                 belt_radius_m: r,
@@ -477,12 +454,14 @@ impl TireSlave {
                 j0 += 16;
             }
         }
-        let (delta, c_qr, c_qt, c_en) = (
+        let (delta, press, c_qr, c_vs, c_en) = (
             st.penetration_m,
+            st.pressure_n_per_m,
             st.station_load_r_n,
-            st.station_load_t_n,
+            st.station_slip_mps,
             st.station_energy_j,
         );
+        let c_qt = &mut self.station_load_t_n[..pp];
         self.station_eval_count += evaluated;
         // contact stations: δ > 0 (an excluded station's δ is its bound ≤ 0, and so is every
         // station from hi on up to the padding's −∞)
@@ -490,6 +469,24 @@ impl TireSlave {
             Some((l, h)) => (lo + l, lo + h),
             None => (np, 0),
         };
+        self.contact_range = (clo, chi);
+        // brush tread at the contact stations: shear loads (q_t written, q_r added to)
+        self.tread.apply(
+            delta,
+            press,
+            c_vs,
+            cosp,
+            sinp,
+            wt,
+            (clo, chi),
+            om,
+            dphi,
+            advance_s,
+            c_px,
+            mu,
+            c_qr,
+            c_qt,
+        );
         if clo < chi {
             // in station order (exact zeros between contact stations); only the detail outputs
             // read it, after their own evaluation off the hot path
@@ -498,7 +495,7 @@ impl TireSlave {
                 for x in &c_en[clo..chi] {
                     e += x;
                 }
-                self.contact_energy_j = e;
+                self.contact_energy_j = e + self.tread.energy_j((clo, chi), c_px);
             }
             kern::project::<F>(
                 self.trig_by_station.get(),
@@ -537,16 +534,14 @@ mod tests {
     }
 
     /// The lane pass against the plain [`station_load`], station by station, for every
-    /// instantiation the engine uses (baseline W = 16, 24; AVX-512's one loop with F = true at
-    /// W = 16, 24; AVX2's split loop at W = 8), over 20 000 random stations: half in contact,
-    /// sliding and sticking, rising and falling roads, both spin signs.
+    /// width the engine uses (W = 16, 24; AVX2's 8-station blocks), over 20 000 random
+    /// stations: half in contact, rising and falling roads, both spin signs.
     ///
-    /// Penetration and tread energy: the same operations in the same order, so equal to the bit.
-    /// Pressure: one operation differs, ḣ·(1/sin φ) in the lanes against ḣ/sin φ (≤ 2 ulp of
-    /// that term, then carried through c_t and one sum), so the bound is 8 ε of the terms' sum
-    /// k_t|δ| + c_t(|u̇_r| + |ḣ/sin φ|). Friction: the lanes' tanh (≤ 1e-15 absolute from
-    /// libm, the kernel test) and v_slip·(1/v_reg) against v_slip/v_reg (≤ 2 ulp of the
-    /// argument, times tanh' ≤ 1): μ·p·(2e-15) + μ·|Δp| on top of a few ulp of each load.
+    /// Penetration, slip velocity and tread energy: the same operations in the same order, so
+    /// equal to the bit. Pressure: one operation differs, ḣ·(1/sin φ) in the lanes against
+    /// ḣ/sin φ (≤ 2 ulp of that term, then carried through c_t and one sum), so the bound is
+    /// 8 ε of the terms' sum k_t|δ| + c_t(|u̇_r| + |ḣ/sin φ|); the normal load −p·w carries it
+    /// (plus one rounding of the product).
     #[test]
     fn lane_pass_equals_the_plain_station_law() {
         const N: usize = 24;
@@ -583,8 +578,6 @@ mod tests {
             let law = Law {
                 tread_stiffness_n_per_m2: c.tread_stiffness_n_per_m2,
                 tread_damping_ns_per_m2: c.tread_damping_ns_per_m2,
-                friction_mu: c.friction_mu,
-                inv_slip_regularisation_s_per_m: 1.0 / c.slip_regularisation_mps,
                 spin_radps: m.spin_radps,
                 frame_speed_mps: m.frame_speed_mps,
                 belt_radius_m: m.belt_radius_m,
@@ -601,25 +594,19 @@ mod tests {
             let (sp, cp) = (col(|s| s.sin_phi), col(|s| s.cos_phi));
             let is = col(|s| 1.0 / s.sin_phi);
             let ww = [weight; N];
-            // (F, W, S) as the engine instantiates them, at station offsets within the 24
-            for (name, run) in [
-                ("baseline W16", 0usize),
-                ("baseline W24", 1),
-                ("avx512 W16", 2),
-                ("avx512 W24", 3),
-                ("avx2 W8", 4),
-            ] {
+            // (W) as the engine instantiates them, at station offsets within the 24
+            for (name, run) in [("W16", 0usize), ("W24", 1), ("W8 x 3", 4)] {
                 let mut dl = [f64::INFINITY; N];
                 let mut pr = [0.0; N];
                 let (ul, da) = ([0.0; N], [0.0; N]);
-                let (mut qr, mut qt, mut en) = ([0.0; N], [0.0; N], [0.0; N]);
+                let (mut qr, mut vs, mut en) = ([0.0; N], [0.0; N], [0.0; N]);
                 macro_rules! pass {
-                    ($f:expr, $w:expr, $s:expr, $j0:expr) => {{
+                    ($w:expr, $j0:expr) => {{
                         let r = $j0..$j0 + $w;
                         let a = |x: &[f64; N]| -> [f64; $w] { x[r.clone()].try_into().unwrap() };
                         let (mut dl8, mut pr8, mut ul8, mut da8) = (a(&dl), a(&pr), a(&ul), a(&da));
-                        let (mut qr8, mut qt8, mut en8) = (a(&qr), a(&qt), a(&en));
-                        let n = lanes::<$f, $w, $s>(
+                        let (mut qr8, mut vs8, mut en8) = (a(&qr), a(&vs), a(&en));
+                        let n = lanes::<$w>(
                             &a(&u),
                             &a(&v),
                             &a(&w),
@@ -628,7 +615,7 @@ mod tests {
                             &mut ul8,
                             &mut da8,
                             &mut qr8,
-                            &mut qt8,
+                            &mut vs8,
                             &mut en8,
                             &a(&g),
                             &a(&dh),
@@ -643,32 +630,24 @@ mod tests {
                         dl[r.clone()].copy_from_slice(&dl8);
                         pr[r.clone()].copy_from_slice(&pr8);
                         qr[r.clone()].copy_from_slice(&qr8);
-                        qt[r.clone()].copy_from_slice(&qt8);
+                        vs[r.clone()].copy_from_slice(&vs8);
                         en[r.clone()].copy_from_slice(&en8);
                         let _ = (ul8, da8);
                     }};
                 }
                 let covered = match run {
                     0 => {
-                        pass!(false, 16, false, 0);
+                        pass!(16, 0);
                         16
                     }
                     1 => {
-                        pass!(false, 24, false, 0);
-                        24
-                    }
-                    2 => {
-                        pass!(true, 16, false, 0);
-                        16
-                    }
-                    3 => {
-                        pass!(true, 24, false, 0);
+                        pass!(24, 0);
                         24
                     }
                     _ => {
-                        pass!(true, 8, true, 0);
-                        pass!(true, 8, true, 8);
-                        pass!(true, 8, true, 16);
+                        pass!(8, 0);
+                        pass!(8, 8);
+                        pass!(8, 16);
                         24
                     }
                 };
@@ -687,14 +666,9 @@ mod tests {
                         + law.tread_damping_ns_per_m2 * (s.belt_vr_mps.abs() + rise);
                     let dp = 8.0 * eps * p_scale;
                     assert!((pr[j] - p.pressure_n_per_m).abs() <= dp, "p {ctx}");
-                    let df = law.friction_mu * (p.pressure_n_per_m * 2e-15 + dp);
-                    let q_scale = p.pressure_n_per_m + law.friction_mu * p.pressure_n_per_m;
-                    let dq = (dp + df + 8.0 * eps * q_scale) * weight;
+                    let dq = (dp + 2.0 * eps * p.pressure_n_per_m) * weight;
                     assert!((qr[j] - p.radial_n_per_m * weight).abs() <= dq, "q_r {ctx}");
-                    assert!(
-                        (qt[j] - p.tangential_n_per_m * weight).abs() <= dq,
-                        "q_t {ctx}"
-                    );
+                    assert_eq!(vs[j].to_bits(), p.slip_mps.to_bits(), "v_slip {ctx}");
                 }
             }
         }

@@ -244,10 +244,11 @@ impl TireSlave {
     }
 
     /// Total generalised force at the current state: constant part + contact, gathering the
-    /// belt state from z (`modal`) or from x.
+    /// belt state from z (`modal`) or from x; `advance_s` = Some(h): the tread deflection moves
+    /// on by the sub-step h (None: evaluated as it is).
     #[inline(always)]
-    pub(super) fn total_forces_from<const F: bool>(&mut self, modal: bool) {
-        self.contact_forces::<F>(modal);
+    pub(super) fn total_forces_from<const F: bool>(&mut self, modal: bool, advance_s: Option<f64>) {
+        self.contact_forces::<F>(modal, advance_s);
         // the grouped blocks take force_const + q in `substep_modal`: `force` only for the others there
         let n = self.blocks.len();
         let (b0, e) = if modal {

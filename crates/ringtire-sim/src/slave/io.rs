@@ -163,11 +163,28 @@ pub struct SlaveOutputs {
     pub contact_center_m: f64,
     /// Tyre deflection: road height under the centre minus hub z (m).
     pub deflection_m: f64,
-    /// Ring kinetic + elastic energy (fixed-frame Hamiltonian ½q̇ᵀMq̇ + ½qᵀK̃q) + tread energy (J).
+    /// Ring kinetic + elastic energy (fixed-frame Hamiltonian ½q̇ᵀMq̇ + ½qᵀK̃q) + tread energy
+    /// (radial ½k_t δ² and shear ½f²/c_px) (J).
     pub total_energy_j: f64,
+    /// Effective rolling radius r_e (m): the ratio hub_vx / wheel_omega at which Fx = 0 for the
+    /// current load and speed, from the tread kinematics of the steady brush patch (the belt
+    /// surface speed at the contact stations, weighted by how long the slip there acts on the
+    /// patch, [`crate::tread`]); the belt radius R without contact.
+    pub effective_rolling_radius_m: f64,
+    /// Longitudinal slip κ = (ω r_e − v)/|v| (-), ω the wheel spin input, v = hub_vx; drive
+    /// positive; |v| below [`SLIP_MIN_SPEED_MPS`] counts as that speed (standstill: κ = ω r_e/v_min).
+    pub longitudinal_slip: f64,
+    /// Contact point: pressure centroid of the road points under the contact stations, X forward
+    /// of and Z relative to the wheel centre, fixed frame (m); both 0 without contact.
+    pub contact_point_x_m: f64,
+    pub contact_point_z_m: f64,
     /// The 16 sensors.
     pub sensors: [SensorOutputs; 16],
 }
+
+/// Speed below which [`SlaveOutputs::longitudinal_slip`] divides by this value instead of |v|
+/// (m/s): the slip ratio has no finite limit at standstill.
+pub const SLIP_MIN_SPEED_MPS: f64 = 0.1;
 
 /// Borrowed view of one harmonic's matrices, see [`TireSlave::block_matrices`].
 #[derive(Clone, Copy, Debug)]

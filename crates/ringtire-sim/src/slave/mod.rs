@@ -77,7 +77,8 @@ mod state;
 mod step;
 
 pub use io::{
-    BlockMatrices, HubCoupling, HubOutputs, SensorOutputs, SlaveConfig, SlaveInputs, SlaveOutputs,
+    BlockMatrices, HubCoupling, HubOutputs, SLIP_MIN_SPEED_MPS, SensorOutputs, SlaveConfig,
+    SlaveInputs, SlaveOutputs,
 };
 
 use crate::error::SimError;
@@ -270,6 +271,12 @@ pub struct TireSlave {
     station_eval_count: u64,
     /// use the contact skip bound on the hot path (switchable for the equivalence test)
     skip_enabled: bool,
+    /// slip velocity of the belt against the road per station, this evaluation (m/s)
+    station_slip_mps: Vec<f64>,
+    /// the brush tread: shear deflection per station (a state) and its per-evaluation arrays
+    tread: crate::tread::TreadPatch,
+    /// contact stations lo..hi of the last evaluation (lo ≥ hi: none)
+    contact_range: (usize, usize),
 }
 
 /// Largest wheel-including block: 8 ring + 2 cavity + 2 wheel coordinates (n = 1).
@@ -482,6 +489,7 @@ impl TireSlave {
         self.hub_x0_m = 0.0;
         self.hub_x_rel_m = 0.0;
         self.started = false;
+        self.tread.clear();
         self.inputs = SlaveInputs {
             inflation_pressure_pa: self.cfg.params.pressure_law.reference_pressure_pa,
             ..Default::default()

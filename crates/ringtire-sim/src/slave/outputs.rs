@@ -129,7 +129,7 @@ impl TireSlave {
         let next_inputs = self.inputs;
         self.inputs = self.out_inputs;
         // Contact at the current state (consistent with the state at t + h).
-        self.total_forces_from::<F>(false);
+        self.total_forces_from::<F>(false, None);
         // accelerations: only the belt radial rows (cos, sin) feed an output (sensor a_r)
         for b in &self.blocks {
             let s = 2 * b.dim;
@@ -147,6 +147,8 @@ impl TireSlave {
         out.contact_length_m = 0.0;
         out.contact_center_m = 0.0;
         out.total_energy_j = self.total_energy();
+        // (before the sensors' gather: reads a_ut of this evaluation's gather, the same state)
+        self.rolling_outputs(&mut out);
         self.sensor_outputs::<F>(&mut out.sensors);
         self.contact_patch(&mut out);
         self.outputs = out;
@@ -244,6 +246,64 @@ impl TireSlave {
                     side_ut_m: sst[l],
                 };
             }
+        }
+    }
+
+    /// Effective rolling radius, longitudinal slip and contact point from this evaluation (see
+    /// [`SlaveOutputs`]): the belt surface speed per unit spin at the contact stations
+    /// S_j = −sin φ_j (R + u_r + ∂u_t/∂φ) (the spin's part of the slip velocity), weighted as the
+    /// steady brush patch weights it ([`crate::tread`]), with the tread force that balances the
+    /// pressure's X component; the contact point is the pressure centroid of the stations' road
+    /// points relative to the wheel centre.
+    fn rolling_outputs(&mut self, out: &mut SlaveOutputs) {
+        let r = self.cfg.params.geometry.belt_radius_m;
+        let c = &self.cfg.contact;
+        let c_px = c.tread_shear_stiffness_n_per_m3 * self.cfg.params.geometry.belt_width_m;
+        let dphi = 2.0 * c.window_half_angle_rad / (c.points - 1) as f64;
+        let (kc, kp) = (self.n_coeffs, self.coeff_stride);
+        let trig = self.trig_by_station.get();
+        let (lo, hi) = self.contact_range;
+        let (mut sw, mut sx, mut sz, mut px) = (0.0, 0.0, 0.0, 0.0);
+        for j in lo..hi.max(lo) {
+            let d = self.penetration_m[j];
+            if d <= 0.0 {
+                continue;
+            }
+            // ∂u_t/∂φ = Σ_n n (a_s,n cos nφ − a_c,n sin nφ)
+            let t = &trig[j * kp..j * kp + kc];
+            let mut dut = 0.0;
+            for n in 1..=self.cfg.harmonics {
+                let nf = n as f64;
+                dut += nf * (self.a_ut[2 * n] * t[2 * n - 1] - self.a_ut[2 * n - 1] * t[2 * n]);
+            }
+            let ur = d - self.gap_m[j];
+            let (sp, cp) = (self.station_sin[j], self.station_cos[j]);
+            self.tread.speed_m_per_rad[j] = -sp * (r + ur + dut);
+            // the road point on the station's radial line: (R − gap)·(cos φ, sin φ)
+            let pw = self.pressure_n_per_m[j] * self.station_weight_m[j];
+            let rho = r - self.gap_m[j];
+            sw += pw;
+            sx += pw * rho * cp;
+            sz += pw * rho * sp;
+            px += pw * cp;
+        }
+        let np = self.station_angle_rad.len();
+        let omega = self.inputs.wheel_omega_radps;
+        let re = self
+            .tread
+            .rolling_radius(&self.penetration_m[..np], dphi, omega >= 0.0, px, c_px)
+            .unwrap_or(r);
+        out.effective_rolling_radius_m = re;
+        let v = self.inputs.hub_vx_mps;
+        out.longitudinal_slip = (omega * re - v) / v.abs().max(SLIP_MIN_SPEED_MPS);
+        if sw > 0.0 {
+            // the wheel centre in the translating frame
+            let hx = out.hub_x_m - self.hub_x0_m - self.travel_m;
+            out.contact_point_x_m = sx / sw - hx;
+            out.contact_point_z_m = sz / sw - out.hub_z_m;
+        } else {
+            out.contact_point_x_m = 0.0;
+            out.contact_point_z_m = 0.0;
         }
     }
 

@@ -27,7 +27,9 @@ impl TireSlave {
             let s0 = self.travel_m;
             self.rk4[..nx].copy_from_slice(&self.x);
             for stage in 0..4 {
-                self.total_forces_from::<F>(false);
+                // the tread deflection moves on once per sub-step, at its start (as in the
+                // exact step); the other stages see that state
+                self.total_forces_from::<F>(false, (stage == 0).then_some(h));
                 let ko = (stage + 1) * nx;
                 for b in &self.blocks {
                     let s = 2 * b.dim;

@@ -1,15 +1,17 @@
 //! The versioned binary state (FMU get/set/serialize FMU state): magic `RTSIMST\x01`,
 //! version, payload length, FNV-1a checksum, then the payload as little-endian f64: 23 header
 //! values (time, travel, hub x0, hub x offset, started, pressure and spin of the matrices, N,
-//! coupling, state length, the 13 inputs), x, then the modal coordinates z.
+//! coupling, state length, the 13 inputs), x, the modal coordinates z, then the tread
+//! deflection at the P contact stations.
 
 use super::*;
 use crate::linear::GS;
 
 const MAGIC: &[u8; 8] = b"RTSIMST\x01";
 
-/// 2: the modal coordinates z follow x (bit-identical continuation after a restore).
-const VERSION: u32 = 2;
+/// 3: the modal coordinates z follow x (bit-identical continuation after a restore), then the
+/// tread deflection.
+const VERSION: u32 = 3;
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf29ce484222325;
@@ -83,6 +85,8 @@ impl TireSlave {
             }
             payload.extend_from_slice(&z);
         }
+        // the tread deflection at the P stations
+        payload.extend_from_slice(self.tread.state(self.station_angle_rad.len()));
         let bytes: Vec<u8> = payload.iter().flat_map(|v| v.to_le_bytes()).collect();
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&VERSION.to_le_bytes());
@@ -147,7 +151,8 @@ impl TireSlave {
                 ),
             });
         }
-        if v.len() != HDR + 2 * self.x.len() {
+        let np = self.station_angle_rad.len();
+        if v.len() != HDR + 2 * self.x.len() + np {
             return err("state vector length does not match");
         }
         if v.iter().any(|x| !x.is_finite()) {
@@ -179,7 +184,8 @@ impl TireSlave {
         };
         let nx = self.x.len();
         self.x.copy_from_slice(&v[HDR..HDR + nx]);
-        self.z.copy_from_slice(&v[HDR + nx..]);
+        self.z.copy_from_slice(&v[HDR + nx..HDR + 2 * nx]);
+        self.tread.restore(&v[HDR + 2 * nx..]);
         self.load_group_z();
         self.z_valid = true;
         self.x_stale = false;

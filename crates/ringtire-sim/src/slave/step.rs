@@ -196,7 +196,7 @@ impl TireSlave {
     /// One exact sub-step of `h_int` in modal coordinates (contact gathered from z).
     #[inline(always)]
     pub(super) fn substep_modal<const F: bool>(&mut self, h: f64) {
-        self.total_forces_from::<F>(true);
+        self.total_forces_from::<F>(true, Some(h));
         let (b0, nb) = (self.groups.first_block, self.groups.block_count);
         let gather = self.cfg.contact.enabled;
         for g in 0..self.groups.count() {
@@ -274,7 +274,7 @@ impl TireSlave {
     /// Dense exact sub-step on x (reference path and odd remainder steps).
     #[inline(always)]
     pub(super) fn substep<const F: bool>(&mut self, odd: bool, h: f64) {
-        self.total_forces_from::<F>(false);
+        self.total_forces_from::<F>(false, Some(h));
         for b in &self.blocks {
             let s = 2 * b.dim;
             let disc = if odd { &b.remainder } else { &b.discrete };
