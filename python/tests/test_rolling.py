@@ -103,7 +103,7 @@ def test_free_rolling_at_effective_rolling_radius(unpacked, kmh):
 def test_slip_stiffness_speed_dependence(unpacked):
     """dFx/dkappa from +-0.2 % slip about free rolling, per unit load, at 30 and 60 km/h: within
     10-20 Fz and equal within 1 % (the brush tread's slip stiffness 2 c_px a^2 depends on the
-    patch only; the regularised friction it replaces scaled with v)."""
+    patch only, while a friction law regularised by a slip velocity v_reg would scale with v/v_reg)."""
     ratios = {}
     for kmh in (30.0, 60.0):
         v = kmh / 3.6

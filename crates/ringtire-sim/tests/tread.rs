@@ -245,8 +245,9 @@ fn free_rolling_at_effective_rolling_radius() {
 /// A standing tyre under load (Ω = 0, v = 0): after settling, Fx and My are zero (the loading
 /// is symmetric, so the tread shear it locks in is antisymmetric about the contact centre)
 /// within 1e-6 of Fz and 1e-6 of Fz·R, and they do not alternate from one internal step to the
-/// next: each is constant within 1e-8 of Fz over 200 consecutive steps of h_int. The old
-/// explicit friction alternated by ±19 N (6e-4 Fz) every step.
+/// next: each is constant within 1e-8 of Fz over 200 consecutive steps of h_int (an explicitly
+/// sampled stiff friction law would alternate in sign every step). What remains is the decay of
+/// the loading's ring vibration and round-off.
 #[test]
 fn standing_tyre_is_quiet() {
     let mut s = TireSlave::new(cfg(None)).unwrap();
