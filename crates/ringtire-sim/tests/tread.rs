@@ -314,3 +314,17 @@ fn tread_state_serialises_bit_identically() {
         assert_eq!(a.outputs(), fresh.outputs());
     }
 }
+
+/// Rolling backwards mirrors forwards: at v = −30 km/h and ω = v/r_e with the reported radius the
+/// tyre rolls freely (|Fx| < 2 % Fz), and r_e equals the forward one within 0.05 % (the patch is
+/// symmetric; only the transport direction through it is reversed).
+#[test]
+fn reverse_rolling_mirrors_forward() {
+    let v = -30.0 / 3.6;
+    let (mut s, re) = free_rolling(cfg(None), v);
+    let (fx, fz) = mean_forces(&mut s, v, v / re, 0.02);
+    let (_, re_fwd) = free_rolling(cfg(None), -v);
+    eprintln!("reverse: r_e = {re:.5} m (forward {re_fwd:.5}), Fx = {fx:.1} N of Fz {fz:.0} N");
+    assert!(fx.abs() < 0.02 * fz, "Fx = {fx}, Fz = {fz}");
+    assert!((re / re_fwd - 1.0).abs() < 5e-4, "{re} vs {re_fwd}");
+}
