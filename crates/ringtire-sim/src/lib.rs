@@ -29,6 +29,7 @@ pub mod model;
 pub mod scenarios;
 pub mod slave;
 pub mod sweep;
+pub mod tread;
 
 pub use contact::{ContactParams, Road, RoadProfile};
 pub use error::SimError;
