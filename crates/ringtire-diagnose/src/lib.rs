@@ -11,7 +11,17 @@
 //!    pressure law, not physics; otherwise the mode split alone) and a χ² / F test against the
 //!    noise; greedy forward selection, with a joint fit of pairs when no single cause passes,
 //!    names one or more causes;
-//! 4. the gain 1 − after/before with a seeded bootstrap uncertainty, and the extended parameter file.
+//! 4. the gain 1 − after/before with a seeded bootstrap uncertainty, and the extended parameter file;
+//! 5. whether the misfit is explained: goodness of fit and residual trends of the baseline and
+//!    of the final model against the noise, and the extra measured modes left without a
+//!    partner. The verdict names a cause only when the extended model is within the noise;
+//!    `none` when the baseline is; otherwise `unexplained`, with the reasons in `warnings`.
+//!
+//! Rows with an empty `n` or `family` (cavity and wheel/hub peaks, a split doublet's other
+//! member) are read ([`table::UnassignedRow`]) and matched to the modes of each candidate model
+//! that no labelled row claims (`fitting`). The noise is `--noise`, the identification's
+//! per-mode uncertainty, or a roughness estimate of the residuals that a smooth model error does
+//! not inflate ([`stats::roughness_noise`]); never the rms of the residuals.
 //!
 //! One physics implementation: [`model::TireModel`] is a parameter adapter (the paper's symbols,
 //! `to_params`/`from_params`) whose modes are the core's (`ringtire::modal::structural_modes`,
@@ -38,4 +48,4 @@ pub use error::DiagnoseError;
 pub use fitting::{Budget, FreeParam};
 pub use model::{ModelKind, TireModel};
 pub use report::Report;
-pub use table::{Frf, Measured, ModalRow};
+pub use table::{Frf, MAX_HARMONIC, Measured, ModalRow, UnassignedRow};
