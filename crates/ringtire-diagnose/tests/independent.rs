@@ -10,8 +10,12 @@
 //! already hold: the format contracts, agreement of the two formulations on the nominal tyres,
 //! no panic, and no false cause on null data.
 //!
-//! Full table: `cargo test --release -p ringtire-diagnose --test independent -- --ignored
-//! --nocapture` (env `RINGTIRE_INDEPENDENT_SEEDS` = seeds per cause, default 20).
+//! Full tables: `cargo test --release -p ringtire-diagnose --test independent -- --ignored
+//! --nocapture` (env `RINGTIRE_INDEPENDENT_SEEDS` = seeds per cause of the modal-table table,
+//! default 20; the FRF table runs a fifth of them, from seed 100). Each missed case prints its
+//! seed, tyre, noise, detectability t, rows and, for FRF input, the rms difference of the
+//! identified frequencies from the generator's noise-free ones (large values: mislabelled
+//! modes).
 
 use std::collections::BTreeMap;
 
@@ -28,8 +32,9 @@ use ringtire_testgen::{Case, CaseOptions, Cause, TireSpec, generate};
 /// What the diagnosis said about one case.
 #[derive(Clone, Debug)]
 enum Outcome {
-    /// Verdict, the named effects, and the number of measured rows diagnosed.
-    Verdict(String, Vec<String>, usize),
+    /// Verdict, the named effects, and what was diagnosed (rows; for FRF input also the rms
+    /// relative difference of the identified frequencies from the generator's noise-free ones).
+    Verdict(String, Vec<String>, String),
     /// The pipeline refused the input or failed (message).
     Error(String),
 }
@@ -72,30 +77,66 @@ fn run_table(case: &Case) -> Outcome {
         let measured =
             Measured::from_csv_str(&case.csv, "testgen.csv").map_err(|e| e.to_string())?;
         let rep = diagnose(&measured, &base, &options(case)).map_err(|e| e.to_string())?;
-        Ok((rep, measured.rows.len()))
+        Ok((rep, format!("{} rows", measured.rows.len())))
     })();
     match r {
-        Ok((rep, rows)) => Outcome::Verdict(
+        Ok((rep, info)) => Outcome::Verdict(
             rep.verdict.clone(),
             rep.findings.iter().map(|f| f.effect.clone()).collect(),
-            rows,
+            info,
         ),
         Err(e) => Outcome::Error(e),
     }
 }
 
+/// rms relative difference of labelled identified rows from the nearest noise-free ring mode of
+/// the same (n, family) of the generator's true model at that pressure.
+fn identification_scatter(case: &Case, measured: &Measured) -> f64 {
+    use ringtire_testgen::ModeKind;
+    let mut d = Vec::new();
+    for r in &measured.rows {
+        let Some(pi) = case
+            .pressures_pa
+            .iter()
+            .position(|p| (p - r.pressure_pa).abs() < 1.0)
+        else {
+            continue;
+        };
+        let nearest = case.modes[pi]
+            .1
+            .iter()
+            .filter(|m| m.n == r.n && m.kind == ModeKind::Ring { family: r.family })
+            .map(|m| r.freq_hz / m.freq_hz - 1.0)
+            .min_by(|a, b| a.abs().total_cmp(&b.abs()));
+        if let Some(x) = nearest {
+            d.push(x);
+        }
+    }
+    (d.iter().map(|x| x * x).sum::<f64>() / d.len().max(1) as f64).sqrt()
+}
+
+/// Hammer test of the FRF cases: 32 radial sensors per ring (orders up to 15 unaliased: the
+/// generator's rings have every order, and family 1 reaches n = 10-12 below 300 Hz), lines
+/// 0-300 Hz every 0.2 Hz (family 2 up to n = 8 lies below 240 Hz), 0.5 % complex noise.
+const SENSORS_PER_RING: usize = 32;
+const FRF_BAND_HZ: f64 = 300.0;
+const FRF_LINE_HZ: f64 = 0.2;
+const FRF_NOISE: f64 = 0.005;
+/// LSCE order: the band holds about 30 modes per pressure, so 2 × 40 poles.
+const LSCE_MAX_ORDER: usize = 80;
+
 /// FRF input: UFF58 text → `parse_uff` → LSCE identification → diagnose.
 fn run_frf(case: &Case) -> Outcome {
     let r = (|| {
         let base = nominal_model(case)?;
-        let frf = hammer_test(case, 16, 400.0, 0.2, 0.005);
+        let frf = hammer_test(case, SENSORS_PER_RING, FRF_BAND_HZ, FRF_LINE_HZ, FRF_NOISE);
         let uff = to_uff58(&frf);
         let set = ringtire_ident::io::uff::parse_uff(uff.as_bytes(), "testgen.uff", None)
             .map_err(|e| format!("UFF refused: {e}"))?;
         let ema = EmaOptions {
             estimator: Estimator::Lsce,
             poles: LsceOptions {
-                max_order: 40,
+                max_order: LSCE_MAX_ORDER,
                 f_lower: 20.0,
                 ..Default::default()
             },
@@ -103,13 +144,20 @@ fn run_frf(case: &Case) -> Outcome {
         };
         let (measured, _) = measured_from_frfs(&[set], &ema).map_err(|e| e.to_string())?;
         let rep = diagnose(&measured, &base, &options(case)).map_err(|e| e.to_string())?;
-        Ok((rep, measured.rows.len()))
+        let scatter = identification_scatter(case, &measured);
+        Ok((
+            rep,
+            format!(
+                "{} rows, identified vs true rms {scatter:.4}",
+                measured.rows.len()
+            ),
+        ))
     })();
     match r {
-        Ok((rep, rows)) => Outcome::Verdict(
+        Ok((rep, info)) => Outcome::Verdict(
             rep.verdict.clone(),
             rep.findings.iter().map(|f| f.effect.clone()).collect(),
-            rows,
+            info,
         ),
         Err(e) => Outcome::Error(e),
     }
@@ -157,7 +205,7 @@ fn hit_table(
             *verdicts.entry(r.5.label()).or_default() += 1;
             if !r.5.hit(cause) {
                 let rows = match &r.5 {
-                    Outcome::Verdict(_, _, n) => format!(", {n} rows"),
+                    Outcome::Verdict(_, _, info) => format!(", {info}"),
                     Outcome::Error(_) => String::new(),
                 };
                 misses.push(format!(
@@ -354,21 +402,27 @@ fn generated_uff58_is_read_by_the_ident_reader() {
 
 /// What must already hold on independent data: one case of every cause goes through the whole
 /// pipeline without a panic (a refusal or a wrong verdict is counted by the ignored tables, not
-/// here), and the null case, fully labelled, is read and gets no cause.
+/// here), and null data (fully labelled: no extras) are read and get no cause, for three seeds.
 #[test]
 fn every_kind_of_case_runs_and_null_data_gets_no_cause() {
-    let results: Vec<(Cause, Outcome)> = all_causes()
+    let jobs: Vec<(Cause, u64)> = all_causes()
+        .into_iter()
+        .map(|c| (c, 0))
+        .chain([(Cause::Null, 1), (Cause::Null, 2)])
+        .collect();
+    let results: Vec<(Cause, u64, Outcome)> = jobs
         .into_par_iter()
-        .map(|cause| {
-            let case = generate(0, cause, &CaseOptions::default());
-            (cause, run_table(&case))
+        .map(|(cause, seed)| {
+            let case = generate(seed, cause, &CaseOptions::default());
+            (cause, seed, run_table(&case))
         })
         .collect();
-    for (cause, out) in &results {
-        println!("{}: {}", cause.name(), out.label());
+    for (cause, seed, out) in &results {
+        println!("{} seed {seed}: {}", cause.name(), out.label());
     }
-    let null = &results.iter().find(|r| r.0 == Cause::Null).unwrap().1;
-    assert!(null.hit(Cause::Null), "null data: {}", null.label());
+    for (cause, seed, out) in results.iter().filter(|r| r.0 == Cause::Null) {
+        assert!(out.hit(*cause), "null data seed {seed}: {}", out.label());
+    }
 }
 
 /// The generator's two truck tyres are also shipped as parameter files of the core's format
