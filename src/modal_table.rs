@@ -393,10 +393,11 @@ impl TableFile {
     }
 }
 
-/// Highest circumferential harmonic the tools accept (`--harmonics`, `n` in a table). A tire's
-/// structural modes below the 10 kHz of [`Limits::freq_hz`] have n of a few tens; a cap keeps
+/// Highest circumferential harmonic the tools accept (`--harmonics`, `n` in a table), the cap
+/// `modes` and `simulate` use too. A tire's structural modes below the 10 kHz of
+/// [`Limits::freq_hz`] have n of a few tens (the ring's frequencies grow like n²); the cap keeps
 /// every per-harmonic loop bounded.
-pub const MAX_HARMONICS: usize = 200;
+pub const MAX_HARMONICS: usize = 64;
 
 /// Default speed rating: 300 km/h (speed symbol Y), above the rating of any road tire's use.
 pub const DEFAULT_MAX_SPEED_MPS: f64 = 300.0 / 3.6;

@@ -281,7 +281,7 @@ pub struct FrfArgs {
     pub zeta: Option<f64>,
     #[arg(long, value_enum, default_value = "fixed")]
     pub wheel: WheelArg,
-    /// Highest circumferential harmonic n of the model (at most 200).
+    /// Highest circumferential harmonic n of the model (at most 64, as `modes`).
     #[arg(
         long,
         value_name = "N",
@@ -432,7 +432,7 @@ pub struct FitArgs {
     pub model: FitModel,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Highest circumferential harmonic n of the model (at most 200).
+    /// Highest circumferential harmonic n of the model (at most 64, as `modes`).
     #[arg(
         long,
         value_name = "N",

@@ -113,7 +113,7 @@ fn too_few_rows_duplicate_symbols_and_harmonic_caps_are_errors() {
             a.push(&good);
         }
         a.extend_from_slice(&["--harmonics", "100000"]);
-        fails(&a, 2, &["--harmonics", "at most 200"]);
+        fails(&a, 2, &["--harmonics", "at most 64"]);
     }
     // n above the fit's N is named with the option that would hold it.
     let n9 = dir.path().join("n9.csv");
