@@ -61,8 +61,13 @@ pub fn params_for_table(
         ));
         return Ok((p, stem(&tire)));
     }
+    let why = if table.is_some() {
+        "no `# tire: FILE` line"
+    } else {
+        "FRF input names no tire"
+    };
     notes.push(format!(
-        "warning: no --params given and {} does not say which tire it is (no `# tire: FILE` line): \
+        "warning: no --params given and {} does not say which tire it is ({why}): \
 using the bundled GL073A parameters",
         data.display()
     ));

@@ -145,15 +145,17 @@ fn stdout_fails(args: &[&str]) {
         last.starts_with("error: cannot write to stdout") && !err.contains("panicked"),
         "{args:?}: {err}"
     );
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ringtire"))
+    // The reader is gone before the child starts, so every write fails (no race with a small
+    // output that would fit the pipe's buffer).
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = Command::new(env!("CARGO_BIN_EXE_ringtire"))
         .args(args)
         .current_dir(repo())
-        .stdout(Stdio::piped())
+        .stdout(writer)
         .stderr(Stdio::piped())
-        .spawn()
+        .output()
         .unwrap();
-    drop(child.stdout.take()); // the reader goes away before anything is written
-    let o = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{args:?} to a closed pipe: {err}");
     assert!(
