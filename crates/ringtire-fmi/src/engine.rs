@@ -34,6 +34,10 @@ pub struct Outputs {
     pub contact_center_m: f64,
     pub deflection_m: f64,
     pub total_energy_j: f64,
+    pub effective_rolling_radius_m: f64,
+    pub longitudinal_slip: f64,
+    pub contact_point_x_m: f64,
+    pub contact_point_z_m: f64,
     pub sensors: [Sensor; N_SENSORS],
 }
 
@@ -103,6 +107,18 @@ pub enum StepError {
     Diverged(EngineError),
 }
 
+/// Plausibility limits of the inputs (from the tire parameters): beyond them a step still runs
+/// and returns fmi2Warning.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InputLimits {
+    /// Belt radius R [m]: belt speed = |wheel_omega|·R.
+    pub belt_radius_m: f64,
+    /// Section height [m]: the largest meaningful deflection.
+    pub section_height_m: f64,
+    /// Rated speed [m/s].
+    pub speed_rating_mps: f64,
+}
+
 /// What the FMI layer needs from a co-simulation engine.
 pub trait Engine: Clone + Send + Sized + 'static {
     /// Tire parameter set (addressed by the paper's symbols).
@@ -117,6 +133,15 @@ pub trait Engine: Clone + Send + Sized + 'static {
     fn params_to_string(p: &Self::Params) -> String;
     fn get_param(p: &Self::Params, symbol: &str) -> Result<f64, EngineError>;
     fn set_param(p: &mut Self::Params, symbol: &str, value: f64) -> Result<(), EngineError>;
+    /// `Err` naming the valid range when `pressure_pa` [Pa] is outside the range in which the
+    /// parameters' pressure law is usable. Default: every pressure is accepted.
+    fn check_pressure(_p: &Self::Params, _pressure_pa: f64) -> Result<(), EngineError> {
+        Ok(())
+    }
+    /// Plausibility limits of the inputs for these parameters. Default: none.
+    fn input_limits(_p: &Self::Params) -> Option<InputLimits> {
+        None
+    }
     /// Build the engine at rest (t = 0) for the setup.
     fn build(setup: &Setup<Self::Params>) -> Result<Self, EngineError>;
     /// Advance from `t` by `h` from `inputs` at t with their rates `rates` (per second, from

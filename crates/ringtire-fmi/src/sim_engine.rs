@@ -47,6 +47,8 @@ pub fn slave_config(s: &Setup<TireParams>) -> Result<SlaveConfig, EngineError> {
         points: usize::try_from(s.contact_points)
             .map_err(|_| format!("contact_points = {} must be >= 0", s.contact_points))?,
         window_half_angle_rad: s.window_half_angle_rad,
+        // the FMU exposes no tread shear parameter: the engine's default
+        ..ContactParams::default()
     };
     cfg.road = match &s.road_file {
         None => Road::Flat,
@@ -99,6 +101,16 @@ impl Engine for SimEngine {
     }
     fn set_param(p: &mut TireParams, symbol: &str, value: f64) -> Result<(), EngineError> {
         p.set_symbol(symbol, value).map_err(|e| e.to_string())
+    }
+    fn check_pressure(p: &TireParams, pressure_pa: f64) -> Result<(), EngineError> {
+        p.check_pressure(pressure_pa).map_err(|e| e.to_string())
+    }
+    fn input_limits(p: &TireParams) -> Option<crate::engine::InputLimits> {
+        Some(crate::engine::InputLimits {
+            belt_radius_m: p.geometry.belt_radius_m,
+            section_height_m: p.limits.section_height_m,
+            speed_rating_mps: p.limits.speed_rating_mps,
+        })
     }
     fn build(s: &Setup<TireParams>) -> Result<Self, EngineError> {
         let slave = TireSlave::new(slave_config(s)?).map_err(|e| e.to_string())?;
@@ -160,6 +172,10 @@ impl Engine for SimEngine {
             contact_center_m: o.contact_center_m,
             deflection_m: o.deflection_m,
             total_energy_j: o.total_energy_j,
+            effective_rolling_radius_m: o.effective_rolling_radius_m,
+            longitudinal_slip: o.longitudinal_slip,
+            contact_point_x_m: o.contact_point_x_m,
+            contact_point_z_m: o.contact_point_z_m,
             sensors: [Sensor::default(); 16],
         };
         for (d, s) in out.sensors.iter_mut().zip(o.sensors.iter()) {

@@ -28,6 +28,8 @@ pub mod linear;
 pub mod model;
 pub mod scenarios;
 pub mod slave;
+pub mod sweep;
+pub mod tread;
 
 pub use contact::{ContactParams, Road, RoadProfile};
 pub use error::SimError;
@@ -35,3 +37,8 @@ pub use slave::{
     BlockMatrices, HubCoupling, HubOutputs, HubRates, Kernels, SensorOutputs, SlaveConfig,
     SlaveInputs, SlaveOutputs, TireSlave,
 };
+
+/// The README's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

@@ -41,7 +41,9 @@ impl TireSlave {
                     let c = [0.0, 0.5, 0.5, 1.0][stage];
                     self.set_hub_rows(path.at(tau0 + c * h));
                 }
-                self.total_forces_from::<F>(false);
+                // the tread deflection moves on once per sub-step, at its start (as in the
+                // exact step); the other stages see that state
+                self.total_forces_from::<F>(false, (stage == 0).then_some(h));
                 let ko = (stage + 1) * nx;
                 for b in &self.blocks {
                     let s = 2 * b.dim;

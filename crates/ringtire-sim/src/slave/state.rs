@@ -2,7 +2,8 @@
 //! version, payload length, FNV-1a checksum, then the payload as little-endian f64: 28 header
 //! values (time, travel, hub x0, hub x offset, started, pressure and spin of the matrices, N,
 //! coupling, state length, the 13 inputs, hub z and vz at the state, the hub forces Fx, Fz, My
-//! reported for it), x, then the modal coordinates z.
+//! reported for it), x, the modal coordinates z, then the tread deflection at the P contact
+//! stations.
 
 use super::*;
 use crate::linear::GS;
@@ -10,7 +11,8 @@ use crate::linear::GS;
 const MAGIC: &[u8; 8] = b"RTSIMST\x01";
 
 /// 2: the modal coordinates z follow x (bit-identical continuation after a restore);
-/// 3: the hub's height and vertical speed at the state, and the step-mean hub forces.
+/// 3: the hub's height and vertical speed at the state, the step-mean hub forces, and the tread
+/// deflection after z.
 const VERSION: u32 = 3;
 
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -90,6 +92,8 @@ impl TireSlave {
             }
             payload.extend_from_slice(&z);
         }
+        // the tread deflection at the P stations
+        payload.extend_from_slice(self.tread.state(self.station_angle_rad.len()));
         let bytes: Vec<u8> = payload.iter().flat_map(|v| v.to_le_bytes()).collect();
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&VERSION.to_le_bytes());
@@ -154,7 +158,8 @@ impl TireSlave {
                 ),
             });
         }
-        if v.len() != HDR + 2 * self.x.len() {
+        let np = self.station_angle_rad.len();
+        if v.len() != HDR + 2 * self.x.len() + np {
             return err("state vector length does not match");
         }
         if v.iter().any(|x| !x.is_finite()) {
@@ -186,7 +191,8 @@ impl TireSlave {
         };
         let nx = self.x.len();
         self.x.copy_from_slice(&v[HDR..HDR + nx]);
-        self.z.copy_from_slice(&v[HDR + nx..]);
+        self.z.copy_from_slice(&v[HDR + nx..HDR + 2 * nx]);
+        self.tread.restore(&v[HDR + 2 * nx..]);
         self.hub_z_now_m = v[23];
         self.hub_vz_now_mps = v[24];
         self.load_group_z();

@@ -65,6 +65,8 @@ impl TireSlave {
         if (p - self.built_pressure_pa).abs() > self.cfg.pressure_tolerance_pa
             || (om - self.built_spin_radps).abs() > self.cfg.spin_tolerance_radps
         {
+            // outside the pressure law's valid range the sidewall springs soften towards zero
+            crate::sweep::check_pressure(&self.cfg.params, p)?;
             self.rebuild(p, om)?;
         }
         self.const_forces();
@@ -254,7 +256,7 @@ impl TireSlave {
     /// One exact sub-step of `h_int` in modal coordinates (contact gathered from z).
     #[inline(always)]
     pub(super) fn substep_modal<const F: bool>(&mut self, h: f64) {
-        self.total_forces_from::<F>(true);
+        self.total_forces_from::<F>(true, Some(h));
         let (b0, nb) = (self.groups.first_block, self.groups.block_count);
         let gather = self.cfg.contact.enabled;
         for g in 0..self.groups.count() {
@@ -332,7 +334,7 @@ impl TireSlave {
     /// Dense exact sub-step on x (reference path and odd remainder steps).
     #[inline(always)]
     pub(super) fn substep<const F: bool>(&mut self, odd: bool, h: f64) {
-        self.total_forces_from::<F>(false);
+        self.total_forces_from::<F>(false, Some(h));
         for b in &self.blocks {
             let s = 2 * b.dim;
             let disc = if odd { &b.remainder } else { &b.discrete };
