@@ -99,17 +99,12 @@ pub struct Structure {
     pub initial_unknowns: Vec<(usize, Vec<usize>)>,
 }
 
-/// Dependencies. The ring couples every input to every output (through the hub springs, the
-/// contact and the belt), so each output may depend on every input: at a communication point the
-/// dependency is through the step over which the inputs are held. Initial unknowns additionally
-/// depend on every parameter with initial="exact" (they set the initial equilibrium).
+/// Dependencies. No output depends directly on an input: the outputs at a communication point
+/// belong to the state the last step reached (the hub forces are that step's means), and
+/// fmi2SetReal of an input changes them only through the next step (`dependencies=""`; the
+/// directional derivatives are 0 accordingly). Initial unknowns depend on the inputs and on every
+/// parameter with initial="exact" (they set the initial equilibrium).
 pub fn structure(vars: &[Var]) -> Structure {
-    let inputs: Vec<usize> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Input)
-        .map(|(i, _)| i + 1)
-        .collect();
     let mut knowns_init: Vec<usize> = vars
         .iter()
         .enumerate()
@@ -126,7 +121,7 @@ pub fn structure(vars: &[Var]) -> Structure {
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| (i + 1, inputs.clone()))
+        .map(|(i, _)| (i + 1, Vec::new()))
         .collect();
     let initial_unknowns = vars
         .iter()
@@ -210,6 +205,16 @@ pub fn validate(vars: &[Var]) -> Vec<String> {
             && !x.is_finite()
         {
             p.push(format!("{at}: start value {x} is not finite"));
+        }
+        if let Some((lo, hi)) = v.real_range {
+            let (lo, hi) = (lo.unwrap_or(f64::NEG_INFINITY), hi.unwrap_or(f64::INFINITY));
+            if v.ty != VarType::Real || lo.is_nan() || hi.is_nan() || lo > hi {
+                p.push(format!("{at}: bad real range [{lo}, {hi}]"));
+            } else if let Start::Real(x) = v.start
+                && (x < lo || x > hi)
+            {
+                p.push(format!("{at}: start {x} outside [{lo}, {hi}]"));
+            }
         }
         if let (Start::Integer(x), Some((lo, hi))) = (&v.start, v.int_range)
             && (*x < lo || *x > hi)
@@ -408,7 +413,18 @@ pub fn render(vars: &[Var], guid: &str, version: &str) -> String {
             Start::String(s) => format!(" start=\"{}\"", xml_escape(s)),
         };
         let elem = match v.ty {
-            VarType::Real => format!("<Real unit=\"{}\"{start}/>", xml_escape(v.unit)),
+            VarType::Real => {
+                let mut range = String::new();
+                if let Some((lo, hi)) = v.real_range {
+                    if let Some(lo) = lo {
+                        range.push_str(&format!(" min=\"{}\"", real_str(lo)));
+                    }
+                    if let Some(hi) = hi {
+                        range.push_str(&format!(" max=\"{}\"", real_str(hi)));
+                    }
+                }
+                format!("<Real unit=\"{}\"{range}{start}/>", xml_escape(v.unit))
+            }
             VarType::Integer if v.name == "hub_coupling" => {
                 format!("<Enumeration declaredType=\"HubCoupling\"{start}/>")
             }

@@ -1,11 +1,12 @@
 //! The shipped engine: [`Engine`] for `ringtire_sim::TireSlave` (the Sim contract of
 //! docs/ARCHITECTURE.md). Field-by-field mapping only; no physics here.
 
-use crate::engine::{Engine, EngineError, HubOutputs, Inputs, Outputs, Sensor, Setup};
+use crate::engine::{Engine, EngineError, HubOutputs, Inputs, Outputs, Sensor, Setup, StepError};
 use crate::variables::InputField as I;
 use ringtire::params::TireParams;
 use ringtire_sim::{
-    ContactParams, HubCoupling, Road, RoadProfile, SlaveConfig, SlaveInputs, TireSlave,
+    ContactParams, HubCoupling, HubRates, Road, RoadProfile, SimError, SlaveConfig, SlaveInputs,
+    TireSlave,
 };
 
 /// `ringtire_sim::TireSlave` behind the FMI layer. `Clone` is the FMU state snapshot.
@@ -46,6 +47,8 @@ pub fn slave_config(s: &Setup<TireParams>) -> Result<SlaveConfig, EngineError> {
         points: usize::try_from(s.contact_points)
             .map_err(|_| format!("contact_points = {} must be >= 0", s.contact_points))?,
         window_half_angle_rad: s.window_half_angle_rad,
+        // the FMU exposes no tread shear parameter: the engine's default
+        ..ContactParams::default()
     };
     cfg.road = match &s.road_file {
         None => Road::Flat,
@@ -99,18 +102,47 @@ impl Engine for SimEngine {
     fn set_param(p: &mut TireParams, symbol: &str, value: f64) -> Result<(), EngineError> {
         p.set_symbol(symbol, value).map_err(|e| e.to_string())
     }
+    fn check_pressure(p: &TireParams, pressure_pa: f64) -> Result<(), EngineError> {
+        p.check_pressure(pressure_pa).map_err(|e| e.to_string())
+    }
+    fn input_limits(p: &TireParams) -> Option<crate::engine::InputLimits> {
+        Some(crate::engine::InputLimits {
+            belt_radius_m: p.geometry.belt_radius_m,
+            section_height_m: p.limits.section_height_m,
+            speed_rating_mps: p.limits.speed_rating_mps,
+        })
+    }
     fn build(s: &Setup<TireParams>) -> Result<Self, EngineError> {
         let slave = TireSlave::new(slave_config(s)?).map_err(|e| e.to_string())?;
         Ok(SimEngine { slave })
     }
-    fn step(&mut self, u: &Inputs, t: f64, h: f64) -> Result<(), EngineError> {
+    fn step(&mut self, u: &Inputs, rates: &Inputs, t: f64, h: f64) -> Result<(), StepError> {
+        // the hub motion ramps in the engine (a first-order hold with hub_vz by default, with
+        // the derivatives where given); every other input is held at the mean of its ramp over
+        // the step, u + u'·h/2 (exact for the impulse of a load)
+        let ramped = [I::HubX as usize, I::HubZ as usize, I::HubVz as usize];
+        let mut held = *u;
+        for (k, (x, r)) in held.iter_mut().zip(rates).enumerate() {
+            if !ramped.contains(&k) {
+                *x += r * 0.5 * h;
+            }
+        }
+        let given = |k: I| Some(rates[k as usize]).filter(|r| *r != 0.0);
+        self.slave.set_hub_rates(HubRates {
+            hub_z_mps: given(I::HubZ),
+            hub_vz_mps2: rates[I::HubVz as usize],
+            hub_x_mps: given(I::HubX),
+        });
         // a rejected step keeps the inputs of the state (a later FMU state save must not carry
         // the rejected ones)
         let prev = *self.slave.inputs();
-        *self.slave.inputs_mut() = slave_inputs(u);
+        *self.slave.inputs_mut() = slave_inputs(&held);
         self.slave.do_step(t, h).map_err(|e| {
             *self.slave.inputs_mut() = prev;
-            e.to_string()
+            match e {
+                SimError::Diverged { .. } => StepError::Diverged(e.to_string()),
+                _ => StepError::Rejected(e.to_string()),
+            }
         })
     }
     fn hub_outputs(&self) -> HubOutputs {
@@ -140,6 +172,10 @@ impl Engine for SimEngine {
             contact_center_m: o.contact_center_m,
             deflection_m: o.deflection_m,
             total_energy_j: o.total_energy_j,
+            effective_rolling_radius_m: o.effective_rolling_radius_m,
+            longitudinal_slip: o.longitudinal_slip,
+            contact_point_x_m: o.contact_point_x_m,
+            contact_point_z_m: o.contact_point_z_m,
             sensors: [Sensor::default(); 16],
         };
         for (d, s) in out.sensors.iter_mut().zip(o.sensors.iter()) {

@@ -8,11 +8,10 @@
 //! with `F = true` (`mul_add`, one rounding); the best one the CPU reports at construction is
 //! used. They differ at round-off level only (AVX2 and AVX-512 agree bit for bit: same
 //! operation order). The baseline never calls `mul_add`: without hardware FMA that is a libm
-//! call. Why `unsafe` appears in this crate (beside the FMI layer's FFI): calling a
-//! `#[target_feature]` function is `unsafe`; the dispatch points in `slave.rs` (step, reference
-//! step, deferred outputs, x = V z) and [`fma_peak_gflops`] call them only below
-//! [`crate::Kernels::available`] (runtime CPUID), which is the whole soundness argument. No
-//! intrinsics with pointers, no raw memory access.
+//! call. Why `unsafe` appears in this crate: calling a `#[target_feature]` function is
+//! `unsafe`; the one dispatch macro of [`crate::slave`] (step, reference step, deferred outputs,
+//! x = V z) calls them only below [`crate::Kernels::available`] (runtime CPUID), which is the
+//! whole soundness argument. No intrinsics with pointers, no raw memory access.
 //!
 //! Patterns that keep LLVM's vectoriser at full width (checked on the generated code): partial
 //! sums as separately named `[f64; 8]` arrays (indexed nested arrays or a reference picked at
@@ -455,167 +454,9 @@ fn project_w<const F: bool, const W: usize>(
     q_t[c..c + W].copy_from_slice(&at);
 }
 
-/// tanh(x), branch-free (vectorisable in a loop): `tanh|x| = (1 − e)/(1 + e)`, `e = e^{−2|x|}`,
-/// |x| clamped to 20 (tanh 20 = 1 − 8.5e-18 rounds to 1). `e^y` by y = n ln2 + r (Cody-Waite,
-/// |r| ≤ 0.35), Taylor polynomial of degree 13 (truncation < 1e-17; Horner in the baseline,
-/// Estrin's scheme with `F`) and 2ⁿ from the exponent bits. Absolute error ≤ 1e-15 against libm over the whole line (unit test), which is what the
-/// friction law μ p tanh(v/v_reg) needs; the relative error near 0 is not small (1 − e cancels).
-#[inline(always)]
-pub fn tanh<const F: bool>(x: f64) -> f64 {
-    const LOG2E: f64 = std::f64::consts::LOG2_E;
-    // fdlibm split of ln 2: n·LN2_HI is exact for |n| < 2²⁰
-    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
-    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
-    // 1.5·2⁵²: adding it rounds to an integer held in the low mantissa bits
-    const MAGIC: f64 = 6_755_399_441_055_744.0;
-    let y = -2.0 * x.abs().min(20.0);
-    let k = mla::<F>(y, LOG2E, MAGIC);
-    let n = k - MAGIC;
-    let r = mla::<F>(-n, LN2_LO, mla::<F>(-n, LN2_HI, y));
-    // Σ r^j/j!, j = 0..13 (Horner)
-    const C: [f64; 14] = [
-        1.0,
-        1.0,
-        1.0 / 2.0,
-        1.0 / 6.0,
-        1.0 / 24.0,
-        1.0 / 120.0,
-        1.0 / 720.0,
-        1.0 / 5040.0,
-        1.0 / 40320.0,
-        1.0 / 362880.0,
-        1.0 / 3628800.0,
-        1.0 / 39916800.0,
-        1.0 / 479001600.0,
-        1.0 / 6227020800.0,
-    ];
-    let p = if F {
-        // Estrin's scheme: the same polynomial in 4 dependent FMA levels instead of 13 (the
-        // station loads wait for this tanh on the sub-step's critical path)
-        let r2 = r * r;
-        let r4 = r2 * r2;
-        let r8 = r4 * r4;
-        let p01 = mla::<F>(C[1], r, C[0]);
-        let p23 = mla::<F>(C[3], r, C[2]);
-        let p45 = mla::<F>(C[5], r, C[4]);
-        let p67 = mla::<F>(C[7], r, C[6]);
-        let p89 = mla::<F>(C[9], r, C[8]);
-        let p1011 = mla::<F>(C[11], r, C[10]);
-        let p1213 = mla::<F>(C[13], r, C[12]);
-        let q0 = mla::<F>(p23, r2, p01);
-        let q1 = mla::<F>(p67, r2, p45);
-        let q2 = mla::<F>(p1011, r2, p89);
-        let h0 = mla::<F>(q1, r4, q0);
-        let h1 = mla::<F>(p1213, r4, q2);
-        mla::<F>(h1, r8, h0)
-    } else {
-        // Horner (the baseline's results are the committed reference)
-        let mut p = C[13];
-        for c in C[..13].iter().rev() {
-            p = mla::<F>(p, r, *c);
-        }
-        p
-    };
-    // n ∈ [−58, 0]: 2ⁿ is a normal number
-    let ni = (k.to_bits() as i64).wrapping_sub(MAGIC.to_bits() as i64);
-    let e = p * f64::from_bits(((ni + 1023) as u64) << 52);
-    let t = ((1.0 - e) / (1.0 + e)).copysign(x);
-    // NaN propagates (the clamp above maps it to 20): a diverged slip must not read as ±1. A
-    // select, not a branch, so the batched loops still vectorise.
-    if x.is_nan() { x } else { t }
-}
-
-/// Measured multiply-add throughput of this core (GFLOP/s, 2 flops per FMA) for compilation
-/// `k`: 12 independent register chains of `_mm256/_mm512_fmadd_pd` (baseline: scalar
-/// `a·b + c` chains), `n` iterations. The reference the benchmark's efficiency is quoted
-/// against.
-pub fn fma_peak_gflops(k: crate::Kernels, n: usize) -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn avx2(n: usize, x: f64) -> f64 {
-        use std::arch::x86_64::*;
-        let (m, c) = (_mm256_set1_pd(x), _mm256_set1_pd(1e-9));
-        let mut a = [_mm256_set1_pd(0.1); 12];
-        for _ in 0..n {
-            for v in a.iter_mut() {
-                *v = _mm256_fmadd_pd(*v, m, c);
-            }
-        }
-        let s = a
-            .iter()
-            .fold(_mm256_setzero_pd(), |s, v| _mm256_add_pd(s, *v));
-        _mm256_cvtsd_f64(s)
-    }
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,avx2,fma")]
-    fn avx512(n: usize, x: f64) -> f64 {
-        use std::arch::x86_64::*;
-        let (m, c) = (_mm512_set1_pd(x), _mm512_set1_pd(1e-9));
-        let mut a = [_mm512_set1_pd(0.1); 12];
-        for _ in 0..n {
-            for v in a.iter_mut() {
-                *v = _mm512_fmadd_pd(*v, m, c);
-            }
-        }
-        let s = a
-            .iter()
-            .fold(_mm512_setzero_pd(), |s, v| _mm512_add_pd(s, *v));
-        _mm512_reduce_add_pd(s)
-    }
-    fn scalar(n: usize, x: f64) -> f64 {
-        let mut a = [0.1; 12];
-        for _ in 0..n {
-            for v in a.iter_mut() {
-                *v = *v * x + 1e-9;
-            }
-        }
-        a.iter().sum()
-    }
-    let x = std::hint::black_box(0.999_999);
-    let k = k.min(crate::Kernels::available());
-    let t0 = std::time::Instant::now();
-    let (r, lanes) = match k {
-        // SAFETY: `k` is capped at what the CPU reports.
-        #[cfg(target_arch = "x86_64")]
-        crate::Kernels::Avx512 => (unsafe { avx512(n, x) }, 8),
-        #[cfg(target_arch = "x86_64")]
-        crate::Kernels::Avx2Fma => (unsafe { avx2(n, x) }, 4),
-        _ => (scalar(n, x), 1),
-    };
-    std::hint::black_box(r);
-    (n * 12 * lanes * 2) as f64 / t0.elapsed().as_secs_f64() * 1e-9
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn tanh_matches_libm_to_1e_15_absolute() {
-        let mut worst: f64 = 0.0;
-        let mut x = -30.0;
-        while x <= 30.0 {
-            for v in [x, x * 1e-3, x * 1e-9] {
-                worst = worst
-                    .max((tanh::<false>(v) - v.tanh()).abs())
-                    .max((tanh::<true>(v) - v.tanh()).abs());
-            }
-            x += 1.37e-3;
-        }
-        assert!(worst <= 1e-15, "{worst:e}");
-        assert_eq!(tanh::<false>(0.0), 0.0);
-        assert_eq!(tanh::<false>(1e300), 1.0);
-        assert_eq!(tanh::<false>(-1e300), -1.0);
-        assert!(tanh::<false>(f64::NAN).is_nan() && tanh::<true>(f64::NAN).is_nan());
-        // odd and monotone on a fine grid around the regularisation scale
-        let mut prev = -1.0;
-        for i in -2000..=2000 {
-            let v = tanh::<false>(i as f64 * 1e-3);
-            assert!(v >= prev, "not monotone at {i}");
-            assert_eq!(v, -tanh::<false>(-(i as f64) * 1e-3));
-            prev = v;
-        }
-    }
 
     #[test]
     fn aligned_buffer_is_on_a_cache_line_and_clones_its_contents() {

@@ -7,10 +7,15 @@
 //! - [`expm`]: scaling-and-squaring Padé-13 matrix exponential without allocation;
 //! - [`blocks`], [`model`]: per-harmonic M, G, C, K (rotating and fixed frame, D§5-6); the engine
 //!   takes them from the core's `ringtire::harmonic::assemble` (with its extensions);
-//! - [`contact`]: planar road contact and road profiles;
+//! - [`contact`]: planar road contact, its station law [`contact::station_load`] and road
+//!   profiles;
 //! - [`slave`]: [`TireSlave`], the engine the FMU wraps;
 //! - [`scenarios`]: hammer, static deflection, rolling, cleat, pressure step.
 
+// `unsafe` only where a `// SAFETY:` comment says why it is sound (the one kernel dispatch
+// macro of `slave`), and every unsafe operation in its own block.
+#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(clippy::undocumented_unsafe_blocks)]
 // Dense small-matrix kernels index several arrays with one loop variable on purpose.
 #![allow(clippy::needless_range_loop)]
 
@@ -23,11 +28,17 @@ pub mod linear;
 pub mod model;
 pub mod scenarios;
 pub mod slave;
+pub mod sweep;
+pub mod tread;
 
 pub use contact::{ContactParams, Road, RoadProfile};
 pub use error::SimError;
-pub use kern::fma_peak_gflops;
 pub use slave::{
-    BlockMatrices, HubCoupling, HubOutputs, Kernels, SensorOutputs, SlaveConfig, SlaveInputs,
-    SlaveOutputs, TireSlave,
+    BlockMatrices, HubCoupling, HubOutputs, HubRates, Kernels, SensorOutputs, SlaveConfig,
+    SlaveInputs, SlaveOutputs, TireSlave,
 };
+
+/// The README's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

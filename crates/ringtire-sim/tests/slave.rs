@@ -51,9 +51,10 @@ fn out_vec(o: &SlaveOutputs) -> Vec<f64> {
 /// 1e-4, 1e-3 and 5e-3 s give the same outputs at the common times. All three run the identical
 /// sequence of 1e-4 s internal sub-steps with identical inputs (the road input changes only at
 /// multiples of 5e-3 s; hub_x = v·t is consistent with ∫v dt), so the results agree to
-/// round-off. hub_x enters through the stiff n = 1 springs (2.6e7 N/m): a 1e-15 m round-off
-/// difference of v·t against ∫v dt is 3e-8 N, so the tolerance is 1e-9 of each quantity's scale
-/// (floor 1e-6 absolute).
+/// round-off. The hub forces are step means: their impulse over each 5 ms window (Σ F̄·h) is
+/// compared, additive over the steps. hub_x enters through the stiff n = 1 springs (2.6e7 N/m):
+/// a 1e-15 m round-off difference of v·t against ∫v dt is 3e-8 N, so the tolerance is 1e-9 of
+/// each quantity's scale (floor 1e-6 absolute).
 #[test]
 fn communication_steps_give_same_result() {
     let mut runs = Vec::new();
@@ -63,6 +64,7 @@ fn communication_steps_give_same_result() {
         let every = (5e-3 / h).round() as usize;
         let mut rec = Vec::new();
         let mut t = 0.0;
+        let mut impulse = [0.0; 3];
         for k in 0..n {
             // inputs change only on the 5 ms grid
             let tk = ((k / every) * every) as f64 * h;
@@ -70,8 +72,21 @@ fn communication_steps_give_same_result() {
             s.inputs_mut().road_height_m = if tk >= 0.05 { 0.005 } else { 0.0 };
             s.do_step(t, h).unwrap();
             t = s.time();
+            let o = s.hub_outputs();
+            for (i, f) in impulse
+                .iter_mut()
+                .zip([o.fx_hub_n, o.fz_hub_n, o.my_hub_nm])
+            {
+                *i += f * h;
+            }
             if (k + 1) % every == 0 {
-                rec.push(out_vec(s.outputs()));
+                let mut v = out_vec(s.outputs());
+                // the window's mean force in place of the last step's mean
+                for (q, i) in impulse.iter_mut().enumerate() {
+                    v[q] = *i / 5e-3;
+                    *i = 0.0;
+                }
+                rec.push(v);
             }
         }
         runs.push(rec);
@@ -137,6 +152,9 @@ fn variable_steps_are_accepted_and_consistent() {
                 assert!((x - y).abs() <= 1e-9 * scale, "{x} vs {y}");
             }
         } else {
+            // the hub forces at the end state (not the means over the different last steps)
+            a.refresh_outputs();
+            b.refresh_outputs();
             let (fa, fb) = (a.outputs().fz_hub_n, b.outputs().fz_hub_n);
             assert!((fa - fb).abs() < 5e-3 * fb.abs(), "Fz {fa} vs {fb}");
         }
@@ -242,11 +260,11 @@ fn static_deflection_matches_hand_stiffness() {
     let tab = scenarios::static_deflection(c.clone(), &[0.004, 0.008], 0.05, 0.3).unwrap();
     let kk = |a: f64, b: f64| std::f64::consts::PI * a * b;
     let k1 = kk(
-        p.conventions.l1_m,
+        p.l1_m(),
         p.springs.k_sr1_n_per_m2 + p.springs.k_st1_n_per_m2,
     );
     let k2 = kk(
-        p.conventions.l2_m,
+        p.l2_m(),
         p.springs.k_sr2_n_per_m2 + p.springs.k_st2_n_per_m2,
     );
     let ks = k1 * k2 / (k1 + k2);
@@ -389,16 +407,19 @@ fn cleat_run_physics_and_snapshot() {
             fz_min < fz0 - 0.02 * fz0,
             "{kmh}: Fz dip {fz_min} vs static {fz0}"
         );
+        // (1.5 % of Fz: with the brush tread sticking, the longitudinal cleat force is the X
+        // component of the cleat's radial load and the tread's adhesion response, 1.9-5.7 % of Fz
+        // here, not μ·ΔFz of a sliding tread)
         assert!(
-            fx_min < fx0 - 0.03 * fz0 && fx_max > fx0 + 0.03 * fz0,
+            fx_min < fx0 - 0.015 * fz0 && fx_max > fx0 + 0.015 * fz0,
             "{kmh}: Fx swing {fx_min}..{fx_max}"
         );
-        // the first significant Fx lobe (beyond 3 % of the static load) is backward: the cleat
+        // the first significant Fx lobe (beyond 1.5 % of the static load) is backward: the cleat
         // entering the front of the patch resists the rolling
         let first = fx[i_in..i_out]
             .iter()
             .map(|f| f - fx0)
-            .find(|d| d.abs() > 0.03 * fz0)
+            .find(|d| d.abs() > 0.015 * fz0)
             .unwrap();
         assert!(
             first < 0.0,
@@ -439,8 +460,8 @@ fn cleat_run_physics_and_snapshot() {
 
 /// Pinned (Fz0, Fz max, Fz min, Fx min, Fx max) in N at 30 and 60 km/h (GL073A defaults, N = 16).
 const SNAPSHOT: [[f64; 5]; 2] = [
-    [18501.0, 21118.0, 17376.0, -1098.3, 895.5],
-    [18498.8, 21666.8, 17585.1, -1178.6, 2020.1],
+    [18501.9, 21085.4, 17317.0, -443.6, 793.6],
+    [18499.7, 21581.2, 17635.1, -356.7, 1052.6],
 ];
 
 /// Pressure step 0.8 → 0.5 MPa on a standing loaded tyre: the matrices are rebuilt (Eq. 47 with
