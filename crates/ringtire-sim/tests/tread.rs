@@ -199,12 +199,12 @@ fn free_rolling_at_effective_rolling_radius() {
         // the contact point: below the centre by the loaded radius (flat road at height 0, so
         // exactly R − δ), inside the central half of the patch, and at the pressure centroid
         // `contact_center_m` (measured in the translating frame on the belt radius R: < 3 % of a
-        // apart by the road point's (R − gap) scaling) seen from the wheel centre, which lags
-        // that frame by v·h over a communication step (hub_x held at the step's start value)
+        // apart by the road point's (R − gap) scaling) seen from the wheel centre, which moves
+        // with hub_vx over the step and so stays at the frame's origin
         assert!(
             (o.contact_point_z_m + (R - d)).abs() < 1e-9
                 && o.contact_point_x_m.abs() < 0.25 * a
-                && (o.contact_point_x_m - (o.contact_center_m + v * 1e-3)).abs() < 0.03 * a,
+                && (o.contact_point_x_m - o.contact_center_m).abs() < 0.03 * a,
             "contact point ({}, {}), pressure centroid {}, a {a}",
             o.contact_point_x_m,
             o.contact_point_z_m,
