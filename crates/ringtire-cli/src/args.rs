@@ -58,13 +58,13 @@ Input formats: see crates/ringtire-ident/FORMATS.md (UFF58 or CSV FRF)."
     Ema(EmaArgs),
     /// Identify parameters from a measured modal table (GA or DE + Levenberg-Marquardt).
     #[command(
-        after_help = "Examples:\n  ringtire fit data/examples/modal_table.csv --free EsIs:5:200:log --free k_sr1:1e6:2e7:log\n  \
+        after_help = "Examples:\n  ringtire fit data/examples/gl073a_0p8MPa_modes.csv --free EsIs:5:200:log --free k_sr1:1e6:2e7:log\n  \
 ringtire fit table.csv --method ga --seed 7 --out fitted.toml --json"
     )]
     Fit(FitArgs),
     /// Diagnose model-vs-measurement discrepancies (cause catalogue, held-out comparison).
     #[command(
-        after_help = "Examples:\n  ringtire diagnose data/examples/modal_table.csv --out out/diag\n  \
+        after_help = "Examples:\n  ringtire diagnose data/examples/gl073a_0p8MPa_modes.csv --out out/diag\n  \
 ringtire diagnose table.csv --params my_tire.toml --noise 0.005 --out out/diag --json"
     )]
     Diagnose(DiagnoseArgs),

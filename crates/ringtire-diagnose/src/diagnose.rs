@@ -224,6 +224,9 @@ pub const NOISE_FLOOR: f64 = 0.001;
 /// Upper end of the plausible repeatability of hammer-test frequencies (0.2-0.5 %): an
 /// estimate above it is reported with a warning.
 pub const HAMMER_NOISE_MAX: f64 = 0.005;
+/// An estimated noise above three times [`HAMMER_NOISE_MAX`] is no measurement scatter the
+/// diagnosis can stand behind: the data are then `unexplained`, never `none`.
+pub const NOISE_IMPLAUSIBLE: f64 = 3.0 * HAMMER_NOISE_MAX;
 
 /// The noise level: `--noise` if given; else the rms of the per-row identification
 /// uncertainties when every structural row has one; else the roughness estimate of the
@@ -1112,11 +1115,22 @@ pub fn diagnose(
     );
     let extra_modes = extra_section(&full, &baseline_state.full.model, &cur.full.model);
     // A row left out as an outlier is a measured mode the model does not explain either.
-    let base_misses = gof_base.misfit
+    // scatter far beyond a hammer test's is a misfit of its own, not noise to judge against
+    let noise_implausible = !noise_est.known && noise_est.sigma > NOISE_IMPLAUSIBLE;
+    if noise_implausible {
+        warnings.push(format!(
+            "the estimated noise {:.3} % is more than {:.1} %, beyond any hammer-test repeatability: the scatter is not explained (pass --noise if the data really are that noisy)",
+            100.0 * noise_est.sigma,
+            100.0 * NOISE_IMPLAUSIBLE
+        ));
+    }
+    let base_misses = noise_implausible
+        || gof_base.misfit
         || trend_base.misfit
         || extra_modes.unexplained_by_baseline > 0
         || !outlier_rows.is_empty();
-    let ext_misses = gof_ext.misfit || trend_ext.misfit || extra_modes.unexplained > 0;
+    let ext_misses =
+        noise_implausible || gof_ext.misfit || trend_ext.misfit || extra_modes.unexplained > 0;
     let explained = !findings.is_empty() && !ext_misses;
     let verdict = if explained {
         findings[0].effect.clone()

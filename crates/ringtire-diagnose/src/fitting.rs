@@ -5,6 +5,9 @@
 //! (or predicts as NaN) gets the penalty [`MISSING_PENALTY`], so the residual vector keeps its
 //! length and nested models stay comparable.
 //!
+//! A row with direction 0 (standing, or unresolved) at an operating point where the model predicts
+//! only travelling waves of its (n, family) is compared with that forward/backward pair.
+//!
 //! Doublets: several measured rows with the same (operating point, n, family, direction) are
 //! ranked by frequency and paired with the predicted modes of that key in frequency order; a
 //! single measured row facing a predicted doublet is compared with the doublet's mean (an
@@ -206,6 +209,12 @@ impl Problem {
                         m.n == r.n && m.family == r.family && m.direction == r.direction
                     })
                     .collect();
+                if key_modes.is_empty() && r.direction == 0 {
+                    // a row without a resolved direction (0) at speed: the travelling pair
+                    key_modes = (0..pk.len())
+                        .filter(|&j| pk[j].n == r.n && pk[j].family == r.family)
+                        .collect();
+                }
                 if key_modes.is_empty() {
                     continue;
                 }
@@ -340,6 +349,17 @@ fn partner(r: &ModalRow, (rank, count): (usize, usize), preds: &[PredMode]) -> O
         if m.n == r.n && m.family == r.family && m.direction == r.direction && len < buf.len() {
             buf[len] = m.freq_hz;
             len += 1;
+        }
+    }
+    if len == 0 && r.direction == 0 {
+        // A row labelled standing (direction unresolved) where the model predicts only travelling
+        // waves (at speed): the pair of that n and family, e.g. n = 1, which does not split in the
+        // fixed frame.
+        for m in preds {
+            if m.n == r.n && m.family == r.family && len < buf.len() {
+                buf[len] = m.freq_hz;
+                len += 1;
+            }
         }
     }
     let fs = &mut buf[..len];

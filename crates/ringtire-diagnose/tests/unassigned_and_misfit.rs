@@ -227,6 +227,33 @@ fn garbage_is_unexplained_never_none_or_a_cause() {
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
 
+/// Scatter of 5 % (ten times a hammer test's repeatability) added to a noise-only case, the noise
+/// not given: the roughness estimate is then far above any plausible measurement noise, so the
+/// verdict is `unexplained` with that reason, never `none` judged against the scatter itself.
+#[test]
+fn implausible_scatter_is_unexplained_not_noise() {
+    use rand::SeedableRng;
+    let case = null_case(2004);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2004);
+    let mut rows = case.measured.rows.clone();
+    for r in rows.iter_mut() {
+        r.freq_hz *= 1.0 + 0.05 * standard_normal(&mut rng);
+    }
+    let opts = DiagnoseOptions {
+        seed: 2004,
+        ..Default::default()
+    };
+    let r = diagnose(&Measured::from_rows(rows), &case.base, &opts).expect("a result");
+    assert_eq!(r.verdict, "unexplained", "{:?}", r.warnings);
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w.contains("beyond any hammer-test")),
+        "{:?}",
+        r.warnings
+    );
+}
+
 /// The library refuses a harmonic number beyond the model's harmonics by row and field before
 /// anything is sized by it (n = 999999999 would otherwise size the harmonic blocks).
 #[test]

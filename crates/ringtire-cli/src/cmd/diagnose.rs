@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use ringtire::modal_table::{DEFAULT_MAX_SPEED_MPS, Limits, TableFile};
+use ringtire::modal_table::{DEFAULT_MAX_SPEED_MPS, Limits, ModalTable, TableFile, TableMeta};
 use ringtire::{Frame, TireParams};
 use ringtire_diagnose::frf::measured_from_frfs;
 use ringtire_diagnose::{DiagnoseOptions, Measured, TireModel, diagnose};
@@ -68,6 +68,43 @@ fn from_frfs(paths: &[PathBuf]) -> Result<(Measured, f64)> {
     Ok((m, info.table_noise(FRF_DEFAULT_NOISE)))
 }
 
+/// The `tire: FILE` and `frame: …` markers of a UFF dataset 151 (its model-name and description
+/// fields, as `ringtire frf --export-uff` writes them) of `data` (a UFF file, or the first FRF
+/// file of a directory), as the markers of an empty table so that the tire resolves as a table's
+/// `# tire:` does (relative to the file's folder). `None` when there is no such header.
+fn uff_tire_marker(data: &Path) -> Option<TableFile> {
+    let file = if data.is_dir() {
+        frf_files(data).ok()?.into_iter().next()?
+    } else {
+        data.to_path_buf()
+    };
+    let text = std::fs::read_to_string(&file).ok()?;
+    let lines: Vec<&str> = text.lines().collect();
+    let at = lines
+        .windows(2)
+        .position(|w| w[0].trim() == "-1" && w[1].trim() == "151")?;
+    let tire = lines.get(at + 2)?.trim().strip_prefix("tire:")?.trim();
+    if tire.is_empty() {
+        return None;
+    }
+    let frame = match lines.get(at + 3).map(|l| l.trim()) {
+        Some("frame: fixed") => Some(Frame::Fixed),
+        Some("frame: rotating") => Some(Frame::Rotating),
+        _ => None,
+    };
+    Some(TableFile {
+        file: file.display().to_string(),
+        table: ModalTable::default(),
+        meta: TableMeta {
+            tire: Some(tire.to_string()),
+            frame,
+            tire_line: at + 3,
+            frame_line: if frame.is_some() { at + 4 } else { 0 },
+        },
+        lines: Vec::new(),
+    })
+}
+
 /// Relative 1-σ frequency noise assumed for FRF input when `--noise` is not given.
 const FRF_DEFAULT_NOISE: f64 = 0.002;
 
@@ -124,6 +161,8 @@ frequencies (what a sensor on the ground measures)",
             a.data.display()
         );
     }
+    // FRF input names its tire in the UFF header that `frf --export-uff` writes
+    let table = table.or_else(|| uff_tire_marker(&a.data));
     let (params, name) = common::params_for_table(&a.p, table.as_ref(), &a.data, &mut notes)?;
     if let Some(s) = a.noise {
         // The diagnosis's own range, checked before the notes so the error stays one line.

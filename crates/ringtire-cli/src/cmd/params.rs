@@ -114,12 +114,17 @@ pub fn check(file: &Path, set: &[(String, f64)], json: bool) -> Result<()> {
         d.ei_over_r4
     );
     println!(
-        "  EsIs/Rs^4 (what Eq. 39 sees, D 8)     = {:.4} N/m^2",
+        "  EsIs/Rs^4 (what Eq. 39 sees, MODEL.md §8) = {:.4} N/m^2",
         d.esis_over_rs4
     );
     println!(
         "  sidewall springs at p0 = {} Pa (Eq. 47): k_sr1 = {:.4e}, k_sr2 = {:.4e}, k_st1 = {:.4e}, k_st2 = {:.4e} N/m^2",
         d.p0_pa, d.k_at_p0[0], d.k_at_p0[1], d.k_at_p0[2], d.k_at_p0[3]
+    );
+    println!(
+        "  valid pressure range (every Eq. 47 spring keeps >= {:.0} % of its p0 value): {}",
+        100.0 * ringtire::params::MIN_STIFFNESS_FRACTION,
+        p.valid_pressure_range()
     );
     println!();
     println!("Eq. 39 at p0 (in-extensible, Omega = 0, wheel fixed):");
