@@ -1,5 +1,5 @@
 //! Closed forms: Eq. 37-40 (in-extensible, Ω = 0, wheel fixed) with the corrected Eq. 42/43
-//! signs (E16), and the rotating in-extensible closed form of D§4.
+//! signs (E16), and the rotating in-extensible closed form of MODEL.md §4.
 //!
 //! Eq. 37 (per unit belt length, u_θ = V cos nθ sin ωt):
 //! K11 = EI/R⁴(n⁶−2n⁴+n²) + (pb/R)(n⁴−n²) + k_sr1n² + k_sθ1, K12 = −(k_sr1n² + k_sθ1),
@@ -68,7 +68,7 @@ pub fn eq39(params: &TireParams, pressure_pa: f64, n: usize) -> Eq39 {
     }
 }
 
-/// Rotating-frame and fixed-frame frequencies of one in-extensible family (D§4).
+/// Rotating-frame and fixed-frame frequencies of one in-extensible family (MODEL.md §4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotatingPair {
     /// Rotating frame, backward wave (∝ e^{i(ωt+nθ)}) [Hz].
@@ -81,7 +81,7 @@ pub struct RotatingPair {
     pub fixed_forward_hz: f64,
 }
 
-/// D§4: ω_b,f = [±2nΩ + √((1+n²)²ω0² + n²(n²−1)²Ω²)]/(1+n²) from the Ω = 0 frequency `f0_hz`
+/// MODEL.md §4: ω_b,f = [±2nΩ + √((1+n²)²ω0² + n²(n²−1)²Ω²)]/(1+n²) from the Ω = 0 frequency `f0_hz`
 /// of the in-extensible model and spin `omega` [rad/s].
 pub fn rotating(f0_hz: f64, n: usize, omega: f64) -> RotatingPair {
     let nf = n as f64;

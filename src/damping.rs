@@ -1,4 +1,4 @@
-//! Damping models (the paper has none, D§9.6).
+//! Damping models (the paper has none, MODEL.md §9.6).
 //!
 //! * Rayleigh: C = α·M + β·K₀, with K₀ the rotating-frame stiffness at Ω = 0 (structural part:
 //!   bending, extension, pressure, springs; no centrifugal terms).

@@ -16,7 +16,7 @@ pub struct Extensions {
     /// Quadratic term of the sidewall pressure law (makes the law `PressureLaw::Quadratic`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pressure_nonlinearity: Option<PressureNonlinearity>,
-    /// Pressure pre-tension of the sidewall ring (relaxes assumption A5 of D§4).
+    /// Pressure pre-tension of the sidewall ring (relaxes assumption A5 of MODEL.md §4).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sidewall_pretension: Option<SidewallPretension>,
     /// A point mass and a local radial spring on the belt (splits cos/sin doublets).

@@ -1,8 +1,8 @@
-//! Per-harmonic matrices M_n, G_n, C_n, K_n of the corrected Eq. 17 (D§5.2-5.4) and their
-//! fixed-frame (Eulerian) form (D§6).
+//! Per-harmonic matrices M_n, G_n, C_n, K_n of the corrected Eq. 17 (MODEL.md §5.2-5.4) and their
+//! fixed-frame (Eulerian) form (MODEL.md §6).
 //!
 //! Fields are expanded as f(θ,t) = Σ_n f_c,n(t) cos nθ + f_s,n(t) sin nθ. The matrices are the
-//! Lagrangian of D§1 integrated over θ (units: M in kg, K in N/m, G and C in N·s/m; the
+//! Lagrangian of MODEL.md §1 integrated over θ (units: M in kg, K in N/m, G and C in N·s/m; the
 //! generalised coordinates are Fourier coefficients in m, γ in rad). Equation of motion:
 //! M q̈ + (G + C) q̇ + K q = Q.
 //!
@@ -24,7 +24,7 @@ pub enum Frame {
     /// Co-rotating with the wheel (material angle θ). Paper's frame.
     #[default]
     Rotating,
-    /// Fixed in space (angle φ = θ + Ωt, counter-clockwise from +X), D§6.
+    /// Fixed in space (angle φ = θ + Ωt, counter-clockwise from +X), MODEL.md §6.
     Fixed,
 }
 
@@ -47,7 +47,7 @@ pub struct ModelOptions {
     pub frame: Frame,
     /// Wheel boundary condition.
     pub wheel: WheelBc,
-    /// Exact in-extensible reduction (D§5.4) instead of the extensible rings.
+    /// Exact in-extensible reduction (MODEL.md §5.4) instead of the extensible rings.
     pub inextensible: bool,
 }
 
@@ -129,7 +129,7 @@ pub struct HarmonicBlock {
     pub reduction: Option<DMatrix<f64>>,
 }
 
-/// Scalar coefficients of harmonic n (per radian, before the factor π or 2π), D§5.2.
+/// Scalar coefficients of harmonic n (per radian, before the factor π or 2π), MODEL.md §5.2.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Coeffs {
     pub f: f64,
@@ -148,7 +148,7 @@ pub(crate) struct Coeffs {
     pub kt2: f64,
 }
 
-/// D§5.2/5.3 coefficients at pressure p and spin Ω; `inextensible` drops the extensional terms
+/// MODEL.md §5.2/5.3 coefficients at pressure p and spin Ω; `inextensible` drops the extensional terms
 /// (they vanish identically under the constraint, which makes the reduction exact).
 pub(crate) fn coeffs(
     params: &TireParams,
@@ -381,7 +381,7 @@ fn build_mgk(
     (m, g, k)
 }
 
-/// In-extensible map T (q_full = T q_red), D§5.4.
+/// In-extensible map T (q_full = T q_red), MODEL.md §5.4.
 pub(crate) fn reduction_map(n: usize, full_dim: usize) -> DMatrix<f64> {
     if n == 0 {
         // full [ur, ut, usr, ust, extra..] -> red [ut, ust, extra..]; u_r = u_sr = 0.
@@ -434,7 +434,7 @@ pub(crate) fn d_matrix(n: usize, dofs: &[Dof]) -> DMatrix<f64> {
     d
 }
 
-/// Assemble harmonic n (D§5.2-5.4, D§6) at operating point `op`, with the damping model of
+/// Assemble harmonic n (MODEL.md §5.2-5.4, MODEL.md §6) at operating point `op`, with the damping model of
 /// `params.damping` (Rayleigh / modal, built at Ω = 0, see [`crate::damping`]).
 ///
 /// Parameters are assumed validated (`TireParams::validate`); non-finite inputs give non-finite
@@ -526,7 +526,7 @@ fn reduced_layout(full: &[Dof], n: usize) -> Vec<Dof> {
 /// Generalised force of a belt load at angle `angle_rad` [rad] (fixed-frame angle φ; in the
 /// rotating frame, the material angle at t = 0): radial `radial_n` [N] (outward positive) and
 /// tangential `tangential_n` [N] (+θ positive), spread uniformly over ±`half_width_rad`
-/// (0 = point load). Per D§6: Q = F·sinc_n·[cos nφ, sin nφ] on (ur_c, ur_s), F on ur at n = 0.
+/// (0 = point load). Per MODEL.md §6: Q = F·sinc_n·[cos nφ, sin nφ] on (ur_c, ur_s), F on ur at n = 0.
 /// The road reaction is a radial force F = −F_z.
 pub fn belt_load_vector(
     block: &HarmonicBlock,

@@ -1,7 +1,7 @@
 //! Tire parameters (SI units, names carry the unit), validation, TOML I/O, symbol access and the
 //! sidewall pressure law (Eq. 47).
 //!
-//! Defaults ([`TireParams::gl073a`]) are the paper's Tables 1-3 with the unit reading of D§1
+//! Defaults ([`TireParams::gl073a`]) are the paper's Tables 1-3 with the unit reading of MODEL.md §1
 //! (k's in N/m² per unit length, EI in N·m², m_s in kg/m, p in Pa, AA..DD dimensionless).
 
 use crate::error::ParamError;
@@ -17,7 +17,7 @@ use std::path::Path;
 pub struct Geometry {
     /// `R`: belt ring radius [m]. Table 1: 0.65.
     pub belt_radius_m: f64,
-    /// `R_s`: sidewall ring radius [m]. Not in the paper; default R_s = R (D§8: Eq. 17 is
+    /// `R_s`: sidewall ring radius [m]. Not in the paper; default R_s = R (MODEL.md §8: Eq. 17 is
     /// self-consistent only then, and Eq. 39 sees R_s only through E_sI_s/R_s⁴).
     pub sidewall_radius_m: f64,
     /// `b`: belt width [m]. Table 1: 0.35.
@@ -33,7 +33,7 @@ pub struct Belt {
     /// `EI`: belt bending stiffness [N·m²] (Table 2 says N/m, E12). Table 2: 48.670.
     pub bending_stiffness_n_m2: f64,
     /// `EA`: belt extensional stiffness [N]. Not in the paper; default 1e10 keeps the full
-    /// model within 1e-4 of Eq. 39 (D§7.2, D§9).
+    /// model within 1e-4 of Eq. 39 (MODEL.md §7.2, MODEL.md §9).
     pub extensional_stiffness_n: f64,
 }
 
@@ -66,9 +66,9 @@ pub struct Springs {
 /// Coefficients of the linear pressure law, Eq. 47: k(p) = K + (p − p0)·coef.
 ///
 /// Sign (erratum E20): with Table 3 as printed (all coefficients < 0) every sidewall stiffness
-/// *rises* as the pressure falls, so family 2 and f_11 rise at low pressure (D§7.4, first
+/// *rises* as the pressure falls, so family 2 and f_11 rise at low pressure (MODEL.md §7.4, first
 /// table). Negating AA..DD (the "flipped" reading) makes every frequency fall with pressure, as
-/// Eqs. 45-46 and tyres in general suggest (D§7.4, second table). The printed sign is the default.
+/// Eqs. 45-46 and tyres in general suggest (MODEL.md §7.4, second table). The printed sign is the default.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PressureLawParams {
@@ -88,7 +88,7 @@ pub struct PressureLawParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Wheel {
-    /// `m_w`: wheel mass [kg]. Not in the paper; placeholder 100 (D§7.5).
+    /// `m_w`: wheel mass [kg]. Not in the paper; placeholder 100 (MODEL.md §7.5).
     pub mass_kg: f64,
     /// `I_w`: wheel polar moment of inertia [kg·m²]. Not in the paper; placeholder 10.
     pub inertia_kg_m2: f64,
@@ -98,7 +98,7 @@ pub struct Wheel {
     pub spring_radius_m: Option<f64>,
 }
 
-/// Modelling conventions the paper leaves open (D§1).
+/// Modelling conventions the paper leaves open (MODEL.md §1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Conventions {
@@ -127,7 +127,7 @@ pub enum DampingModel {
     Modal,
 }
 
-/// Damping (not in the paper, D§9.6). Default: modal, ζ = 2 % (hammer tests on tyres show a few %).
+/// Damping (not in the paper, MODEL.md §9.6). Default: modal, ζ = 2 % (hammer tests on tyres show a few %).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Damping {

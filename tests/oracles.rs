@@ -1,11 +1,11 @@
-//! Oracle tests against DERIVATION.md §7 (D§7.x tables).
+//! Oracle tests against docs/MODEL.md §7 (MODEL.md §7.x tables).
 
 use ringtire::closed_form::{eq39, rotating};
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
 use ringtire::modal::{Mode, modes};
 use ringtire::params::{DampingModel, OperatingPoint, TireParams};
 
-/// D§7.1: (n, f_n1, f_n2, V/Vs 1, V/Vs 2), printed to 0.01 Hz / 0.01.
+/// MODEL.md §7.1: (n, f_n1, f_n2, V/Vs 1, V/Vs 2), printed to 0.01 Hz / 0.01.
 const D71: [(usize, f64, f64, f64, f64); 9] = [
     (0, 35.26, 160.37, 8.83, -0.06),
     (1, 54.61, 170.59, 2.29, -0.22),
@@ -144,7 +144,7 @@ fn shipped_gl073a_file_loads_back_equal() {
     assert_eq!(again, p);
 }
 
-/// D§7.4, Table 3 as printed: f_n1 and f_n2 for n = 1..8 at p = 0.3..0.7 MPa.
+/// MODEL.md §7.4, Table 3 as printed: f_n1 and f_n2 for n = 1..8 at p = 0.3..0.7 MPa.
 const D74_PRINTED_F1: [[f64; 8]; 5] = [
     [61.48, 63.76, 68.55, 76.00, 85.22, 95.69, 107.14, 119.42],
     [60.27, 63.83, 70.50, 80.04, 91.26, 103.52, 116.44, 129.79],
@@ -169,7 +169,7 @@ const D74_PRINTED_F2: [[f64; 8]; 5] = [
         175.45, 186.18, 191.21, 195.18, 199.81, 206.09, 214.82, 226.56,
     ],
 ];
-/// D§7.4, sign-flipped variant.
+/// MODEL.md §7.4, sign-flipped variant.
 const D74_FLIPPED_F1: [[f64; 8]; 5] = [
     [43.89, 50.81, 58.15, 67.57, 78.27, 89.65, 101.35, 113.10],
     [46.60, 53.99, 62.86, 74.00, 86.24, 98.83, 111.23, 123.06],
@@ -229,7 +229,7 @@ fn pressure_tables_d74_printed_and_flipped_to_0_01_hz() {
             }
         }
     }
-    // printed stiffness row of D§7.4 at 0.3 MPa
+    // printed stiffness row of MODEL.md §7.4 at 0.3 MPa
     let k = TireParams::gl073a().sidewall_stiffness(0.3e6);
     assert!((k.k_sr1 - 1.0296e7).abs() < 0.00005e7 + 1.0);
     assert!((k.k_st2 - 9.6250e6).abs() < 0.00005e6 + 1.0);
@@ -287,7 +287,7 @@ fn max_err_vs_eq39(p: &TireParams, family: u8) -> f64 {
 
 #[test]
 fn extensible_model_converges_to_eq39_as_1_over_ea() {
-    // D§7.2 (2 significant figures): EA -> (family 1, family 2) largest relative error, n = 1..8
+    // MODEL.md §7.2 (2 significant figures): EA -> (family 1, family 2) largest relative error, n = 1..8
     let table = [
         (1e8, 4.4e-3, 1.3e-3),
         (1e10, 4.5e-5, 1.2e-5),
@@ -321,7 +321,7 @@ fn extensible_model_converges_to_eq39_as_1_over_ea() {
 
 #[test]
 fn chi_convention_is_immaterial_at_large_ea() {
-    // D§7.2: χ = 0 vs χ = 1 at EA = 1e8 N differ by at most 2.2e-6 (relative)
+    // MODEL.md §7.2: χ = 0 vs χ = 1 at EA = 1e8 N differ by at most 2.2e-6 (relative)
     let opts = ModelOptions {
         harmonics: 8,
         ..ModelOptions::default()
@@ -343,7 +343,7 @@ fn chi_convention_is_immaterial_at_large_ea() {
 
 #[test]
 fn rotating_extensible_ea_1e12_close_to_reduction() {
-    // D§7.2: at 60 km/h, EA = 1e12 vs the exact reduction: largest difference 4.8e-7
+    // MODEL.md §7.2: at 60 km/h, EA = 1e12 vs the exact reduction: largest difference 4.8e-7
     let mut p = undamped();
     p.set_symbol("EA", 1e12).unwrap();
     p.set_symbol("EsAs", 1e12).unwrap();
@@ -457,7 +457,7 @@ fn spinning_tension_only_rings_d76() {
     assert!(ms.iter().all(|m| m.n >= 2), "n = 0, 1 have only zero modes");
 }
 
-/// D§7.3 (60 km/h, in-extensible, wheel fixed): (n, family, rot bwd, rot fwd, fixed bwd, fixed fwd) [Hz].
+/// MODEL.md §7.3 (60 km/h, in-extensible, wheel fixed): (n, family, rot bwd, rot fwd, fixed bwd, fixed fwd) [Hz].
 const D73: [(usize, u8, f64, f64, f64, f64); 16] = [
     (1, 1, 58.69, 50.52, 54.61, 54.61),
     (1, 2, 174.67, 166.51, 170.59, 170.59),

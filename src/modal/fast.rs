@@ -211,7 +211,7 @@ pub(super) fn sym_eigenvalues<const N: usize>(a: &mut [[f64; N]; N]) -> Option<[
 
 /// In-extensible, any extension, without assembling: the real half-size system of
 /// the phase-changed coordinates of [`harmonic`] reduced to (V, V_s) = (u_θ, u_sθ) amplitudes
-/// (u_r = −nV, D§5.4), plus the wheel coordinate (x* at n = 1, γ at n = 0; hub compliance or
+/// (u_r = −nV, MODEL.md §5.4), plus the wheel coordinate (x* at n = 1, γ at n = 0; hub compliance or
 /// wheel free) and the cavity amplitude a (n ≥ 1), with the terms of `harmonic::assemble`:
 /// cavity ½k(a − u_r)² + ½m(nc/R_cav)²a² (per length, ×πR), wheel springs k_sr2, k_sθ2 (+ hub).
 /// A nonuniformity (Δm, k at θ0) splits the cos/sin pair: rotating the angle origin to θ0
@@ -408,7 +408,7 @@ pub(super) fn inextensible_static(
 /// (K + ωH − ω²M)z = 0 through the Hermitian-definite linearisation of [`lin_roots`]
 /// (K ≻ 0), solved with eigenvectors by Jacobi so that the modes can be labelled as the
 /// classifier of `modes` does (displacement z = L⁻ᵀy₁). ω > 0 travels forward in the
-/// rotating frame; the fixed frame adds nΩ (D§6). `false` if K is not positive definite.
+/// rotating frame; the fixed frame adds nΩ (MODEL.md §6). `false` if K is not positive definite.
 #[allow(clippy::too_many_arguments)]
 fn spinning_modes(
     kk: &[[f64; 4]; 4],
@@ -624,7 +624,7 @@ pub(super) fn harmonic(
     let mut roots = [f64::NAN; 8];
     let count;
     if opts.inextensible {
-        // u_r' = −n u_θ', u_sr' = −n u_sθ' in the phase-changed coordinates (D§5.4)
+        // u_r' = −n u_θ', u_sr' = −n u_sθ' in the phase-changed coordinates (MODEL.md §5.4)
         #[rustfmt::skip]
         let t = Matrix4x2::new(-nf, 0.0, 1.0, 0.0, 0.0, -nf, 0.0, 1.0);
         let k2: Matrix2<f64> = t.transpose() * k * t;

@@ -3,9 +3,9 @@
 //! Method. Axisymmetric blocks (no nonuniformity) have every 2×2 sub-block of the form αI + βJ,
 //! so harmonic n ≥ 1 is solved in complex form z = q_c + i·q_s (αI + βJ ↦ α − iβ), halving the
 //! size. A root λ with Im λ > 0 is then a wave ∝ cos(nθ − ωt), i.e. **forward** (travelling with
-//! +θ, the spin direction, D§4); Im λ < 0 is backward. At Ω = 0 both signs are the same standing
+//! +θ, the spin direction, MODEL.md §4); Im λ < 0 is backward. At Ω = 0 both signs are the same standing
 //! doublet and are reported once (direction 0). Directions are those of the block's frame: in
-//! the fixed frame λ̃ = λ + inΩ (exact, D§6), so a rotating-frame backward wave slower than nΩ
+//! the fixed frame λ̃ = λ + inΩ (exact, MODEL.md §6), so a rotating-frame backward wave slower than nΩ
 //! travels forward in space and is reported as forward there. n = 0, and blocks broken by the nonuniformity
 //! extension, are solved in real form (direction 0).
 //! [`modes`] uses the complex state-space form and a Schur decomposition (handles damping,
@@ -100,7 +100,7 @@ pub fn block_modes(block: &HarmonicBlock) -> Result<Vec<Mode>, ModelError> {
         Some((m, g, k)) => (m, g, k, true),
         None => (to_c(&block.m), to_c(&gc), to_c(&block.k), false),
     };
-    // Fixed frame, complex form: undo the exact transformation of D§6 (D_n ↦ d = −in), solve
+    // Fixed frame, complex form: undo the exact transformation of MODEL.md §6 (D_n ↦ d = −in), solve
     // in the rotating frame, where K is usually positive definite, and shift λ by +inΩ.
     let mut shift = C64::new(0.0, 0.0);
     let (gg, kk) = if complex && block.frame == Frame::Fixed && block.omega_rad_s != 0.0 {

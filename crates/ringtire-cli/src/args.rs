@@ -12,7 +12,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
     about = "Flexible-ring-on-elastic-sidewall tire model: modes, simulation, FRF, EMA, fit, diagnosis, FMU",
     long_about = "ringtire models the planar vibration of a (heavy-load radial) tire as a flexible belt ring on an \
 elastic continuous sidewall ring on a wheel (Appl. Sci. 2018, 8, 2064, with the corrections of the project's \
-DERIVATION.md). All quantities are SI: Pa, m/s, Hz, N, m, kg.\n\nExit codes: 0 ok, 1 the work failed \
+docs/MODEL.md). All quantities are SI: Pa, m/s, Hz, N, m, kg.\n\nExit codes: 0 ok, 1 the work failed \
 (message `error: ...` on stderr), 2 bad command line.",
     after_help = "Examples:\n  ringtire demo\n  ringtire modes --pressure 0.8e6 --model closed-form\n  \
 ringtire params check data/tires/gl073a.toml\n  ringtire simulate hammer --out out/hammer"
@@ -132,9 +132,9 @@ fn parse_speed_rating(s: &str) -> Result<f64, String> {
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModelKind {
-    /// Full extensible ring model, per-harmonic eigen-analysis (D§5-6).
+    /// Full extensible ring model, per-harmonic eigen-analysis (MODEL.md §5-6).
     Full,
-    /// In-extensible closed form, Eq. 39 (with the D§4 rotating form when speed > 0).
+    /// In-extensible closed form, Eq. 39 (with the MODEL.md §4 rotating form when speed > 0).
     ClosedForm,
     /// Earlier beam baseline, Eq. 1 (corrected per E21), n >= 1, speed 0. Without --params/--set it
     /// uses the paper's beam-identified Table 2 values of GL073A; otherwise the file's values.

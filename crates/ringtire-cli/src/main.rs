@@ -1,5 +1,5 @@
 //! `ringtire`: the command line of the ringtire tire model (Appl. Sci. 2018, 8, 2064, corrected per
-//! the project's DERIVATION.md). Every subcommand prints `error: <cause>` on one line and exits
+//! the project's docs/MODEL.md). Every subcommand prints `error: <cause>` on one line and exits
 //! with a non-zero code on failure: 1 = the work failed (bad file, invalid parameter, solver),
 //! 2 = the command line itself is wrong (unknown option, unparsable value).
 

@@ -27,7 +27,7 @@ fn ema_identifies_the_modes_of_a_synthetic_hammer_test() {
     ]);
     let rows = parse_table(&std::fs::read_to_string(out_dir.join("modal_table.csv")).unwrap());
     // Exact model FRFs: family 1 (well separated) to 1e-3 relative of the closed form (the full
-    // model is within 1e-4 of it, D§7.2); labels n and family recovered from the 32 sensors.
+    // model is within 1e-4 of it, MODEL.md §7.2); labels n and family recovered from the 32 sensors.
     let f1 = [54.61, 63.98, 77.82, 94.06, 110.60, 126.10, 139.67, 151.11];
     for (i, f) in f1.iter().enumerate() {
         let got = find(&rows, 0.8e6, i as u32 + 1, 1, 0);

@@ -1,10 +1,10 @@
 //! `ringtire frf` and `ringtire simulate` on the bundled GL073A tire: FRF peaks and hammer
-//! spectra sit on the modal frequencies of DERIVATION.md §7.1; static load grows with deflection.
+//! spectra sit on the modal frequencies of docs/MODEL.md §7.1; static load grows with deflection.
 
 mod common;
 use common::*;
 
-/// D§7.1 family-1 and family-2 frequencies at 0.8 MPa, n = 1..8.
+/// MODEL.md §7.1 family-1 and family-2 frequencies at 0.8 MPa, n = 1..8.
 const F1: [f64; 8] = [54.61, 63.98, 77.82, 94.06, 110.60, 126.10, 139.67, 151.11];
 const F2: [f64; 8] = [
     170.59, 180.01, 184.87, 189.18, 194.68, 202.53, 213.67, 228.44,
@@ -115,7 +115,7 @@ fn simulate_hammer_spectrum_matches_modes() {
         .iter()
         .map(|x| x.as_f64().unwrap())
         .collect();
-    // 1 s Hann-windowed record: resolution ~1 Hz; D§7.6 finds the peaks within 0.12 Hz on 4 s.
+    // 1 s Hann-windowed record: resolution ~1 Hz; MODEL.md §7.6 finds the peaks within 0.12 Hz on 4 s.
     for f in &F1[..7] {
         let p = nearest(&peaks, *f);
         assert!((p - f).abs() < 0.6, "spectral peak {p} for mode {f}");

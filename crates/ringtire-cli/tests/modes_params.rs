@@ -1,10 +1,10 @@
 //! `ringtire modes` and `ringtire params` on the shipped parameter files, checked against the
-//! reference numbers of DERIVATION.md §7 (independent numpy implementation, printed to 0.01 Hz).
+//! reference numbers of docs/MODEL.md §7 (independent numpy implementation, printed to 0.01 Hz).
 
 mod common;
 use common::*;
 
-/// D§7.1: Eq. 39 at 0.8 MPa, GL073A (f_n1, f_n2), n = 0..8.
+/// MODEL.md §7.1: Eq. 39 at 0.8 MPa, GL073A (f_n1, f_n2), n = 0..8.
 const EQ39: [(f64, f64); 9] = [
     (35.26, 160.37),
     (54.61, 170.59),
@@ -43,7 +43,7 @@ fn modes_closed_form_reproduces_eq39_table() {
 
 #[test]
 fn modes_full_model_converges_to_closed_form() {
-    // EA = E_sA_s = 1e10 N in GL073A: D§7.2 gives a largest relative error ~4.5e-5 vs Eq. 39.
+    // EA = E_sA_s = 1e10 N in GL073A: MODEL.md §7.2 gives a largest relative error ~4.5e-5 vs Eq. 39.
     let out = ok(&[
         "modes",
         "--model",
@@ -71,7 +71,7 @@ fn modes_full_model_converges_to_closed_form() {
 
 #[test]
 fn modes_rotating_split_matches_d73() {
-    // 60 km/h: V = 16.6667 m/s, Ω = V/R = 25.641 rad/s (D§7.3), fixed frame.
+    // 60 km/h: V = 16.6667 m/s, Ω = V/R = 25.641 rad/s (MODEL.md §7.3), fixed frame.
     let out = ok(&[
         "modes",
         "--model",
@@ -107,7 +107,7 @@ fn modes_rotating_split_matches_d73() {
     let f = find(&rows, p, 1, 1, 1)[0];
     assert!((b - f).abs() < 1e-9 && (b - 54.61).abs() < 0.0051);
 
-    // Rotating frame: split 4nΩ/(2π(1+n²)) = 6.53 Hz at n = 2 (D§7.3).
+    // Rotating frame: split 4nΩ/(2π(1+n²)) = 6.53 Hz at n = 2 (MODEL.md §7.3).
     let out = ok(&[
         "modes",
         "--model",
@@ -143,7 +143,7 @@ fn modes_fmax_filter_drops_extensional_modes() {
 
 #[test]
 fn modes_pressure_list_follows_eq47() {
-    // D§7.4 (Table 3 as printed): f_11 = 61.48 Hz at 0.3 MPa, 54.61 Hz at 0.8 MPa; f_82 = 230.41 at 0.3 MPa.
+    // MODEL.md §7.4 (Table 3 as printed): f_11 = 61.48 Hz at 0.3 MPa, 54.61 Hz at 0.8 MPa; f_82 = 230.41 at 0.3 MPa.
     let out = ok(&[
         "modes",
         "--model",
@@ -162,7 +162,7 @@ fn modes_pressure_list_follows_eq47() {
 
 #[test]
 fn modes_set_overrides_and_json() {
-    // D§8: keeping E_sI_s and taking R_s = 0.55 m gives f_81 = 155.99 Hz in Eq. 39.
+    // MODEL.md §8: keeping E_sI_s and taking R_s = 0.55 m gives f_81 = 155.99 Hz in Eq. 39.
     let out = ok(&[
         "modes",
         "--model",
@@ -248,7 +248,7 @@ fn params_check_prints_derived_quantities() {
     let gl = data("data/tires/gl073a.toml");
     let out = ok(&["params", "check", &gl]);
     assert!(out.stdout.contains("valid"));
-    // E_sI_s/R_s⁴ = 38.479/0.65⁴ = 215.6 N/m² (D§8); σ0A = 0.8e6·0.35·0.65 = 1.82e5 N.
+    // E_sI_s/R_s⁴ = 38.479/0.65⁴ = 215.6 N/m² (MODEL.md §8); σ0A = 0.8e6·0.35·0.65 = 1.82e5 N.
     assert!(out.stdout.contains("215.56"), "{}", out.stdout);
     assert!(out.stdout.contains("1.820000e5"), "{}", out.stdout);
     let row1 = out

@@ -4,16 +4,16 @@
 //! `ringtire::TireParams::set_symbol`, ARCHITECTURE.md) and evaluates them with the core's
 //! physics, so the fitted model is the model the FMU runs:
 //! * `Ring`: [`TireModel::to_params`] → `ringtire::modal::structural_modes` with the exact
-//!   in-extensible reduction (Eqs. 37-39, D§5.4), wheel fixed (Eq. 34) unless the hub-compliance
+//!   in-extensible reduction (Eqs. 37-39, MODEL.md §5.4), wheel fixed (Eq. 34) unless the hub-compliance
 //!   extension adds the wheel DOFs, the Eq. 47 pressure law, and every extension of
 //!   `ringtire::extensions` (cavity, quadratic pressure law, sidewall pre-tension, nonuniformity,
 //!   hub compliance) as assembled by `ringtire::harmonic::assemble`. Speed > 0: fixed (Eulerian)
-//!   frame, i.e. the frequencies a stationary sensor sees (D§6); n = 0 stays standing, and a
+//!   frame, i.e. the frequencies a stationary sensor sees (MODEL.md §6); n = 0 stays standing, and a
 //!   spinning nonuniformity is the core's frozen-mass approximation (standing modes only).
 //! * `Beam`: `ringtire::beam::BeamParams` (Eq. 1, corrected per E21) with the Eq. 47 springs;
 //!   radial only, no rotation, no extension terms (Eq. 1 has none).
 //!
-//! Geometry convention of this crate: R_s = L1 = L2 = r_w = R (D§8 default). Units: SI;
+//! Geometry convention of this crate: R_s = L1 = L2 = r_w = R (MODEL.md §8 default). Units: SI;
 //! frequencies in Hz.
 
 use nalgebra::{DMatrix, DVector};
@@ -89,7 +89,7 @@ pub struct Extensions {
     pub hub_compliance: Option<HubCompliance>,
 }
 
-/// Parameters of the reduced modal model, by the paper's symbols (SI units, D§1).
+/// Parameters of the reduced modal model, by the paper's symbols (SI units, MODEL.md §1).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TireModel {
     /// Tyre name, for reports.
@@ -97,7 +97,7 @@ pub struct TireModel {
     pub kind: ModelKind,
     /// Belt width b, m.
     pub b: f64,
-    /// Belt radius R, m (R_s = R, D§8).
+    /// Belt radius R, m (R_s = R, MODEL.md §8).
     pub r: f64,
     /// Belt mass per unit length ρA, kg/m.
     pub rho_a: f64,
@@ -119,7 +119,7 @@ pub struct TireModel {
     pub bb: f64,
     pub cc: f64,
     pub dd: f64,
-    /// Wheel mass, kg, and polar inertia, kg·m² (only used by `hub_compliance`; D§7.5 placeholders).
+    /// Wheel mass, kg, and polar inertia, kg·m² (only used by `hub_compliance`; MODEL.md §7.5 placeholders).
     pub m_w: f64,
     pub i_w: f64,
     /// Highest harmonic evaluated.
@@ -194,7 +194,7 @@ const RIGID_HUB: HubCompliance = HubCompliance {
 
 impl TireModel {
     /// The paper's GL073A heavy-load radial tyre: Table 1 geometry, Table 2 (ring column)
-    /// stiffnesses, Table 3 pressure coefficients, p0 = 0.8 MPa, wheel placeholders of D§7.5.
+    /// stiffnesses, Table 3 pressure coefficients, p0 = 0.8 MPa, wheel placeholders of MODEL.md §7.5.
     pub fn gl073a() -> Self {
         Self {
             name: "GL073A".into(),
@@ -633,7 +633,7 @@ mod tests {
             .unwrap_or(f64::NAN)
     }
 
-    /// D§7.1 (Eq. 39 at 0.8 MPa), printed to 0.01 Hz: tolerance 0.006 Hz (half the last digit + rounding).
+    /// MODEL.md §7.1 (Eq. 39 at 0.8 MPa), printed to 0.01 Hz: tolerance 0.006 Hz (half the last digit + rounding).
     #[test]
     fn eq39_matches_derivation_table_7_1() {
         let t = TireModel::gl073a();
@@ -658,7 +658,7 @@ mod tests {
         }
     }
 
-    /// D§7.4 Eq. 47 with Table 3 as printed, at 0.3 MPa.
+    /// MODEL.md §7.4 Eq. 47 with Table 3 as printed, at 0.3 MPa.
     #[test]
     fn pressure_law_matches_table_7_4() {
         let t = TireModel::gl073a();
@@ -675,7 +675,7 @@ mod tests {
         }
     }
 
-    /// D§7.3: fixed-frame split at 60 km/h.
+    /// MODEL.md §7.3: fixed-frame split at 60 km/h.
     #[test]
     fn rotation_split_matches_table_7_3() {
         let t = TireModel::gl073a();
@@ -691,7 +691,7 @@ mod tests {
         assert!((get(3, 2, 1) - 194.93).abs() < 0.006);
     }
 
-    /// D§7.5: free wheel (k_hub = 0) with m_w = 100 kg, I_w = 10 kg m² gives 76.28/181.57 Hz at
+    /// MODEL.md §7.5: free wheel (k_hub = 0) with m_w = 100 kg, I_w = 10 kg m² gives 76.28/181.57 Hz at
     /// n = 1 and 55.61/251.43 Hz at n = 0; the rigid-body mode (0 Hz) is not reported (core rule).
     #[test]
     fn free_hub_matches_table_7_5() {

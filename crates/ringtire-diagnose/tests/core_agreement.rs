@@ -171,7 +171,7 @@ fn model_modes_are_the_core_modes_for_every_extension() {
     }
 }
 
-/// Rolling (fixed frame, D§6): the plain model and the Eq. 47 variants go through the fast
+/// Rolling (fixed frame, MODEL.md §6): the plain model and the Eq. 47 variants go through the fast
 /// Hermitian-definite linearisation, the others through the complex path in both.
 #[test]
 fn model_modes_are_the_core_modes_when_rolling() {

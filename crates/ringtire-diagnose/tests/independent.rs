@@ -299,7 +299,7 @@ fn generator_modes(tire: &TireSpec, p: f64) -> Vec<(usize, u8, f64)> {
 /// The two formulations agree on the nominal tyres: the generator's finite-difference extensible
 /// model (EA = 1e10 N) and the diagnosis' model (the core's in-extensible harmonic expansion),
 /// reached through the TOML file the generator writes. Tolerance 1e-4 relative: the extensible
-/// ring differs from Eq. 39 by ≈ 5e-5 at EA = 1e10 N (D§7.2), the eighth-order differences by
+/// ring differs from Eq. 39 by ≈ 5e-5 at EA = 1e10 N (MODEL.md §7.2), the eighth-order differences by
 /// < 1e-6; 1e-4 is a tenth of the smallest noise the cases carry, so null data are null.
 #[test]
 fn nominal_tyres_parse_and_the_two_formulations_agree() {

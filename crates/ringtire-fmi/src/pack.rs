@@ -119,7 +119,7 @@ pub fn documentation_html() -> String {
     h.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>RingTire FMU</title>\n");
     h.push_str("<style>body{font-family:sans-serif;max-width:70em;margin:auto}td,th{border:1px solid #ccc;padding:2px 6px;font-size:90%}table{border-collapse:collapse}pre{background:#f4f4f4;padding:6px}</style></head><body>\n");
     h.push_str("<h1>RingTire: flexible ring on an elastic continuous sidewall ring (FMI 2.0 Co-Simulation)</h1>\n");
-    h.push_str(&format!("<p>GUID <code>{}</code>. Model: Appl. Sci. 2018, 8, 2064, planar in-plane vibration of a heavy-load radial tire, with the errata of the project's DERIVATION.md applied.</p>\n", esc(GUID)));
+    h.push_str(&format!("<p>GUID <code>{}</code>. Model: Appl. Sci. 2018, 8, 2064, planar in-plane vibration of a heavy-load radial tire, with the errata of the project's docs/MODEL.md applied.</p>\n", esc(GUID)));
     h.push_str(r#"<h2>Equations</h2>
 <p>Belt ring (radius R, u<sub>r</sub>, u<sub>&theta;</sub>), sidewall ring (radius R<sub>s</sub>, u<sub>sr</sub>, u<sub>s&theta;</sub>) and wheel (x*, y*, &gamma;), rotating frame, material angle &theta;, fixed-frame angle &phi; = &theta; + &Omega;t (Eq. 2). Corrected Eq. 17 (belt, per unit length; &sigma;<sub>0</sub>A = &rho;A&Omega;&sup2;R&sup2; + pbR, Eq. 8):</p>
 <pre>
@@ -131,7 +131,7 @@ EI/R^4 (u_r''' - u_t'') - (EA + chi s0A)/R^2 (u_r' + u_t'') + s0A/R^2 (u_t - u_r
 (17e-g): m_w (x*.. - 2 Omega y*. - Omega^2 x*) + pi L2 (k_sr2 + k_st2) x* - L2 Int(...) = F_wx, ...
 Sidewall pressure law (Eq. 47): k_sr1(p) = k_sr1 + (p - p0) AA, k_sr2: BB, k_st1: CC, k_st2: DD
 </pre>
-<p>The fields are expanded in circumferential harmonics n = 0..N (parameter <code>harmonics</code>); each harmonic block M q.. + (G + C) q. + K q = Q is integrated exactly per internal step (<code>internal_step</code>) in the fixed (Eulerian) frame, where a road load fixed in space is time-invariant (DERIVATION.md section 6). The road contact is a tread layer of stiffness k<sub>t</sub> and damping c<sub>t</sub> per unit length with regularised Coulomb friction, evaluated at <code>contact_points</code> stations.</p>
+<p>The fields are expanded in circumferential harmonics n = 0..N (parameter <code>harmonics</code>); each harmonic block M q.. + (G + C) q. + K q = Q is integrated exactly per internal step (<code>internal_step</code>) in the fixed (Eulerian) frame, where a road load fixed in space is time-invariant (docs/MODEL.md section 6). The road contact is a tread layer of stiffness k<sub>t</sub> and damping c<sub>t</sub> per unit length with regularised Coulomb friction, evaluated at <code>contact_points</code> stations.</p>
 <h2>Coupling conventions</h2>
 <ul>
 <li>Frame: X forward, Z up, fixed-frame angle &phi; counter-clockwise from +X; the contact is at &phi; = &minus;&pi;/2.</li>

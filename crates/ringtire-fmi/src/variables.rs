@@ -19,7 +19,7 @@
 //! | Boolean 2000..   | `contact_enabled`, `damping_enabled` |
 //! | String 3000..    | `tire_file`, `road_profile_file` |
 //!
-//! Units and symbols follow Appl. Sci. 2018, 8, 2064 as corrected in DERIVATION.md §1
+//! Units and symbols follow Appl. Sci. 2018, 8, 2064 as corrected in docs/MODEL.md §1
 //! (k in N/m² per unit length, EI in N·m², m_s in kg/m).
 
 /// FMI 2.0 base type of a scalar variable.

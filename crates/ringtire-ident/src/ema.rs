@@ -10,7 +10,7 @@
 //! Families: where both rings are measured the belt-sidewall phase decides
 //! ([`crate::label`]). With one ring only, two modes of the same n and direction are family 1
 //! (the lower) and family 2 (the higher); a lone mode takes the family whose frequencies it
-//! continues monotonically in n (both families rise with n in the model, D§7.1), and stays
+//! continues monotonically in n (both families rise with n in the model, MODEL.md §7.1), and stays
 //! unlabelled when both or neither fit ([`assign_families_by_frequency`]).
 
 use crate::error::IdentError;

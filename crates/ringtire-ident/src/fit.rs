@@ -23,7 +23,7 @@
 //! Correlations from the same covariance. A parameter is *unidentifiable* when it has a weight
 //! above 0.3 in a right singular vector of the column-scaled J whose singular value is below 1e-6
 //! of the largest, or when |correlation| > 0.999 with another parameter (e.g. R_s and E_sI_s
-//! enter Eq. 39 only as E_sI_s/R_s⁴, D§8).
+//! enter Eq. 39 only as E_sI_s/R_s⁴, MODEL.md §8).
 
 use crate::matching::match_keys;
 use crate::optim::{
@@ -181,7 +181,7 @@ pub struct FitConfig {
     /// LM polish settings.
     pub lm: LmOptions,
     /// Frame and wheel condition of the predictions (harmonics come from `FitSpec`). Default:
-    /// fixed frame (sensors on the ground), wheel fixed, in-extensible (Eq. 39, D§5.4).
+    /// fixed frame (sensors on the ground), wheel fixed, in-extensible (Eq. 39, MODEL.md §5.4).
     pub frame: Frame,
     pub wheel: WheelBc,
     pub inextensible: bool,

@@ -11,7 +11,7 @@
 //!   always 0, and so is n = 0.
 //! * **family**: where both rings are measured in the same direction, the belt and sidewall
 //!   coefficients (c₊, c₋) of the same n are compared: Re⟨c_belt, c_side⟩ > 0 is in phase
-//!   (family 1), < 0 anti-phase (family 2) — the sign of V/V_s in D§7.1. Quality:
+//!   (family 1), < 0 anti-phase (family 2) — the sign of V/V_s in MODEL.md §7.1. Quality:
 //!   |Re⟨·,·⟩|/|⟨·,·⟩|.
 
 use crate::frf::{Direction, Ring};

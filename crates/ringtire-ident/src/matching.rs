@@ -4,7 +4,7 @@
 //! the same n (if the row has one), the same family (if the row has one), and the same
 //! direction — a measured direction 0 means "standing or not resolved" and is compatible with
 //! any predicted direction (e.g. the degenerate n = 1 pair of a spinning tire in the fixed
-//! frame, which has no split, D§7.3).
+//! frame, which has no split, MODEL.md §7.3).
 //! Among compatible pairs the assignment is one-to-one and greedy by the smallest relative
 //! frequency error |f_pred − f_meas|/f_meas, so each measured row gets the nearest free
 //! prediction. The predicted modes are for one operating point: the caller selects the rows of

@@ -1,7 +1,7 @@
 //! FRFs of the core model for twin experiments and tests: per harmonic n,
 //! q(ω) = [K − ω²M + iω(G + C)]⁻¹ Q with the belt load vector Q of the reference point, and the
 //! response u(φ) = output_row(kind, φ)·q, summed over n = 0..=N. This is the exact FRF of the
-//! assembled model (`ringtire::harmonic`, D§5-6), not a modal truncation.
+//! assembled model (`ringtire::harmonic`, MODEL.md §5-6), not a modal truncation.
 //!
 //! Private adapter: the core's `frf` module was not available when this crate was written; it
 //! uses only `harmonic::{assemble, belt_load_vector, output_row}` from the core contract.

@@ -115,7 +115,7 @@ fn lscf_recovers_gl073a_modes() {
 #[test]
 fn spinning_tire_forward_backward_split_and_direction_labels() {
     // 60 km/h: in the fixed frame each n >= 2 splits into a backward and a forward wave
-    // (D§7.3, e.g. n = 2 family 1: 59.27 / 69.07 Hz), giving closely spaced pairs such as
+    // (MODEL.md §7.3, e.g. n = 2 family 1: 59.27 / 69.07 Hz), giving closely spaced pairs such as
     // n = 3 backward 68.64 Hz next to n = 2 forward (0.4-0.6 % apart). Family 1 is checked:
     // frequency within 0.3 % of the undamped structural frequency (modal damping in the
     // rotating frame becomes partly circulatory in the fixed frame and moves |λ| by up to

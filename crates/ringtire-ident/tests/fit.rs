@@ -155,7 +155,7 @@ fn ring_beats_beam_on_multi_pressure_ring_data() {
 fn pressure_coefficients_recovered_from_multi_pressure_data() {
     let mut truth = TireParams::gl073a();
     // Known AA-DD (Table 3 with the sign flipped, the reading that makes every frequency fall
-    // with pressure, D§7.4), generated at six pressures.
+    // with pressure, MODEL.md §7.4), generated at six pressures.
     let coef = [("AA", 6.371), ("BB", 1.451), ("CC", 1.537), ("DD", 1.244)];
     for (s, v) in coef {
         truth.set_symbol(s, v).unwrap();

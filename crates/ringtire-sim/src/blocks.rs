@@ -1,9 +1,9 @@
-//! Types of the per-harmonic blocks (D§5.2, D§5.3, D§6): the coordinate labels, the frame, the
+//! Types of the per-harmonic blocks (MODEL.md §5.2, MODEL.md §5.3, MODEL.md §6): the coordinate labels, the frame, the
 //! lumped ring constants of an operating point and the M, G, C, K container [`PhysBlock`], plus
 //! the fixed-frame derivative map D_n. The matrices themselves come from the core's
 //! `ringtire::harmonic::assemble` through [`crate::model::block`]. Everything is per radian of the
-//! Lagrangian (D§1): generalised forces are virtual work per generalised coordinate, e.g. a radial
-//! point force F at angle φ0 gives F·[cos nφ0, sin nφ0] on (ur_c, ur_s) (D§5.1).
+//! Lagrangian (MODEL.md §1): generalised forces are virtual work per generalised coordinate, e.g. a radial
+//! point force F at angle φ0 gives F·[cos nφ0, sin nφ0] on (ur_c, ur_s) (MODEL.md §5.1).
 
 use nalgebra::DMatrix;
 
@@ -28,7 +28,7 @@ pub enum Coord {
     Cavity,
 }
 
-/// Frame of the generalised coordinates (D§6).
+/// Frame of the generalised coordinates (MODEL.md §6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BlockFrame {
     /// Material angle θ (co-rotating with the wheel).
@@ -37,7 +37,7 @@ pub enum BlockFrame {
     Fixed,
 }
 
-/// Lumped constants of the Lagrangian per radian (D§5.2 abbreviations) at one operating point.
+/// Lumped constants of the Lagrangian per radian (MODEL.md §5.2 abbreviations) at one operating point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RingConsts {
     /// Belt radius R (m).
@@ -66,7 +66,7 @@ pub struct RingConsts {
     pub kap_t2: f64,
     /// Inflation pressure times belt width p·b (N/m).
     pub pb: f64,
-    /// Strain convention χ (0 = printed Eq. 17, 1 = Eq. 7), D§1.
+    /// Strain convention χ (0 = printed Eq. 17, 1 = Eq. 7), MODEL.md §1.
     pub chi: f64,
     /// EA (N) and E_sA_s (N), needed for the n = 0 terms.
     pub ea: f64,
@@ -99,7 +99,7 @@ pub struct PhysBlock {
     pub g: DMatrix<f64>,
     /// Damping matrix, symmetric (kg/s).
     pub c: DMatrix<f64>,
-    /// Stiffness (N/m); in the fixed frame including Ω G D and Ω² M D² and Ω C D (D§6).
+    /// Stiffness (N/m); in the fixed frame including Ω G D and Ω² M D² and Ω C D (MODEL.md §6).
     pub k: DMatrix<f64>,
 }
 
@@ -147,7 +147,7 @@ mod tests {
         (model::block(&p, &rc, n, false, BlockFrame::Fixed), rc)
     }
 
-    /// D§6: undamped, the fixed-frame K̃ = K + Ω G D + Ω² M D² stays symmetric and G̃ skew
+    /// MODEL.md §6: undamped, the fixed-frame K̃ = K + Ω G D + Ω² M D² stays symmetric and G̃ skew
     /// (to 1e-12 of their largest entry: sums of a few products of entries of that size).
     #[test]
     fn fixed_frame_keeps_symmetry_and_skew() {
@@ -163,7 +163,7 @@ mod tests {
         }
     }
 
-    /// D§6: for the wheel (n = 1, x and z), G̃ = 0 and K̃ = π(κ_r2 + κ_t2) I: the spinning
+    /// MODEL.md §6: for the wheel (n = 1, x and z), G̃ = 0 and K̃ = π(κ_r2 + κ_t2) I: the spinning
     /// sidewall springs act on the axle like a plain isotropic spring (1e-9 relative).
     #[test]
     fn fixed_frame_wheel_is_plain_axle() {

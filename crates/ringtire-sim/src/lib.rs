@@ -1,11 +1,11 @@
 //! ringtire-sim: time integration and the co-simulation engine of the ring tyre model
-//! (Appl. Sci. 2018, 8, 2064; corrected per DERIVATION.md, cited D§n).
+//! (Appl. Sci. 2018, 8, 2064; corrected as in docs/MODEL.md, cited MODEL.md §n).
 //!
 //! - [`linear`]: exact per-harmonic discretisation (matrix exponential, Van Loan), its modal
 //!   (real block-diagonal) form used by the engine, and the
 //!   independent RK4 reference on the same matrices;
 //! - [`expm`]: scaling-and-squaring Padé-13 matrix exponential without allocation;
-//! - [`blocks`], [`model`]: per-harmonic M, G, C, K (rotating and fixed frame, D§5-6); the engine
+//! - [`blocks`], [`model`]: per-harmonic M, G, C, K (rotating and fixed frame, MODEL.md §5-6); the engine
 //!   takes them from the core's `ringtire::harmonic::assemble` (with its extensions);
 //! - [`contact`]: planar road contact, its station law [`contact::station_load`] and road
 //!   profiles;

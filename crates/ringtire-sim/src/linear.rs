@@ -1,4 +1,4 @@
-//! Exact discretisation of one linear block `M q̈ + (G + C) q̇ + K q = f(t)` (D§6, fixed frame).
+//! Exact discretisation of one linear block `M q̈ + (G + C) q̇ + K q = f(t)` (MODEL.md §6, fixed frame).
 //!
 //! State `x = [q; q̇]`, `ẋ = A x + B f` with `A = [[0, I], [−M⁻¹K, −M⁻¹(G+C)]]`, `B = [0; M⁻¹]`.
 //! Over a step h with the input `f(t) = f0 + (t/h)(f1 − f0)`:

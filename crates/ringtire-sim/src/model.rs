@@ -1,4 +1,4 @@
-//! From `ringtire::params::TireParams` to the engine's per-harmonic blocks (fixed frame, D§6),
+//! From `ringtire::params::TireParams` to the engine's per-harmonic blocks (fixed frame, MODEL.md §6),
 //! taken from the core's `ringtire::harmonic::assemble` (so its extensions reach the engine),
 //! including the damping model of `params.damping`.
 //!
@@ -7,7 +7,7 @@
 //! `M Φ diag(2ζω) Φᵀ M` over the clamped modes at Ω = 0, K₀ the structural stiffness), and the wheel coordinates w enter through the rigid-body map `T = −K_rr⁻¹ K_rw`
 //! (the ring shape that follows the wheel without straining the springs):
 //! `C = [[C_rr, −C_rr T], [−Tᵀ C_rr, Tᵀ C_rr T]]`, so rigid motion of tyre and wheel together
-//! is undamped. In the fixed frame the rotating-frame damping adds `Ω C D_n` to K̃ (D§6).
+//! is undamped. In the fixed frame the rotating-frame damping adds `Ω C D_n` to K̃ (MODEL.md §6).
 
 use crate::blocks::{BlockFrame, Coord, PhysBlock, RingConsts, d_matrix};
 use nalgebra::DMatrix;

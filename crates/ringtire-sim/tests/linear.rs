@@ -1,5 +1,5 @@
 //! Linear-part checks: exact step energy conservation, exact dissipation balance, RK4 order,
-//! fixed vs rotating frame (D§7.6), FFT of a hammer response vs the core's eigenfrequencies.
+//! fixed vs rotating frame (MODEL.md §7.6), FFT of a hammer response vs the core's eigenfrequencies.
 #![allow(clippy::needless_range_loop)]
 
 use ringtire::params::{DampingModel, TireParams};
@@ -231,7 +231,7 @@ fn first_order_hold_is_exact_for_ramps() {
     }
 }
 
-/// D§7.6 frame consistency: the rotating-frame free response mapped by exp(−nΩtJ) equals the
+/// MODEL.md §7.6 frame consistency: the rotating-frame free response mapped by exp(−nΩtJ) equals the
 /// fixed-frame solution (here from the TireSlave itself) to 1e-9 relative, n = 0..4, 60 km/h.
 #[test]
 fn fixed_and_rotating_frames_agree() {

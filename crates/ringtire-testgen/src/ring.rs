@@ -1,5 +1,5 @@
 //! Finite-difference model of the extensible belt ring on the extensible sidewall ring (Ω = 0),
-//! assembled from the energies of Eqs. 5-16 (D§1 Lagrangian) on M equally spaced stations
+//! assembled from the energies of Eqs. 5-16 (MODEL.md §1 Lagrangian) on M equally spaced stations
 //! around the circumference, with the effects of [`Effects`] built in from their own physics.
 //!
 //! Grid: radial displacements (u_r, u_sr, and the cavity's pressure stations) at the nodes
@@ -14,7 +14,7 @@
 //! - belt: R[½(EA + χσ0A)e² + ½EIκ² + ½σ0Aβ²], e = (u_θ' + u_r)/R, β = (u_r' − u_θ)/R,
 //!   κ = (u_θ' − u_r'')/R² (Eq. 7);
 //! - follower pressure work: −½pb(u_r² + u_θ² + u_r u_θ' − u_θ u_r') (quadratic part of Eq. 14,
-//!   D§1, E8);
+//!   MODEL.md §1, E8);
 //! - sidewall: the same with E_sA_s, E_sI_s and its pre-tension T_s (zero unless
 //!   [`Effects::sidewall_tension_ratio`]);
 //! - springs (Eq. 10, L1 = L2 = r_w = R): ½k_sr1(u_r − u_sr)² + ½k_sθ1(u_θ − u_sθ)² at

@@ -1,8 +1,8 @@
 //! Tyre parameter sets of the generator, in the paper's symbols (SI units, per unit length where
-//! the paper's Eq. 37 puts them: D§1), and their export in the core's TOML parameter format.
+//! the paper's Eq. 37 puts them: MODEL.md §1), and their export in the core's TOML parameter format.
 //!
 //! The generator's convention: R_s = R, the spring length elements L1 = L2 = R and the wheel
-//! spring radius r_w = R (D§8), strain convention χ = 1 (Eq. 7 literally).
+//! spring radius r_w = R (MODEL.md §8), strain convention χ = 1 (Eq. 7 literally).
 
 /// One tyre: the baseline physics (belt ring, sidewall ring, two spring families, linear
 /// pressure law of Eq. 47) plus the wheel and rim data the effects need.
@@ -41,7 +41,7 @@ pub struct TireSpec {
 
 impl TireSpec {
     /// GL073A 16.00R20 (Appl. Sci. 2018, 8, 2064, Tables 1-3; EA, E_sA_s and the wheel as
-    /// the reference choices of D§8-9; 20-inch rim).
+    /// the reference choices of MODEL.md §8-9; 20-inch rim).
     pub fn gl073a() -> Self {
         Self {
             name: "GL073A 16.00R20".into(),

@@ -1,4 +1,4 @@
-//! The generator's model against the reference numbers of the corrected derivation (D§7) and
+//! The generator's model against the reference numbers of the corrected derivation (MODEL.md §7) and
 //! against the physics of each effect.
 
 use ringtire_testgen::ring::{
@@ -33,7 +33,7 @@ fn gl073a_modes(p: f64, ea: f64, eff: &Effects) -> Vec<FdMode> {
     solve(&assemble(&t, eff, p, &Grid::default()), 400.0)
 }
 
-/// Eq. 39 at 0.8 MPa (D§7.1), printed to 0.01 Hz.
+/// Eq. 39 at 0.8 MPa (MODEL.md §7.1), printed to 0.01 Hz.
 const EQ39_08MPA: [[f64; 2]; 8] = [
     [54.61, 170.59],
     [63.98, 180.01],
@@ -44,7 +44,7 @@ const EQ39_08MPA: [[f64; 2]; 8] = [
     [139.67, 213.67],
     [151.11, 228.44],
 ];
-/// Eq. 39 at 0.3 MPa with Table 3 as printed (D§7.4).
+/// Eq. 39 at 0.3 MPa with Table 3 as printed (MODEL.md §7.4).
 const EQ39_03MPA: [[f64; 2]; 8] = [
     [61.48, 193.82],
     [63.76, 209.08],
@@ -84,9 +84,9 @@ fn staggered_stencils_are_exact_and_accurate() {
     assert!((sym / n - 1.0).abs() < 1e-6, "{}", sym / n - 1.0);
 }
 
-/// With EA = E_sA_s = 1e10 N the extensible model is within 5e-5 of Eq. 39 (D§7.2: 4.5e-5); the
+/// With EA = E_sA_s = 1e10 N the extensible model is within 5e-5 of Eq. 39 (MODEL.md §7.2: 4.5e-5); the
 /// printed table adds ≤ 0.005 Hz of rounding (≤ 9e-5 at 54.61 Hz): tolerance 1.5e-4 at both
-/// pressures of D§7.1 and D§7.4. The three values the brief names are checked explicitly.
+/// pressures of MODEL.md §7.1 and MODEL.md §7.4. The three values the brief names are checked explicitly.
 #[test]
 fn large_ea_limit_reproduces_the_closed_form() {
     for (p, table) in [(8e5, EQ39_08MPA), (3e5, EQ39_03MPA)] {
@@ -106,7 +106,7 @@ fn large_ea_limit_reproduces_the_closed_form() {
     assert!((f(8, 1) - 151.11).abs() < 0.02);
 }
 
-/// The extensibility error falls as 1/EA (D§7.2: family 1 largest error 3.7e-2, 4.4e-3, 4.5e-4 at
+/// The extensibility error falls as 1/EA (MODEL.md §7.2: family 1 largest error 3.7e-2, 4.4e-3, 4.5e-4 at
 /// EA = 1e7, 1e8, 1e9 N); each within 20 % (the table's reference is rounded to 0.01 Hz and the
 /// family-1 maximum sits at a different n for each EA).
 #[test]
@@ -120,12 +120,12 @@ fn extensibility_error_scales_as_one_over_ea() {
             .fold(0.0, f64::max);
         assert!(
             (worst / want - 1.0).abs() < 0.2,
-            "EA = {ea:e}: largest family-1 error {worst:.3e}, D§7.2 {want:.1e}"
+            "EA = {ea:e}: largest family-1 error {worst:.3e}, MODEL.md §7.2 {want:.1e}"
         );
     }
 }
 
-/// Wheel on zero hub stiffness = a free wheel: D§7.5 gives n = 1 at 76.28 and 181.57 Hz and the
+/// Wheel on zero hub stiffness = a free wheel: MODEL.md §7.5 gives n = 1 at 76.28 and 181.57 Hz and the
 /// torsional n = 0 pair at 55.61 and 251.43 Hz (m_w = 100 kg, I_w = 10 kg m², Eq. 39 otherwise;
 /// ±0.02 Hz: rounding plus the 5e-5 extensibility). A very stiff hub gives the clamped wheel.
 #[test]

@@ -21,7 +21,7 @@ fn row(op: &OperatingPoint, n: usize, family: u8, direction: i8, f: f64) -> Moda
     }
 }
 
-/// Eq. 39 (Ω = 0) and its rotating form (D§4) for n = 0..=N. Assumptions A1-A3 of D§4:
+/// Eq. 39 (Ω = 0) and its rotating form (MODEL.md §4) for n = 0..=N. Assumptions A1-A3 of MODEL.md §4:
 /// in-extensible rings, wheel fixed.
 ///
 /// Direction labels follow the modal table (+1 travels with +θ, −1 against it) in the requested
@@ -160,7 +160,7 @@ mod tests {
     /// Ω_c = 2π·59.4 rad/s, V_c = Ω_c·R = 187 m/s), and in the fixed frame: every closed-form
     /// row is non-negative and has a full-model mode (wheel fixed, same frame, undamped) of the
     /// same n, family and direction within 0.5 % of f0 (the Ω = 0 frequency). The two models
-    /// differ by the extensibility (EA = 1e10, ~1e-4) and by what D§4 neglects of the sidewall's
+    /// differ by the extensibility (EA = 1e10, ~1e-4) and by what MODEL.md §4 neglects of the sidewall's
     /// rotation, measured ≤ 0.04 % of f0 here; a sign or label error is off by 2|f| or has no
     /// partner of that direction.
     #[test]

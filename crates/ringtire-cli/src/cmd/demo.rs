@@ -14,7 +14,7 @@ use crate::args::{DemoArgs, ModelKind, Scenario};
 use crate::cmd::{closed, frf, modes, pack, simulate};
 use crate::common;
 
-/// D§7.1: Eq. 39 at 0.8 MPa (f_n1, f_n2) for n = 0..=8, the independent reference.
+/// MODEL.md §7.1: Eq. 39 at 0.8 MPa (f_n1, f_n2) for n = 0..=8, the independent reference.
 const REFERENCE_EQ39: [(f64, f64); 9] = [
     (35.26, 160.37),
     (54.61, 170.59),
@@ -105,7 +105,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     common::write_file(&out.join("modes.csv"), &full_table.to_csv_string())?;
 
     let mut cmp = String::from(
-        "| n | ring Eq. 39 f_n1 | ring full f_n1 | beam Eq. 1 f_n1 | ring Eq. 39 f_n2 | ring full f_n2 | beam Eq. 1 f_n2 | D§7.1 f_n1 / f_n2 |\n\
+        "| n | ring Eq. 39 f_n1 | ring full f_n1 | beam Eq. 1 f_n1 | ring Eq. 39 f_n2 | ring full f_n2 | beam Eq. 1 f_n2 | MODEL.md §7.1 f_n1 / f_n2 |\n\
          |---|---|---|---|---|---|---|---|\n",
     );
     let mut csv = String::from(
@@ -168,7 +168,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     common::write_file(&out.join("comparison.csv"), &csv)?;
     if max_dev > 0.006 {
         failures.push(format!(
-            "Eq. 39 deviates from the D§7.1 reference by {max_dev:.4} Hz"
+            "Eq. 39 deviates from the MODEL.md §7.1 reference by {max_dev:.4} Hz"
         ));
     }
 
@@ -240,7 +240,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
          Frequencies in Hz, fixed frame, wheel fixed, standing tire. *ring Eq. 39* = in-extensible closed form, \
          *ring full* = extensible per-harmonic eigen-analysis (EA = 1e10 N, 2 % modal damping; family 0 = \
          extensional/wheel modes omitted here, see `modes.csv`), *beam Eq. 1* = the earlier beam model with \
-         the paper's beam-identified Table 2 values. Reference: the independent implementation of DERIVATION.md \
+         the paper's beam-identified Table 2 values. Reference: the independent implementation of docs/MODEL.md \
          §7.1. Largest |Eq. 39 − reference| = {max_dev:.4} Hz.\n\n{cmp}\n\
          ![modes](modes.png)\n\n![pressure](modes_pressure.png)\n\n\
          Files: `modes.csv` (full model, modal-table format), `comparison.csv`, `modes_pressure.csv`.\n",

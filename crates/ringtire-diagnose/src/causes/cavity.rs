@@ -1,7 +1,7 @@
 //! `cavity`: the air cavity's acoustic modes (one per n ≥ 1 at ω = n·c/R_cav, nearly pressure
 //! independent) couple to the belt's radial motion and repel the structural modes of the same n.
 //! The paper sees structure-cavity peaks at 120 and 240 Hz (n = 1, 2) that its model lacks
-//! (DERIVATION.md §9 item 9).
+//! (docs/MODEL.md §9 item 9).
 
 use super::{Cause, DataSummary};
 use crate::fitting::FreeParam;

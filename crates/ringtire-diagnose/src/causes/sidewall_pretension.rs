@@ -1,5 +1,5 @@
 //! `sidewall_pretension`: the inflation pressure also tensions the sidewall ring (the paper
-//! assumes it does not: DERIVATION.md assumption A5). T_s = η_s·p·b·R adds (T_s/R²)(n² − 1)² to
+//! assumes it does not: docs/MODEL.md assumption A5). T_s = η_s·p·b·R adds (T_s/R²)(n² − 1)² to
 //! the sidewall stiffness of Eq. 37 (pre-tension alone, A4), so it grows with p and with n.
 
 use super::{Cause, DataSummary};

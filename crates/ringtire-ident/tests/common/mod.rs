@@ -8,7 +8,7 @@ use ringtire::params::{OperatingPoint, TireParams};
 use ringtire_ident::frf::{Direction, FrfSet, Point, Quantity, Ring};
 use ringtire_ident::synth::{ring_points, synthesize};
 
-/// In-extensible, wheel fixed, fixed frame, N = 8: the paper's Eq. 39 setting (D§7.1).
+/// In-extensible, wheel fixed, fixed frame, N = 8: the paper's Eq. 39 setting (MODEL.md §7.1).
 pub fn model_options() -> ModelOptions {
     ModelOptions {
         harmonics: 8,

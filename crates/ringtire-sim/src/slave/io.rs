@@ -37,7 +37,7 @@ pub struct SlaveConfig {
     /// Use `params.damping` (false: undamped ring).
     pub damping_enabled: bool,
     /// Half-width of the belt load patch (rad); 0 = point load. A patch load weights harmonic n
-    /// by sinc(nα) (D§6), which makes hammer responses converge in N.
+    /// by sinc(nα) (MODEL.md §6), which makes hammer responses converge in N.
     pub belt_load_half_width_rad: f64,
     /// Rebuild the matrices when the pressure input moves by more than this (Pa).
     pub pressure_tolerance_pa: f64,

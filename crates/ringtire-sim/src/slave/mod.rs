@@ -32,7 +32,7 @@
 //! # Frames and signs
 //! X forward, Z up, φ counter-clockwise from +X (towards +Z), contact at φ = −π/2.
 //! `wheel_omega_radps > 0` is forward rolling (spin about +Y, ISO), which is a clockwise model
-//! spin: Ω = −wheel_omega in D§6. The fixed frame translates with the wheel centre's forward
+//! spin: Ω = −wheel_omega in MODEL.md §6. The fixed frame translates with the wheel centre's forward
 //! travel `s = ∫ hub_vx dt` (its acceleration is not fed back as an inertial load: a known
 //! simplification, error ≈ ring mass × longitudinal acceleration in Fx). Hub z is measured from
 //! the position at which the unloaded tyre touches a road of height 0.
