@@ -225,7 +225,8 @@ pub const NOISE_FLOOR: f64 = 0.001;
 /// estimate above it is reported with a warning.
 pub const HAMMER_NOISE_MAX: f64 = 0.005;
 /// An estimated noise above three times [`HAMMER_NOISE_MAX`] is no measurement scatter the
-/// diagnosis can stand behind: the data are then `unexplained`, never `none`.
+/// diagnosis can stand behind: the baseline is then never adequate (`none`); the data are
+/// `unexplained` unless a cause explains them.
 pub const NOISE_IMPLAUSIBLE: f64 = 3.0 * HAMMER_NOISE_MAX;
 
 /// The noise level: `--noise` if given; else the rms of the per-row identification
@@ -1129,8 +1130,9 @@ pub fn diagnose(
         || trend_base.misfit
         || extra_modes.unexplained_by_baseline > 0
         || !outlier_rows.is_empty();
-    let ext_misses =
-        noise_implausible || gof_ext.misfit || trend_ext.misfit || extra_modes.unexplained > 0;
+    // (a cause that explains the data may still be the verdict: its signature, not the
+    // scatter, raised the estimate; `none` needs a baseline within a plausible noise)
+    let ext_misses = gof_ext.misfit || trend_ext.misfit || extra_modes.unexplained > 0;
     let explained = !findings.is_empty() && !ext_misses;
     let verdict = if explained {
         findings[0].effect.clone()
