@@ -204,3 +204,51 @@ fn simulate_bad_inputs() {
     );
     fails(&["simulate", "bounce"], 2, &["bounce"]);
 }
+
+/// pressure-sweep: a --pressure outside the tire's valid range is exit 1 naming the range; a
+/// short sweep writes the CSV with its documented columns, the free tire's simulated hub
+/// resonance equal to the modal model's (0.5 %, see ringtire-sim's sweep tests) and, for GL073A
+/// as printed (springs soften with pressure), a hub resonance that falls with pressure.
+#[test]
+fn simulate_pressure_sweep_writes_the_table_and_checks_the_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    fails(
+        &[
+            "simulate",
+            "pressure-sweep",
+            "--pressure",
+            "0.8e6,2e6",
+            "--out",
+            out,
+        ],
+        1,
+        &["--pressure", "2000000", "1.436500e6"],
+    );
+    ok(&[
+        "simulate",
+        "pressure-sweep",
+        "--pressure",
+        "0.4e6,1.2e6",
+        "--harmonics",
+        "8",
+        "--out",
+        out,
+    ]);
+    let csv = std::fs::read_to_string(dir.path().join("pressure_sweep.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "pressure_Pa,vertical_stiffness_N_per_m,fz_hub_N_at_d1,fz_hub_N_at_d2,hub_vertical_Hz,hub_longitudinal_Hz,hub_modal_Hz"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        assert!(r[1] > 0.0 && r[3] > r[2], "{r:?}");
+        assert!((r[4] / r[6] - 1.0).abs() < 5e-3, "{r:?}");
+    }
+    assert!(rows[1][6] < rows[0][6], "{rows:?}");
+    assert!(dir.path().join("pressure_sweep.png").is_file());
+}
