@@ -13,7 +13,15 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
-from fmpy.logging import addLoggerProxy
+
+# The FMU calls the (variadic) logger as logger(env, name, status, category, "%s", text). A
+# six-argument C callback reads `text` directly (x86-64 passes variadic pointers like fixed ones);
+# fmpy.logging.addLoggerProxy is not used because it keeps one process-wide logger pointer, which
+# would outlive these instances and break the default logger of later tests.
+LOGGER6 = ctypes.CFUNCTYPE(
+    None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p,
+    ctypes.c_char_p,
+)
 
 # GL073A, Table 3 as printed: k_stheta1 = 1.087e6 - 1.537 (p - 0.8e6) keeps 10 % of its p0 value
 # up to p0 + 0.9 * 1.087e6 / 1.537 (hand-derived; the FMU's max must be this number).
@@ -35,15 +43,15 @@ class Logged:
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.lines = []
 
-        def log(env, name, status, category, message):
-            self.lines.append((status, category.decode(), message.decode()))
+        def log(env, name, status, category, fmt, text):
+            msg = text if fmt == b"%s" else fmt
+            self.lines.append((status, category.decode(), msg.decode()))
 
-        self._log = log  # keep the Python callable alive as long as the callbacks
+        self._log = LOGGER6(log)  # kept alive as long as the instance
         self.cb = fmi2CallbackFunctions()
-        self.cb.logger = fmi2CallbackLoggerTYPE(log)
+        self.cb.logger = ctypes.cast(self._log, fmi2CallbackLoggerTYPE)
         self.cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self.cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(ctypes.byref(self.cb))
         self.s = FMU2Slave(
             guid=md.guid,
             unzipDirectory=str(d),
