@@ -15,7 +15,7 @@ pub enum HubCoupling {
     ForceIn,
 }
 
-/// Complete configuration of a [`TireSlave`].
+/// Complete configuration of a [`TireSlave`](super::TireSlave).
 #[derive(Clone, Debug)]
 pub struct SlaveConfig {
     /// Tyre parameters (core crate).
@@ -119,7 +119,7 @@ pub struct SensorOutputs {
 }
 
 /// The hub part of [`SlaveOutputs`] (same fields, same meaning), see
-/// [`TireSlave::hub_outputs`].
+/// [`TireSlave::hub_outputs`](super::TireSlave::hub_outputs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct HubOutputs {
     /// Force of the tyre on the wheel centre along X (N).
@@ -169,7 +169,7 @@ pub struct SlaveOutputs {
     pub sensors: [SensorOutputs; 16],
 }
 
-/// Borrowed view of one harmonic's matrices, see [`TireSlave::block_matrices`].
+/// Borrowed view of one harmonic's matrices, see [`TireSlave::block_matrices`](super::TireSlave::block_matrices).
 #[derive(Clone, Copy, Debug)]
 pub struct BlockMatrices<'a> {
     /// Coordinate labels (kind, is-sin).
