@@ -1,5 +1,6 @@
 //! Scenario fingerprints of the engine for every kernel this CPU runs: hammer, static
-//! deflection, flat rolling, cleat at 30 and 60 km/h and a pressure step, each at N = 8 and 16,
+//! deflection, flat rolling, cleat at 30 and 60 km/h, a pressure step, rolling stepped by the
+//! RK4 reference and rolling without lane groups, each at N = 8 and 16,
 //! with a rigid and a compliant hub, motion-in and force-in coupling. Each run hashes (FNV-1a)
 //! the bytes of every output after every communication step and of `serialize_state` at the
 //! end; `cargo test --release -p ringtire-sim --test kernel_hashes -- --nocapture` prints one
@@ -30,15 +31,21 @@ enum Scenario {
     Cleat30,
     Cleat60,
     PressureStep,
+    /// Rolling stepped by the RK4 reference (`do_step_reference`).
+    RollingRk4,
+    /// Rolling with every harmonic stepped alone (`set_lane_groups(false)`).
+    RollingUngrouped,
 }
 
-const SCENARIOS: [Scenario; 6] = [
+const SCENARIOS: [Scenario; 8] = [
     Scenario::Hammer,
     Scenario::Static,
     Scenario::Rolling,
     Scenario::Cleat30,
     Scenario::Cleat60,
     Scenario::PressureStep,
+    Scenario::RollingRk4,
+    Scenario::RollingUngrouped,
 ];
 
 #[derive(Clone, Copy, Debug)]
@@ -146,6 +153,8 @@ fn steps(sc: Scenario) -> usize {
         Scenario::Rolling => 150,
         Scenario::Cleat30 | Scenario::Cleat60 => 200,
         Scenario::PressureStep => 120,
+        Scenario::RollingRk4 => 16,
+        Scenario::RollingUngrouped => 150,
     }
 }
 
@@ -170,7 +179,11 @@ fn set_inputs(case: &Case, s: &mut TireSlave, k: usize, t: f64) {
             i.belt_load_tangential_n = if k < 2 { -200.0 } else { 0.0 };
         }
         Scenario::Static => press(i, 0.02, 15_000.0),
-        Scenario::Rolling | Scenario::Cleat30 | Scenario::Cleat60 => {
+        Scenario::Rolling
+        | Scenario::Cleat30
+        | Scenario::Cleat60
+        | Scenario::RollingRk4
+        | Scenario::RollingUngrouped => {
             let v = if case.scenario == Scenario::Cleat60 {
                 V60
             } else {
@@ -207,8 +220,15 @@ struct Run {
 /// Run `case` in `kernels`; `read_outputs`: read the deferred outputs every step (else only at
 /// the end); `restore_at`: at that step, continue in a fresh slave restored from a snapshot.
 fn run(case: &Case, kernels: Kernels, read_outputs: bool, restore_at: Option<usize>) -> Run {
-    let mut s = TireSlave::new(config(case)).unwrap();
-    assert_eq!(s.set_kernels(kernels), kernels);
+    let slave = || {
+        let mut s = TireSlave::new(config(case)).unwrap();
+        assert_eq!(s.set_kernels(kernels), kernels);
+        if case.scenario == Scenario::RollingUngrouped {
+            s.set_lane_groups(false);
+        }
+        s
+    };
+    let mut s = slave();
     let mut h = Fnv::new();
     let (mut fz, mut fx, mut ur0) = (Vec::new(), Vec::new(), Vec::new());
     let dt = step_size(case);
@@ -217,13 +237,18 @@ fn run(case: &Case, kernels: Kernels, read_outputs: bool, restore_at: Option<usi
         if restore_at == Some(k) {
             let mut bytes = Vec::new();
             s.serialize_state(&mut bytes);
-            let mut fresh = TireSlave::new(config(case)).unwrap();
-            fresh.set_kernels(kernels);
+            let mut fresh = slave();
             fresh.deserialize_state(&bytes).unwrap();
             s = fresh;
         }
         set_inputs(case, &mut s, k, t);
-        s.do_step(t, dt).unwrap();
+        if case.scenario == Scenario::RollingRk4 {
+            // explicit: ω_max·h/n_sub ≤ 2 keeps it stable
+            let n_sub = ((dt * s.omega_max() / 2.0).ceil() as usize).max(1);
+            s.do_step_reference(t, dt, n_sub).unwrap();
+        } else {
+            s.do_step(t, dt).unwrap();
+        }
         t = s.time();
         let ho = s.hub_outputs();
         h.f64s(&[
