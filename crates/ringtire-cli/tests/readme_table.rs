@@ -27,7 +27,7 @@ fn readme_fmu_table_is_the_generated_one() {
     for r in &rows {
         assert!(full_rows.contains(r), "not in --list-variables: {r}");
     }
-    // the rows the README used to get wrong by hand
+    // rows whose defaults or presence are easy to get out of step with the variable table
     for name in [
         "belt_load_angle",
         "belt_load_half_width",

@@ -1,7 +1,7 @@
 //! Pole selection on FRFs the core does not make: a receptance sum of modes with poles and
 //! shapes chosen here (12 sensors on a ring, drive at sensor 0), including a close pair 2.3 %
 //! apart at ζ = 2 % and a heavily damped mode (ζ = 3.7 %), with 0-3 % complex noise; and bounded
-//! work on inputs that used to hang the LSCE root finding.
+//! work on inputs that could make an unbalanced companion-matrix root finding iterate without end.
 
 use num_complex::Complex64;
 use ringtire_ident::ema::{EmaOptions, identify};

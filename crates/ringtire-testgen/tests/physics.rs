@@ -86,7 +86,7 @@ fn staggered_stencils_are_exact_and_accurate() {
 
 /// With EA = E_sA_s = 1e10 N the extensible model is within 5e-5 of Eq. 39 (MODEL.md §7.2: 4.5e-5); the
 /// printed table adds ≤ 0.005 Hz of rounding (≤ 9e-5 at 54.61 Hz): tolerance 1.5e-4 at both
-/// pressures of MODEL.md §7.1 and MODEL.md §7.4. The three values the brief names are checked explicitly.
+/// pressures of MODEL.md §7.1 and MODEL.md §7.4. f_11, f_12 and f_81 are also checked by name.
 #[test]
 fn large_ea_limit_reproduces_the_closed_form() {
     for (p, table) in [(8e5, EQ39_08MPA), (3e5, EQ39_03MPA)] {
