@@ -27,7 +27,7 @@ pub enum Command {
     /// Modal table (frequencies, damping) at given pressures and speeds, as CSV on stdout.
     #[command(
         after_help = "Examples:\n  ringtire modes --model closed-form --pressure 0.8e6\n  \
-ringtire modes --params data/tires/gl073a.toml --pressure 0.3e6,0.5e6,0.8e6 --speed 16.67 --wheel free\n  \
+ringtire modes --params data/tires/gl073a.toml --pressure 0.3e6,0.8e6 --speed 16.67 --wheel free\n  \
 ringtire modes --set R_s=0.55 --set EsIs=19.7 --harmonics 6 --json\n\n\
 Output columns: pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio\n  \
 family 1 = belt and sidewall in phase, 2 = anti-phase, 0 = other (wheel, cavity)\n  \
@@ -51,21 +51,21 @@ ringtire simulate cleat --speed-mps 5 --cleat-height-m 0.02 --out out/cleat"
     Simulate(SimulateArgs),
     /// Experimental modal analysis: LSCE on measured FRFs -> modal table CSV.
     #[command(
-        after_help = "Examples:\n  ringtire ema measured.uff --fmin-hz 20 --fmax-hz 280 --out out/ema\n  \
-ringtire frf --export-uff /tmp/hammer.uff --noise 0.01 && ringtire ema /tmp/hammer.uff > table.csv\n\n\
+        after_help = "Examples:\n  ringtire ema data/examples/gl073a_0p8MPa.uff --fmin-hz 20 --fmax-hz 280 --out out/ema\n  \
+ringtire frf --params data/tires/gl073a.toml --export-uff /tmp/hammer.uff --noise 0.01 && ringtire ema /tmp/hammer.uff > table.csv\n\n\
 Input formats: see crates/ringtire-ident/FORMATS.md (UFF58 or CSV FRF)."
     )]
     Ema(EmaArgs),
     /// Identify parameters from a measured modal table (GA or DE + Levenberg-Marquardt).
     #[command(
         after_help = "Examples:\n  ringtire fit data/examples/gl073a_0p8MPa_modes.csv --free EsIs:5:200:log --free k_sr1:1e6:2e7:log\n  \
-ringtire fit table.csv --method ga --seed 7 --out fitted.toml --json"
+ringtire fit data/examples/gl073a_0p8MPa_60kmh_modes.csv --method ga --seed 7 --out out/fitted.toml --json"
     )]
     Fit(FitArgs),
     /// Diagnose model-vs-measurement discrepancies (cause catalogue, held-out comparison).
     #[command(
         after_help = "Examples:\n  ringtire diagnose data/examples/gl073a_0p8MPa_modes.csv --out out/diag\n  \
-ringtire diagnose table.csv --params my_tire.toml --noise 0.005 --out out/diag --json"
+ringtire diagnose data/examples/gl073a_0p8MPa.uff --params data/tires/gl073a.toml --noise 0.005 --out out/diag --json"
     )]
     Diagnose(DiagnoseArgs),
     /// Build the FMI 2.0 Co-Simulation FMU (fmu/RingTire.fmu).
@@ -107,7 +107,7 @@ fn parse_set(s: &str) -> Result<(String, f64), String> {
     Ok((k.to_string(), v))
 }
 
-/// `--harmonics N` of `frf` and `fit`: 0..=MAX_HARMONICS, so the per-harmonic work is bounded.
+/// `--harmonics N` of every subcommand: 0..=MAX_HARMONICS, so the per-harmonic work is bounded.
 fn parse_harmonics(s: &str) -> Result<usize, String> {
     use ringtire::modal_table::MAX_HARMONICS;
     let n: usize = s
@@ -120,6 +120,15 @@ fn parse_harmonics(s: &str) -> Result<usize, String> {
         ));
     }
     Ok(n)
+}
+
+/// `simulate --harmonics N`: as [`parse_harmonics`], and at least 1 (the engine steps n = 0..=N
+/// and needs the n = 1 hub coupling).
+fn parse_sim_harmonics(s: &str) -> Result<usize, String> {
+    match parse_harmonics(s)? {
+        0 => Err("0 harmonics: the simulation needs at least 1".to_string()),
+        n => Ok(n),
+    }
 }
 
 /// `--max-speed-mps`: a positive, finite speed.
@@ -180,12 +189,13 @@ pub struct ModesArgs {
     pub model: ModelKind,
     #[arg(long, value_enum, default_value = "fixed")]
     pub wheel: WheelArg,
-    /// Highest circumferential harmonic n (modes for n = 0..=N).
+    /// Highest circumferential harmonic n (modes for n = 0..=N, at most 64).
     #[arg(
         long,
         value_name = "N",
         allow_negative_numbers = true,
-        default_value_t = 8
+        default_value_t = 8,
+        value_parser = parse_harmonics
     )]
     pub harmonics: usize,
     /// Frame in which frequencies are reported.
@@ -372,8 +382,8 @@ pub struct SimulateArgs {
     /// Output (communication) interval in s. Default 2e-4 (hammer), 5e-4 (others).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub dt_s: Option<f64>,
-    /// Highest harmonic N kept in the simulation. Default 16.
-    #[arg(long, value_name = "N")]
+    /// Highest harmonic N kept in the simulation (1..=64). Default 16.
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = parse_sim_harmonics)]
     pub harmonics: Option<usize>,
     /// Output directory for the CSV and plots.
     #[arg(long, value_name = "DIR", default_value = "out/simulate")]
@@ -387,6 +397,11 @@ pub struct SimulateArgs {
 pub struct EmaArgs {
     /// Measured FRFs: UFF58 (.uff/.unv) or CSV (+ sidecar), see crates/ringtire-ident/FORMATS.md.
     pub data: PathBuf,
+    /// The measured tire's parameter file (TOML), recorded as the table's `# tire:` line
+    /// (relative to the --out folder; absolute on stdout). Default: the tire named by the UFF's
+    /// dataset 151 (as `frf --export-uff` writes it), else no `# tire:` line.
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
     /// Poles at or below this frequency are dropped, Hz.
     #[arg(
         long,
@@ -463,8 +478,8 @@ pub struct FitArgs {
     /// table at non-zero speed has no `# frame:` line; must agree with it otherwise.
     #[arg(long, value_enum, value_name = "FRAME")]
     pub frame: Option<FrameArg>,
-    /// Speed rating in m/s: rows faster than this are refused as implausible. Default 83.33
-    /// (300 km/h).
+    /// Speed rating in m/s: rows faster than this are refused as implausible. Default: the tire
+    /// file's `limits.speed_rating_mps` (`v_rated`; GL073A 33.3 m/s = 120 km/h).
     #[arg(long, value_name = "MPS", value_parser = parse_speed_rating)]
     pub max_speed_mps: Option<f64>,
     #[arg(long)]
@@ -489,8 +504,8 @@ pub struct DiagnoseArgs {
     /// table at non-zero speed has no `# frame:` line; must agree with it otherwise.
     #[arg(long, value_enum, value_name = "FRAME")]
     pub frame: Option<FrameArg>,
-    /// Speed rating in m/s: rows faster than this are refused as implausible. Default 83.33
-    /// (300 km/h).
+    /// Speed rating in m/s: rows faster than this are refused as implausible. Default: the tire
+    /// file's `limits.speed_rating_mps` (`v_rated`; GL073A 33.3 m/s = 120 km/h).
     #[arg(long, value_name = "MPS", value_parser = parse_speed_rating)]
     pub max_speed_mps: Option<f64>,
     #[arg(long)]

@@ -1,12 +1,13 @@
 //! Helpers shared by the subcommands: parameter loading with `--set`, progress bars, files.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use ringtire::Frame;
-use ringtire::modal_table::{Limits, TableFile, Warning};
+use ringtire::modal_table::TableFile;
 use ringtire::params::TireParams;
 
 use crate::args::{FrameArg, ParamArgs};
@@ -74,19 +75,6 @@ using the bundled GL073A parameters",
     Ok((load_params(a)?, "GL073A".to_string()))
 }
 
-/// Reads a measured modal table and refuses it (`file:line`) when a row cannot be a tire
-/// measurement; the warnings about unusual rows are appended to `notes`.
-pub fn read_plausible_table(
-    path: &Path,
-    limits: &Limits,
-    notes: &mut Vec<String>,
-) -> Result<TableFile> {
-    let t = TableFile::from_csv_file(path)?;
-    let w: Vec<Warning> = t.check_plausible(limits)?;
-    notes.extend(w.iter().map(|w| format!("warning: {w}")));
-    Ok(t)
-}
-
 /// Core frame of a `--frame` option.
 pub fn frame_of(f: Option<FrameArg>) -> Option<Frame> {
     f.map(|f| match f {
@@ -134,12 +122,89 @@ pub fn write_file(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
 }
 
-/// Checks a user-given number is finite and within [lo, hi]; the message names the option.
+/// A command-line value the subcommand cannot use (out of range, contradicting another option):
+/// `main` reports it as clap's own errors, exit 2 ("bad command line"), whichever subcommand.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// A [`UsageError`] as an `anyhow` error (exit 2).
+pub fn usage(msg: impl Into<String>) -> anyhow::Error {
+    anyhow::Error::new(UsageError(msg.into()))
+}
+
+/// Returns early with a [`UsageError`] (exit 2), formatted as `bail!`.
+macro_rules! usage_bail {
+    ($($t:tt)*) => {
+        return Err($crate::common::usage(format!($($t)*)))
+    };
+}
+pub(crate) use usage_bail;
+
+/// Checks a user-given number is finite and within [lo, hi]; the message names the option. Out
+/// of range is a usage error (exit 2).
 pub fn check_range(option: &str, v: f64, lo: f64, hi: f64) -> Result<()> {
     if !v.is_finite() || v < lo || v > hi {
-        bail!("{option} = {v}: must be within [{lo}, {hi}]");
+        usage_bail!("{option} = {v}: must be within [{lo}, {hi}]");
     }
     Ok(())
+}
+
+/// Whether descriptor 1 was closed (`>&-`) when the process started. Rust's runtime start-up
+/// opens /dev/null on a closed standard descriptor, after which every write "succeeds" and a
+/// subcommand would report success with nothing written; so the state is recorded before that,
+/// by a constructor the loader runs ahead of the runtime (Linux; elsewhere it stays false).
+static STDOUT_CLOSED_AT_START: AtomicBool = AtomicBool::new(false);
+
+#[cfg(target_os = "linux")]
+extern "C" fn record_stdout_state() {
+    // SAFETY: fcntl(F_GETFD) only queries the descriptor table: any integer is a valid
+    // argument, a closed descriptor gives -1 (EBADF), and nothing is read or written through it.
+    let flags = unsafe { libc::fcntl(1, libc::F_GETFD) };
+    STDOUT_CLOSED_AT_START.store(flags == -1, Ordering::Relaxed);
+}
+
+// SAFETY: glibc calls every `.init_array` entry once, single-threaded, before `main` (std's own
+// argument capture works the same way) with (argc, argv, envp) under the C ABI, where a function
+// that takes no arguments may be called with extra ones; the function cannot panic or unwind.
+#[cfg(target_os = "linux")]
+#[used]
+#[unsafe(link_section = ".init_array")]
+static RECORD_STDOUT_STATE: extern "C" fn() = record_stdout_state;
+
+/// True when the standard output was a closed descriptor at start (see
+/// [`STDOUT_CLOSED_AT_START`]).
+pub fn stdout_is_closed() -> bool {
+    STDOUT_CLOSED_AT_START.load(Ordering::Relaxed)
+}
+
+/// `target` as a path relative to the folder `base` (both made absolute first), with `..` steps
+/// where needed; the absolute `target` when they share nothing below the root (a relative path
+/// through `/` would break as soon as either moves); `None` when either cannot be resolved.
+pub fn relative_path(target: &Path, base: &Path) -> Option<PathBuf> {
+    let target = std::fs::canonicalize(target).ok()?;
+    let base = std::fs::canonicalize(base).ok()?;
+    let t: Vec<_> = target.components().collect();
+    let b: Vec<_> = base.components().collect();
+    let common = t.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    if common <= 1 {
+        return Some(target);
+    }
+    let mut rel = PathBuf::new();
+    for _ in common..b.len() {
+        rel.push("..");
+    }
+    for c in &t[common..] {
+        rel.push(c.as_os_str());
+    }
+    Some(rel)
 }
 
 /// The repository root when the binary runs inside a ringtire checkout (cwd or any parent holds

@@ -1,7 +1,8 @@
 //! `ringtire`: the command line of the ringtire tire model (Appl. Sci. 2018, 8, 2064, corrected per
 //! the project's docs/MODEL.md). Every subcommand prints `error: <cause>` on one line and exits
 //! with a non-zero code on failure: 1 = the work failed (bad file, invalid parameter, solver),
-//! 2 = the command line itself is wrong (unknown option, unparsable value).
+//! 2 = the command line itself is wrong (unknown option, unparsable value, a value out of its
+//! range or contradicting another option: `common::UsageError`).
 
 use std::process::ExitCode;
 
@@ -48,6 +49,9 @@ fn main() -> ExitCode {
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
                 || e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
             {
+                if common::stdout_is_closed() {
+                    return report("cannot write to stdout: it is closed (bad file descriptor)");
+                }
                 if let Err(w) = e.print() {
                     return report(&format!("cannot write to stdout: {w}"));
                 }
@@ -65,6 +69,10 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    // A closed stdout swallows writes silently: refuse before any work, in every subcommand.
+    if common::stdout_is_closed() {
+        return report("cannot write to stdout: it is closed (bad file descriptor)");
+    }
     let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         cmd::run(cli)?;
         // Output still buffered (a last line without newline) must reach its file too.
@@ -76,6 +84,13 @@ fn main() -> ExitCode {
     match run {
         Ok(Ok(())) => ExitCode::SUCCESS,
         // `{:#}` joins the context chain on one line: "reading X: line 3: ...".
+        // An unusable option value is a bad command line (exit 2), as clap's own errors.
+        Ok(Err(e)) if e.chain().any(|c| c.is::<common::UsageError>()) => {
+            use std::io::Write as _;
+            let msg = format!("{e:#}").replace('\n', " ");
+            let _ = writeln!(std::io::stderr(), "error: {msg} (see `ringtire --help`)");
+            ExitCode::from(2)
+        }
         Ok(Err(e)) => report(&format!("{e:#}")),
         Err(payload) => match stream_failure(payload.as_ref()) {
             Some(what) => report(&format!("cannot write to {what}")),

@@ -52,7 +52,7 @@ fn ema_identifies_the_modes_of_a_synthetic_hammer_test() {
     fails(&["ema", junk.to_str().unwrap()], 1, &["junk.uff"]);
     fails(
         &["ema", uff.to_str().unwrap(), "--max-order", "1"],
-        1,
+        2,
         &["--max-order"],
     );
 }
@@ -84,7 +84,7 @@ fn fit_recovers_a_changed_parameter() {
     assert!((c["symbols"]["EsIs"].as_f64().unwrap() - 30.0).abs() < 1e-6);
     fails(
         &["fit", table.to_str().unwrap(), "--free", "EsIs:9:1"],
-        1,
+        2,
         &["--free"],
     );
     fails(
@@ -146,7 +146,7 @@ fn diagnose_finds_nothing_on_model_data_and_writes_the_report() {
             "--out",
             d.to_str().unwrap(),
         ],
-        1,
+        2,
         &["noise"],
     );
     // A tyre the in-extensible ring model cannot represent (R_s ≠ R) is refused by name, not

@@ -87,10 +87,10 @@ fn frf_csv_and_plots_are_written() {
 fn frf_bad_inputs() {
     fails(
         &["frf", "--fmin-hz", "100", "--fmax-hz", "50"],
-        1,
+        2,
         &["--fmax-hz"],
     );
-    fails(&["frf", "--df-hz", "0"], 1, &["--df-hz"]);
+    fails(&["frf", "--df-hz", "0"], 2, &["--df-hz"]);
     fails(&["frf", "--zeta", "1.5"], 1, &["zeta"]);
     fails(&["frf", "--angles-deg", "x"], 2, &["--angles-deg"]);
 }
@@ -191,21 +191,21 @@ fn simulate_cleat_raises_vertical_force() {
 
 #[test]
 fn simulate_bad_inputs() {
-    fails(&["simulate", "hammer", "--dt-s", "-1"], 1, &["--dt-s"]);
+    fails(&["simulate", "hammer", "--dt-s", "-1"], 2, &["--dt-s"]);
     fails(
         &["simulate", "static", "--deflection-m", "5"],
-        1,
+        2,
         &["--deflection-m"],
     );
     fails(
         &["simulate", "cleat", "--harmonics", "0"],
-        1,
+        2,
         &["--harmonics"],
     );
     fails(&["simulate", "bounce"], 2, &["bounce"]);
 }
 
-/// pressure-sweep: a --pressure outside the tire's valid range is exit 1 naming the range; a
+/// pressure-sweep: a --pressure outside the tire's valid range is a usage error (exit 2) naming the range; a
 /// short sweep writes the CSV with its documented columns, the free tire's simulated hub
 /// resonance equal to the modal model's (0.5 %, see ringtire-sim's sweep tests) and, for GL073A
 /// as printed (springs soften with pressure), a hub resonance that falls with pressure.
@@ -222,7 +222,7 @@ fn simulate_pressure_sweep_writes_the_table_and_checks_the_range() {
             "--out",
             out,
         ],
-        1,
+        2,
         &["--pressure", "2000000", "1.436500e6"],
     );
     ok(&[

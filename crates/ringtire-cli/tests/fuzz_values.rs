@@ -186,8 +186,10 @@ fn ema_on_value_mutated_uff_gives_a_result_or_an_error() {
                 all[li] = format!("{}{}{}", &line[..a], new_tok, &line[b..]);
                 std::fs::write(m, all.join("\n") + "\n").unwrap();
                 let what = format!("ema, line {} `{tok}` = {v}", li + 1);
+                // the table after its `# tire:` / `# frame:` marker lines
                 result_or_error(&["ema", m], &what, &|s| {
-                    s.starts_with("pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio")
+                    s.lines().find(|l| !l.starts_with('#'))
+                        == Some("pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio")
                 });
             }
         }

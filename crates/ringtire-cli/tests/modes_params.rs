@@ -138,7 +138,7 @@ fn modes_fmax_filter_drops_extensional_modes() {
             "n={n}"
         );
     }
-    fails(&["modes", "--fmax-hz", "-3"], 1, &["--fmax-hz"]);
+    fails(&["modes", "--fmax-hz", "-3"], 2, &["--fmax-hz"]);
 }
 
 #[test]
@@ -227,14 +227,14 @@ fn modes_plot_writes_png_and_svg() {
 fn modes_bad_inputs_give_documented_errors() {
     fails(&["modes", "--set", "FOO=1"], 1, &["FOO"]);
     fails(&["modes", "--set", "EI=-5"], 1, &["EI"]);
-    fails(&["modes", "--pressure", "-1"], 1, &["--pressure"]);
+    fails(&["modes", "--pressure", "-1"], 2, &["--pressure"]);
     fails(&["modes", "--pressure", "abc"], 2, &["--pressure"]);
     fails(
         &["modes", "--model", "closed-form", "--wheel", "free"],
-        1,
+        2,
         &["closed-form"],
     );
-    fails(&["modes", "--model", "beam", "--speed", "10"], 1, &["beam"]);
+    fails(&["modes", "--model", "beam", "--speed", "10"], 2, &["beam"]);
     fails(
         &["modes", "--params", "/nonexistent/x.toml"],
         1,
@@ -325,7 +325,7 @@ fn params_check_rejects_bad_files_naming_the_problem() {
 fn modes_rejects_a_pressure_outside_the_law_range() {
     let e = fails(
         &["modes", "--pressure", "2e6"],
-        1,
+        2,
         &["--pressure", "2000000", "1.436500e6", "k_st1"],
     );
     assert_eq!(e.stderr.trim().lines().count(), 1, "{}", e.stderr);
@@ -349,7 +349,7 @@ fn modes_rejects_a_pressure_outside_the_law_range() {
             "--params",
             &data("data/tires/example_truck_315.toml"),
         ],
-        1,
+        2,
         &["--pressure", "2.020000e5"],
     );
 }

@@ -104,7 +104,7 @@ fn too_few_rows_duplicate_symbols_and_harmonic_caps_are_errors() {
     );
     fails(
         &["fit", &good, "--free", "EI:10:100", "--free", "EI:20:200"],
-        1,
+        2,
         &["--free EI", "twice"],
     );
     for cmd in ["fit", "frf"] {
@@ -309,11 +309,75 @@ fn a_rolling_table_must_say_its_frame() {
         1,
         &["marked.csv:1", "--frame rotating"],
     );
-    fails(
-        &["diagnose", &t, "--frame", "rotating", "--out", out],
-        1,
-        &["rotating-frame"],
+    // Said to be rotating-frame data, the same numbers are converted (and said so), not refused.
+    let o = ok(&["diagnose", &t, "--frame", "rotating", "--out", out]);
+    assert!(
+        o.stderr.contains("converted to the fixed frame"),
+        "{}",
+        o.stderr
     );
+}
+
+/// A `# frame: rotating` table (the closed form in the rotating frame, MODEL.md §4) is diagnosed
+/// after conversion to the fixed frame: f_fixed = f_rot ± n·Ω/2π must reproduce the fixed-frame
+/// closed form the diagnosis predicts, so the baseline's held-out error is round-off (the two
+/// frames' frequencies are computed by different formulas of `closed_form::rotating`; 1e-9
+/// relative is far above their f64 round-off and far below the 0.1 % a wrong sign or a missing
+/// n would give at 60 km/h: n·Ω/2π ≈ 4 Hz per n on 55-260 Hz).
+#[test]
+fn a_rotating_table_is_diagnosed_in_the_fixed_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let rot = ok(&[
+        "modes",
+        "--model",
+        "closed-form",
+        "--speed",
+        "16.6667",
+        "--frame",
+        "rotating",
+    ]);
+    let t = dir.path().join("rot.csv");
+    std::fs::write(&t, format!("# frame: rotating\n{}", rot.stdout)).unwrap();
+    let out = dir.path().join("d");
+    let o = ok(&[
+        "diagnose",
+        t.to_str().unwrap(),
+        "--params",
+        &data("data/tires/gl073a.toml"),
+        "--noise",
+        "0.005",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        o.stderr
+            .contains("rot.csv: rotating-frame frequencies converted to the fixed frame"),
+        "{}",
+        o.stderr
+    );
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+    assert_eq!(v["verdict"], "none", "{}", o.stdout);
+    let before = v["extended"]["heldout_rms_rel_error_before"]
+        .as_f64()
+        .unwrap();
+    assert!(before < 1e-9, "held-out rms {before}");
+    // Unconverted (read as fixed-frame data) the same rows are another tire.
+    let fixed = dir.path().join("as_fixed.csv");
+    std::fs::write(&fixed, format!("# frame: fixed\n{}", rot.stdout)).unwrap();
+    let o = ok(&[
+        "diagnose",
+        fixed.to_str().unwrap(),
+        "--params",
+        &data("data/tires/gl073a.toml"),
+        "--noise",
+        "0.005",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+    assert_ne!(v["verdict"], "none", "{}", o.stdout);
 }
 
 #[test]
@@ -340,8 +404,18 @@ fn the_exported_uff_says_which_tire_and_frame() {
     assert_eq!(lines[2].trim(), format!("tire: {}", canon.display()));
     assert_eq!(lines[3].trim(), "frame: fixed");
     // The identification still reads the file.
+    // The identification still reads the file, and its table carries the UFF's tire (on stdout
+    // the table's folder is unknown: an absolute path) and frame.
     let o = ok(&["ema", uff.to_str().unwrap()]);
-    assert!(o.stdout.starts_with(HEADER));
+    let head: Vec<&str> = o.stdout.lines().take(3).collect();
+    assert_eq!(
+        head,
+        [
+            format!("# tire: {}", canon.display()).as_str(),
+            "# frame: fixed",
+            HEADER
+        ]
+    );
     // With --set the data are not that file's tire any more: no tire recorded.
     ok(&[
         "frf",

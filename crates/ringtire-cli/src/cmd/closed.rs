@@ -1,6 +1,8 @@
 //! Rows of the analytical models for `modes --model closed-form|beam` and the demo's comparison.
 
-use anyhow::{Result, bail};
+use anyhow::Result;
+
+use crate::common;
 use ringtire::beam::BeamParams;
 use ringtire::closed_form::{eq39, rotating};
 use ringtire::modal_table::ModalRow;
@@ -42,7 +44,7 @@ pub fn closed_form_rows(
     req: &ModesRequest,
 ) -> Result<Vec<ModalRow>> {
     if req.wheel != WheelBc::Fixed {
-        bail!(
+        common::usage_bail!(
             "--model closed-form assumes the wheel fixed (Eq. 34, assumption A3): use --model full for --wheel free"
         );
     }
@@ -131,10 +133,10 @@ pub fn beam_rows(
     req: &ModesRequest,
 ) -> Result<Vec<ModalRow>> {
     if req.wheel != WheelBc::Fixed {
-        bail!("--model beam has no wheel (Eq. 1): use --model full for --wheel free");
+        common::usage_bail!("--model beam has no wheel (Eq. 1): use --model full for --wheel free");
     }
     if op.speed_mps != 0.0 {
-        bail!(
+        common::usage_bail!(
             "--model beam is a non-rotating model (Eq. 1): use --speed 0 or --model full|closed-form"
         );
     }

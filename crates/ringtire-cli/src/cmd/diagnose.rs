@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use ringtire::modal_table::{DEFAULT_MAX_SPEED_MPS, Limits, ModalTable, TableFile, TableMeta};
+use ringtire::modal_table::{Limits, ModalTable, TableFile};
 use ringtire::{Frame, TireParams};
 use ringtire_diagnose::frf::measured_from_frfs;
 use ringtire_diagnose::{DiagnoseOptions, Measured, TireModel, diagnose};
@@ -49,8 +49,9 @@ fn frf_files(dir: &Path) -> Result<Vec<PathBuf>> {
 }
 
 /// FRF sets through the identification module (LSCE, poles above 20 Hz) into a modal table,
-/// with the table's relative frequency noise (`FrfIdentification::table_noise`).
-fn from_frfs(paths: &[PathBuf]) -> Result<(Measured, f64)> {
+/// with the table's relative frequency noise (`FrfIdentification::table_noise`). What was
+/// identified goes to `notes` (printed once every check has passed).
+fn from_frfs(paths: &[PathBuf], notes: &mut Vec<String>) -> Result<(Measured, f64)> {
     let sets = paths
         .iter()
         .map(|p| crate::cmd::ema::load(p).with_context(|| format!("reading FRFs {}", p.display())))
@@ -61,78 +62,48 @@ fn from_frfs(paths: &[PathBuf]) -> Result<(Measured, f64)> {
     let r = measured_from_frfs(&sets, &o);
     sp.finish_and_clear();
     let (m, info) = r.context("modal identification of the FRF input")?;
-    eprintln!(
+    notes.push(format!(
         "identified {} labelled modes ({} unlabelled modes and {} pole chains dropped) at {} operating point(s)",
         info.labelled, info.unlabelled, info.dropped_chains, info.operating_points
-    );
+    ));
     Ok((m, info.table_noise(FRF_DEFAULT_NOISE)))
 }
 
-/// The `tire: FILE` and `frame: …` markers of a UFF dataset 151 (its model-name and description
-/// fields, as `ringtire frf --export-uff` writes them) of `data` (a UFF file, or the first FRF
-/// file of a directory), as the markers of an empty table so that the tire resolves as a table's
-/// `# tire:` does (relative to the file's folder). `None` when there is no such header.
+/// The `tire:` / `frame:` markers of the UFF dataset 151 of `data` (a UFF file, or the first
+/// FRF file of a directory), see [`crate::cmd::ema::uff_markers`].
 fn uff_tire_marker(data: &Path) -> Option<TableFile> {
     let file = if data.is_dir() {
         frf_files(data).ok()?.into_iter().next()?
     } else {
         data.to_path_buf()
     };
-    let text = std::fs::read_to_string(&file).ok()?;
-    let lines: Vec<&str> = text.lines().collect();
-    let at = lines
-        .windows(2)
-        .position(|w| w[0].trim() == "-1" && w[1].trim() == "151")?;
-    let tire = lines.get(at + 2)?.trim().strip_prefix("tire:")?.trim();
-    if tire.is_empty() {
-        return None;
-    }
-    let frame = match lines.get(at + 3).map(|l| l.trim()) {
-        Some("frame: fixed") => Some(Frame::Fixed),
-        Some("frame: rotating") => Some(Frame::Rotating),
-        _ => None,
-    };
-    Some(TableFile {
-        file: file.display().to_string(),
-        table: ModalTable::default(),
-        meta: TableMeta {
-            tire: Some(tire.to_string()),
-            frame,
-            tire_line: at + 3,
-            frame_line: if frame.is_some() { at + 4 } else { 0 },
-        },
-        lines: Vec::new(),
-    })
+    crate::cmd::ema::uff_markers(&file)
 }
 
 /// Relative 1-σ frequency noise assumed for FRF input when `--noise` is not given.
 const FRF_DEFAULT_NOISE: f64 = 0.002;
 
-/// The measured data: a modal-table CSV, one FRF file, or a directory of FRF files; with the
-/// FRF-derived table's relative frequency noise when the data came from FRFs. A table is refused when a row cannot be a tire measurement (its
-/// warnings go to `notes`) and comes back with its `# tire:` / `# frame:` markers.
-fn load_measured(
-    path: &Path,
-    limits: &Limits,
-    notes: &mut Vec<String>,
-) -> Result<(Measured, Option<f64>, Option<TableFile>)> {
+/// The measured data as read, before any check.
+enum Input {
+    /// A modal-table CSV: its text and the parsed table with its markers.
+    Table { text: String, file: TableFile },
+    /// FRFs identified into a modal table, with the table's relative frequency noise.
+    Frfs { measured: Measured, noise: f64 },
+}
+
+/// Reads a modal-table CSV, one FRF file, or a directory of FRF files.
+fn read_input(path: &Path, notes: &mut Vec<String>) -> Result<Input> {
     if path.is_dir() {
-        let (m, noise) = from_frfs(&frf_files(path)?)?;
-        return Ok((m, Some(noise), None));
+        let (measured, noise) = from_frfs(&frf_files(path)?, notes)?;
+        return Ok(Input::Frfs { measured, noise });
     }
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let file = path.display().to_string();
-    if let Ok(t) = TableFile::from_csv_str(&text, &file) {
-        let w = t.check_plausible(limits)?;
-        notes.extend(w.iter().map(|w| format!("warning: {w}")));
-        let m = Measured::from_csv_str(&text, &file)?;
-        return Ok((m, None, Some(t)));
-    }
-    match Measured::from_csv_str(&text, &file) {
-        Ok(m) => Ok((m, None, None)),
-        Err(table_err) => from_frfs(&[path.to_path_buf()])
-            .map(|(m, noise)| (m, Some(noise), None))
+    let name = path.display().to_string();
+    match TableFile::from_csv_str(&text, &name) {
+        Ok(file) => Ok(Input::Table { text, file }),
+        Err(table_err) => from_frfs(&[path.to_path_buf()], notes)
+            .map(|(measured, noise)| Input::Frfs { measured, noise })
             .map_err(|frf_err| {
                 anyhow::anyhow!(
                     "{} is neither a modal table ({table_err}) nor an FRF file ({frf_err:#})",
@@ -142,33 +113,154 @@ fn load_measured(
     }
 }
 
-pub fn run(a: &DiagnoseArgs) -> Result<()> {
-    let mut notes = Vec::new();
-    let limits = Limits {
-        max_speed_mps: a.max_speed_mps.unwrap_or(DEFAULT_MAX_SPEED_MPS),
-        ..Limits::default()
+/// The plausibility checks of a modal table (`ModalTable::check_plausible`) on the table
+/// identified from FRFs: an error names the identified row and the FRF source.
+fn check_identified(
+    m: &Measured,
+    data: &Path,
+    limits: &Limits,
+    notes: &mut Vec<String>,
+) -> Result<()> {
+    let row = |pressure_pa, speed_mps, n: Option<usize>, family, direction, freq_hz, z: f64| {
+        ringtire::ModalRow {
+            pressure_pa,
+            speed_mps,
+            n: n.map(|n| n as u32),
+            family,
+            direction,
+            freq_hz,
+            damping_ratio: z.is_finite().then_some(z),
+        }
     };
-    let (measured, from_frf, table) = load_measured(&a.data, &limits, &mut notes)?;
-    // The diagnosis model predicts fixed-frame frequencies at speed (what a ground sensor sees).
-    let frame = match &table {
+    let table = ModalTable {
+        rows: m
+            .rows
+            .iter()
+            .map(|r| {
+                let (p, v, n, f, d) = (r.pressure_pa, r.speed_mps, r.n, r.family, r.direction);
+                row(p, v, Some(n), Some(f), d, r.freq_hz, r.damping_ratio)
+            })
+            .chain(m.unassigned.iter().map(|r| {
+                let (p, v, n, f, d) = (r.pressure_pa, r.speed_mps, r.n, r.family, r.direction);
+                row(p, v, n, f, d, r.freq_hz, r.damping_ratio)
+            }))
+            .collect(),
+    };
+    let source = || {
+        format!(
+            "{}: the modal table identified from the FRFs (labelled rows sorted by pressure, speed, frequency, then the unlabelled)",
+            data.display()
+        )
+    };
+    let w = table.check_plausible(limits).with_context(source)?;
+    notes.extend(w.iter().map(|w| format!("warning: {}: {w}", source())));
+    Ok(())
+}
+
+/// Rotating-frame frequencies of `t` as a sensor on the ground sees them (MODEL.md §4): a wave
+/// e^{i(ωt ∓ nθ)} of the rotating frame has ω ± nΩ in the fixed frame (forward +, backward −),
+/// Ω = speed / R of `p`; a negative result is the same wave at |ω ± nΩ| travelling the other
+/// way. A moving row without `n`, or standing (direction 0) with n > 0, has no defined
+/// conversion and is refused, naming its line.
+pub fn rotating_to_fixed(t: &TableFile, p: &TireParams) -> Result<ModalTable> {
+    let mut rows = t.table.rows.clone();
+    for (i, r) in rows.iter_mut().enumerate() {
+        if r.speed_mps == 0.0 || r.n == Some(0) {
+            continue;
+        }
+        let at = || format!("{}:{}", t.file, t.lines.get(i).copied().unwrap_or(0));
+        let n = match (r.n, r.direction) {
+            (Some(n), d) if d != 0 => n as f64,
+            (None, _) => anyhow::bail!(
+                "{}: a rotating-frame row at speed {} m/s without n cannot be converted to the fixed frame (the shift is n·Ω/2π)",
+                at(),
+                r.speed_mps
+            ),
+            (Some(n), _) => anyhow::bail!(
+                "{}: a rotating-frame row at speed {} m/s with n = {n} but direction 0 cannot be converted to the fixed frame (forward and backward shift by ±n·Ω/2π)",
+                at(),
+                r.speed_mps
+            ),
+        };
+        let op = ringtire::OperatingPoint {
+            pressure_pa: r.pressure_pa,
+            speed_mps: r.speed_mps,
+        };
+        let shift_hz = n * op.omega(p) / (2.0 * std::f64::consts::PI);
+        let f = r.freq_hz + f64::from(r.direction) * shift_hz;
+        if f < 0.0 {
+            r.direction = -r.direction;
+        }
+        r.freq_hz = f.abs();
+    }
+    Ok(ModalTable { rows })
+}
+
+/// A modal-table input checked for plausibility (warnings to `notes`) and, when its
+/// frequencies are in the rotating frame at speed, converted to the fixed frame (said in
+/// `notes`).
+fn table_measured(
+    text: &str,
+    file: &TableFile,
+    frame: Frame,
+    params: &TireParams,
+    limits: &Limits,
+    notes: &mut Vec<String>,
+) -> Result<Measured> {
+    let w = file.check_plausible(limits)?;
+    notes.extend(w.iter().map(|w| format!("warning: {w}")));
+    if frame == Frame::Rotating && file.table.rows.iter().any(|r| r.speed_mps != 0.0) {
+        let fixed = rotating_to_fixed(file, params)?;
+        notes.push(format!(
+            "{}: rotating-frame frequencies converted to the fixed frame (f ± n·Ω/2π, Ω = speed / R) for the diagnosis",
+            file.file
+        ));
+        return Ok(Measured::from_csv_str(&fixed.to_csv_string(), &file.file)?);
+    }
+    Ok(Measured::from_csv_str(text, &file.file)?)
+}
+
+pub fn run(a: &DiagnoseArgs) -> Result<()> {
+    // Every check before any output: errors are one line, notes follow once all passed.
+    let mut notes = Vec::new();
+    let input = read_input(&a.data, &mut notes)?;
+    let table = match &input {
+        Input::Table { file, .. } => Some(file),
+        Input::Frfs { .. } => None,
+    };
+    let frame = match table {
         Some(t) => t.resolve_frame(common::frame_of(a.frame), "--frame")?,
         None => common::frame_of(a.frame).unwrap_or(Frame::Fixed),
     };
-    if frame == Frame::Rotating && measured.rows.iter().any(|r| r.speed_mps != 0.0) {
-        anyhow::bail!(
-            "{}: rotating-frame frequencies at non-zero speed: the diagnosis compares fixed-frame \
-frequencies (what a sensor on the ground measures)",
-            a.data.display()
-        );
-    }
     // FRF input names its tire in the UFF header that `frf --export-uff` writes
-    let table = table.or_else(|| uff_tire_marker(&a.data));
-    let (params, name) = common::params_for_table(&a.p, table.as_ref(), &a.data, &mut notes)?;
+    let marker = match table {
+        Some(t) => Some(t.clone()),
+        None => uff_tire_marker(&a.data),
+    };
+    let (params, name) = common::params_for_table(&a.p, marker.as_ref(), &a.data, &mut notes)?;
+    let limits = Limits {
+        max_speed_mps: a.max_speed_mps.unwrap_or(params.limits.speed_rating_mps),
+        ..Limits::default()
+    };
+    let (measured, from_frf) = match input {
+        Input::Table { text, file } => (
+            table_measured(&text, &file, frame, &params, &limits, &mut notes)?,
+            None,
+        ),
+        Input::Frfs { measured, noise } => {
+            if frame == Frame::Rotating && measured.rows.iter().any(|r| r.speed_mps != 0.0) {
+                common::usage_bail!(
+                    "--frame rotating: FRFs measured at speed by sensors on the ground are fixed-frame data"
+                );
+            }
+            check_identified(&measured, &a.data, &limits, &mut notes)?;
+            (measured, Some(noise))
+        }
+    };
     if let Some(s) = a.noise {
-        // The diagnosis's own range, checked before the notes so the error stays one line.
         // below 1e-5 no frequency measurement repeats, and the χ² statistics overflow
         if !(1e-5..0.5).contains(&s) {
-            anyhow::bail!("--noise = {s}: must be a relative 1-sigma in [1e-5, 0.5)");
+            common::usage_bail!("--noise = {s}: must be a relative 1-sigma in [1e-5, 0.5)");
         }
     }
     // Frequencies identified from one FRF set scatter far less than the same tyre between tests
@@ -178,9 +270,11 @@ frequencies (what a sensor on the ground measures)",
     let noise = match (a.noise, from_frf) {
         (Some(s), _) => Some(s),
         (None, Some(s)) => {
-            eprintln!(
+            // after the identification line, before the tire's note, as it always was printed
+            let at = usize::from(!notes.is_empty() && notes[0].starts_with("identified "));
+            notes.insert(at, format!(
                 "FRF input without --noise: judging against {s:.4} relative frequency noise ({FRF_DEFAULT_NOISE} repeatability and the identification scatter in quadrature)"
-            );
+            ));
             Some(s)
         }
         (None, None) => None,

@@ -6,7 +6,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use ringtire::modal_table::ModalTable;
+use ringtire::Frame;
+use ringtire::modal_table::{ModalTable, TableFile, TableMeta};
 use ringtire_ident::ema::{EmaOptions, EmaResult, Estimator, identify_all};
 use ringtire_ident::frf::FrfSet;
 use ringtire_ident::io::{read_frf_csv, read_uff_with_notes};
@@ -181,25 +182,104 @@ pub fn ema_json(set: &FrfSet, rs: &[EmaResult]) -> serde_json::Value {
     })
 }
 
-/// The modal table over all operating points (the core CSV; measured in the fixed frame).
-pub fn table_csv(rs: &[EmaResult]) -> String {
+/// The `tire: FILE` and `frame: …` markers of a UFF dataset 151 (its model-name and description
+/// fields, as `ringtire frf --export-uff` writes them) of the UFF file `file`, as the markers of
+/// an empty table so that the tire resolves as a table's `# tire:` does (relative to the file's
+/// folder). `None` when there is no such header.
+pub fn uff_markers(file: &Path) -> Option<TableFile> {
+    let text = std::fs::read_to_string(file).ok()?;
+    let lines: Vec<&str> = text.lines().collect();
+    let at = lines
+        .windows(2)
+        .position(|w| w[0].trim() == "-1" && w[1].trim() == "151")?;
+    let tire = lines.get(at + 2)?.trim().strip_prefix("tire:")?.trim();
+    if tire.is_empty() {
+        return None;
+    }
+    let frame = match lines.get(at + 3).map(|l| l.trim()) {
+        Some("frame: fixed") => Some(Frame::Fixed),
+        Some("frame: rotating") => Some(Frame::Rotating),
+        _ => None,
+    };
+    Some(TableFile {
+        file: file.display().to_string(),
+        table: ModalTable::default(),
+        meta: TableMeta {
+            tire: Some(tire.to_string()),
+            frame,
+            tire_line: at + 3,
+            frame_line: if frame.is_some() { at + 4 } else { 0 },
+        },
+        lines: Vec::new(),
+    })
+}
+
+/// The markers of the identified table: the tire is `--params` when given, else the tire named
+/// by the UFF's dataset 151, written relative to `table_dir` (the folder of `--out`) or, for a
+/// table on stdout whose folder is unknown, as an absolute path; a tire file that does not exist
+/// is left out with a warning in `notes`. The frame is the UFF's `frame:` marker, else `fixed`
+/// (a sensor on the ground measures fixed-frame frequencies).
+pub fn table_meta(
+    params: Option<&Path>,
+    data: &Path,
+    table_dir: Option<&Path>,
+    notes: &mut Vec<String>,
+) -> Result<TableMeta> {
+    let marker = uff_markers(data);
+    let tire = match params {
+        Some(p) => {
+            if !p.is_file() {
+                crate::common::usage_bail!("--params {}: no such file", p.display());
+            }
+            Some(p.to_path_buf())
+        }
+        None => marker.as_ref().and_then(TableFile::tire_path),
+    };
+    let tire = tire.and_then(|t| {
+        let written = match table_dir {
+            Some(d) => common::ensure_dir(d)
+                .ok()
+                .and_then(|_| common::relative_path(&t, d)),
+            None => std::fs::canonicalize(&t).ok(),
+        };
+        if written.is_none() {
+            notes.push(format!(
+                "warning: the tire {} named by {} cannot be found: the table gets no `# tire:` line",
+                t.display(),
+                data.display()
+            ));
+        }
+        written.map(|w| w.display().to_string())
+    });
+    Ok(TableMeta {
+        tire,
+        frame: Some(marker.and_then(|m| m.meta.frame).unwrap_or(Frame::Fixed)),
+        ..TableMeta::default()
+    })
+}
+
+/// The modal table over all operating points (the core CSV) with its `# tire:` / `# frame:`
+/// markers.
+pub fn table_csv(rs: &[EmaResult], meta: &TableMeta) -> String {
     let table = ModalTable {
         rows: rs
             .iter()
             .flat_map(|r| r.table.rows.iter().cloned())
             .collect(),
     };
-    table.to_csv_string()
+    table.to_csv_string_with(meta)
 }
 
 pub fn run(a: &EmaArgs) -> Result<()> {
+    let mut notes = Vec::new();
     let set = load(&a.data)?;
+    let meta = table_meta(a.params.as_deref(), &a.data, a.out.as_deref(), &mut notes)?;
     common::check_range("--fmin-hz", a.fmin_hz, 0.0, 1e5)?;
     if let Some(f) = a.fmax_hz {
         common::check_range("--fmax-hz", f, a.fmin_hz, 1e5)?;
     }
     if a.max_order < 2 || a.max_order > 200 {
-        anyhow::bail!("--max-order = {}: must be within 2..=200", a.max_order);
+        common::usage_bail!("--max-order = {}: must be within 2..=200", a.max_order);
     }
     let mut o = EmaOptions {
         estimator: match a.estimator {
@@ -216,9 +296,10 @@ pub fn run(a: &EmaArgs) -> Result<()> {
     sp.finish_and_clear();
     let rs = rs.with_context(|| format!("modal identification of {}", a.data.display()))?;
     let summary = summary_lines(&rs);
+    common::print_notes(&notes);
     if let Some(dir) = &a.out {
         common::ensure_dir(dir)?;
-        common::write_file(&dir.join("modal_table.csv"), &table_csv(&rs))?;
+        common::write_file(&dir.join("modal_table.csv"), &table_csv(&rs, &meta))?;
         common::write_file(&dir.join("ema_modes.csv"), &modes_csv(&rs))?;
         let file = a
             .data
@@ -257,7 +338,7 @@ pub fn run(a: &EmaArgs) -> Result<()> {
     } else if a.out.is_none() {
         // stdout carries the table: the summary goes to stderr.
         eprint!("{summary}");
-        print!("{}", table_csv(&rs));
+        print!("{}", table_csv(&rs, &meta));
         Ok(())
     } else {
         print!("{summary}");

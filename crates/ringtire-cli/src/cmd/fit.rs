@@ -4,7 +4,8 @@
 //! and which frame the data are (`--params` / `--frame` otherwise).
 
 use anyhow::{Context, Result, bail};
-use ringtire::modal_table::{DEFAULT_MAX_SPEED_MPS, Limits};
+use ringtire::TireParams;
+use ringtire::modal_table::{Limits, TableFile};
 use ringtire_ident::fit::{FitConfig, FitSpec, FreeParam, Method, ModelKind, Objective, fit_with};
 
 use crate::args::{FitArgs, FitMethod, FitModel};
@@ -14,19 +15,19 @@ use crate::common;
 pub fn parse_free(s: &str) -> Result<FreeParam> {
     let parts: Vec<&str> = s.split(':').collect();
     if !(parts.len() == 3 || (parts.len() == 4 && parts[3] == "log")) {
-        bail!("--free `{s}`: expected SYMBOL:LOWER:UPPER or SYMBOL:LOWER:UPPER:log");
+        common::usage_bail!("--free `{s}`: expected SYMBOL:LOWER:UPPER or SYMBOL:LOWER:UPPER:log");
     }
     let num = |t: &str, what: &str| -> Result<f64> {
         t.trim()
             .parse::<f64>()
             .ok()
             .filter(|v| v.is_finite())
-            .with_context(|| format!("--free `{s}`: {what} `{t}` is not a number"))
+            .ok_or_else(|| common::usage(format!("--free `{s}`: {what} `{t}` is not a number")))
     };
     let (lo, hi) = (num(parts[1], "LOWER")?, num(parts[2], "UPPER")?);
     let log_scale = parts.len() == 4;
     if hi <= lo || (log_scale && lo <= 0.0) {
-        bail!("--free `{s}`: need LOWER < UPPER (and LOWER > 0 with :log)");
+        common::usage_bail!("--free `{s}`: need LOWER < UPPER (and LOWER > 0 with :log)");
     }
     Ok(FreeParam {
         symbol: parts[0].trim().to_string(),
@@ -34,6 +35,64 @@ pub fn parse_free(s: &str) -> Result<FreeParam> {
         upper: hi,
         log_scale,
     })
+}
+
+/// A fitted value within this fraction of a bound is set by the bound, not by the data.
+const AT_BOUND_REL: f64 = 0.01;
+
+/// `warning: ...` lines for the fitted values that end within [`AT_BOUND_REL`] of their bound
+/// (relative to the bound; to the bound interval when the bound is 0).
+fn bound_warnings(free: &[FreeParam], values: &[(String, f64, f64)]) -> Vec<String> {
+    let mut w = Vec::new();
+    for (f, (sym, v, _)) in free.iter().zip(values) {
+        for (side, b) in [("lower", f.lower), ("upper", f.upper)] {
+            let scale = if b != 0.0 { b.abs() } else { f.upper - f.lower };
+            if (v - b).abs() <= AT_BOUND_REL * scale {
+                w.push(format!(
+                    "{sym} = {v:.6e} ends within 1 % of its {side} bound {b:e}: the bound, not the data, determines it (widen --free {sym}:LO:HI)"
+                ));
+            }
+        }
+    }
+    w
+}
+
+/// `warning: ...` lines for the measured rows the fitted model pairs with no mode (they do not
+/// enter the frequency errors; each costs the objective a 100 % residual), naming `file:line`.
+fn unmatched_warnings(
+    fitted: &TireParams,
+    file: &TableFile,
+    spec: &FitSpec,
+    cfg: &FitConfig,
+) -> Result<Vec<String>> {
+    let at_fit = FitSpec {
+        free: Vec::new(),
+        ..spec.clone()
+    };
+    let obj = Objective::new(fitted, &file.table, &at_fit, cfg)?;
+    let mut r = vec![0.0; obj.n_residuals()];
+    let rel = obj.residuals(&[], &mut r);
+    // The objective keeps the rows with a positive, finite frequency, in file order.
+    let used = file
+        .table
+        .rows
+        .iter()
+        .zip(&file.lines)
+        .filter(|(row, _)| row.freq_hz > 0.0 && row.freq_hz.is_finite());
+    Ok(used
+        .zip(rel)
+        .filter(|(_, e)| e.is_none())
+        .map(|((row, line), _)| {
+            format!(
+                "{}:{line}: the row at {} Hz (n {}, family {}, direction {}) stays unmatched by the fitted model: it is left out of the frequency errors",
+                file.file,
+                row.freq_hz,
+                row.n.map_or("?".into(), |n| n.to_string()),
+                row.family.map_or("?".into(), |f| f.to_string()),
+                row.direction
+            )
+        })
+        .collect())
 }
 
 pub fn run(a: &FitArgs) -> Result<()> {
@@ -46,21 +105,26 @@ pub fn run(a: &FitArgs) -> Result<()> {
         .collect::<Result<Vec<_>>>()?;
     for (k, f) in free.iter().enumerate() {
         if free[..k].iter().any(|g| g.symbol == f.symbol) {
-            bail!("--free {}: the symbol is given twice", f.symbol);
+            common::usage_bail!("--free {}: the symbol is given twice", f.symbol);
         }
     }
+    let file = TableFile::from_csv_file(&a.table)?;
+    let frame = file.resolve_frame(common::frame_of(a.frame), "--frame")?;
+    let (base, _) = common::params_for_table(&a.p, Some(&file), &a.table, &mut notes)?;
     let limits = Limits {
-        max_speed_mps: a.max_speed_mps.unwrap_or(DEFAULT_MAX_SPEED_MPS),
+        max_speed_mps: a.max_speed_mps.unwrap_or(base.limits.speed_rating_mps),
         max_n: a.harmonics as u32,
         ..Limits::default()
     };
-    let file = common::read_plausible_table(&a.table, &limits, &mut notes)?;
-    let frame = file.resolve_frame(common::frame_of(a.frame), "--frame")?;
+    // the table's warnings before the tire's note, as they are found
+    let tire_notes = std::mem::take(&mut notes);
+    let w = file.check_plausible(&limits)?;
+    notes.extend(w.iter().map(|w| format!("warning: {w}")));
+    notes.extend(tire_notes);
     let table = &file.table;
     if table.rows.is_empty() {
         bail!("{}: the modal table has no rows", a.table.display());
     }
-    let (base, _) = common::params_for_table(&a.p, Some(&file), &a.table, &mut notes)?;
     let mut spec = FitSpec::table1(&base).context("default free parameters")?;
     if !free.is_empty() {
         spec.free = free;
@@ -98,6 +162,16 @@ pub fn run(a: &FitArgs) -> Result<()> {
     let r = fit_with(&base, table, &spec, &cfg, Some(&cb));
     pb.finish_and_clear();
     let r = r.with_context(|| format!("fitting {}", a.table.display()))?;
+    let mut warnings = unmatched_warnings(&r.params, &file, &spec, &cfg).with_context(|| {
+        format!(
+            "pairing the rows of {} with the fitted model",
+            a.table.display()
+        )
+    })?;
+    warnings.extend(bound_warnings(&spec.free, &r.values));
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
     if let Some(out) = &a.out {
         common::write_file(out, &r.params.to_toml_string())?;
         eprintln!("wrote {}", out.display());
@@ -111,6 +185,7 @@ pub fn run(a: &FitArgs) -> Result<()> {
         return common::print_json(&serde_json::json!({
             "values": vals, "unidentifiable": r.unidentifiable, "rms_rel_error": r.rms_rel_error,
             "max_rel_error": r.max_rel_error, "evaluations": r.evaluations, "objective": r.objective,
+            "warnings": warnings,
         }));
     }
     println!(

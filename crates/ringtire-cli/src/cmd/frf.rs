@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use num_complex::Complex;
 use ringtire::frf::{Excitation, FrfKind, FrfModel, ResponsePoint};
 use ringtire::{DofKind, Frame, ModelOptions, OperatingPoint, TireParams, WheelBc};
@@ -38,20 +38,20 @@ pub fn compute(params: &TireParams, r: &FrfRequest) -> Result<FrfResult> {
     common::check_range("--fmin-hz", r.fmin_hz, 0.0, 1e5)?;
     common::check_range("--fmax-hz", r.fmax_hz, 0.0, 1e5)?;
     if r.fmax_hz <= r.fmin_hz {
-        bail!(
+        common::usage_bail!(
             "--fmax-hz ({}) must exceed --fmin-hz ({})",
             r.fmax_hz,
             r.fmin_hz
         );
     }
     if r.df_hz.is_nan() || r.df_hz <= 0.0 || (r.fmax_hz - r.fmin_hz) / r.df_hz > 2.0e5 {
-        bail!(
+        common::usage_bail!(
             "--df-hz = {}: must be > 0 and give at most 200000 lines",
             r.df_hz
         );
     }
     if r.angles_deg.is_empty() || r.angles_deg.len() > 64 {
-        bail!("--angles-deg: give 1 to 64 angles");
+        common::usage_bail!("--angles-deg: give 1 to 64 angles");
     }
     for &a in r
         .angles_deg
@@ -295,7 +295,7 @@ pub fn export_uff(
 }
 
 /// UFF dataset 151 (header) that says what the data are, in the markers of the modal-table
-/// format: model file name `tire: FILE` (relative to the UFF's folder when it lies below it;
+/// format: model file name `tire: FILE` (relative to the UFF's folder;
 /// left out when there is no file or it does not fit the 80-character field) and description
 /// `frame: fixed` (the synthetic sensors are on the ground). Readers that do not know dataset
 /// 151 skip it.
@@ -311,8 +311,7 @@ pub fn uff_header(tire: Option<&Path>, uff: &Path) -> Result<String> {
                 .unwrap_or(Path::new("."));
             let rel = std::fs::create_dir_all(dir)
                 .ok()
-                .and_then(|_| std::fs::canonicalize(dir).ok())
-                .and_then(|d| abs.strip_prefix(d).ok().map(Path::to_path_buf))
+                .and_then(|_| common::relative_path(&abs, dir))
                 .unwrap_or(abs);
             let line = format!("tire: {}", rel.display());
             if line.len() > 80 {

@@ -1,7 +1,7 @@
 //! `ringtire modes`: the modal table at pressures × speeds, in the exchange CSV format of
 //! `ringtire::modal_table` (`pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio`).
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use ringtire::modal_table::{ModalRow, ModalTable};
 use ringtire::{Frame, ModelOptions, OperatingPoint, TireParams, WheelBc};
 use ringtire_plot::{Chart, Series, Style};
@@ -32,12 +32,6 @@ pub fn run(a: &ModesArgs) -> Result<()> {
     }
     for &v in &a.speed {
         common::check_range("--speed (m/s)", v, -200.0, 200.0)?;
-    }
-    if a.harmonics > 64 {
-        bail!(
-            "--harmonics = {}: at most 64 (the ring model is meant for n <= ~10)",
-            a.harmonics
-        );
     }
     let req = ModesRequest {
         model: a.model,
@@ -99,7 +93,7 @@ pub fn check_pressure_in_law_range(
     pressure_pa: f64,
 ) -> Result<()> {
     if params.check_pressure(pressure_pa).is_err() {
-        bail!(
+        common::usage_bail!(
             "{option} = {pressure_pa} Pa: outside the valid pressure range of these tire parameters, {}",
             params.valid_pressure_range()
         );

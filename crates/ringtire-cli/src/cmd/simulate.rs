@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use ringtire::TireParams;
 use ringtire_plot::{Chart, Series, Style};
 use ringtire_sim::SlaveConfig;
@@ -59,7 +59,7 @@ impl SimRequest {
         common::check_range("--duration-s", self.duration_s, 1e-3, 60.0)?;
         common::check_range("--dt-s", self.dt_s, 1e-6, 0.1)?;
         if self.duration_s / self.dt_s > 2.0e6 {
-            bail!(
+            common::usage_bail!(
                 "--duration-s / --dt-s = {:.0} output steps: at most 2e6",
                 self.duration_s / self.dt_s
             );
@@ -72,7 +72,7 @@ impl SimRequest {
         common::check_range("--cleat-length-m", self.cleat_length_m, 1e-3, 2.0)?;
         common::check_range("--impulse-ns", self.impulse_ns, -1e4, 1e4)?;
         if self.harmonics == 0 || self.harmonics > 64 {
-            bail!("--harmonics = {}: must be within 1..=64", self.harmonics);
+            common::usage_bail!("--harmonics = {}: must be within 1..=64", self.harmonics);
         }
         Ok(())
     }
@@ -193,15 +193,12 @@ fn run_sweep(params: &TireParams, a: &SimulateArgs) -> Result<()> {
             common::check_range("--deflection-m", *d2, 0.0, 0.2)?;
             set.deflections_m = [*d1, *d2];
         }
-        d => bail!(
+        d => common::usage_bail!(
             "--deflection-m = {d:?}: pressure-sweep needs two increasing deflections d1,d2 (m)"
         ),
     }
     let mut cfg = SlaveConfig::default_for(params.clone());
     if let Some(n) = a.harmonics {
-        if n == 0 || n > 64 {
-            bail!("--harmonics = {n}: must be within 1..=64");
-        }
         cfg.harmonics = n;
     }
     let sp = common::spinner("simulating pressure-sweep");
@@ -462,7 +459,9 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         return run_sweep(&params, a);
     }
     if !a.pressure.is_empty() {
-        bail!("--pressure is an option of pressure-sweep only (the other scenarios run at p0)");
+        common::usage_bail!(
+            "--pressure is an option of pressure-sweep only (the other scenarios run at p0)"
+        );
     }
     let req = SimRequest::from_args(a);
     let sp = common::spinner(&format!("simulating {}", name(a.scenario)));

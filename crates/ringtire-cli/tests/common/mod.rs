@@ -66,8 +66,12 @@ pub struct Row {
     pub f: f64,
 }
 
+/// Rows of a modal-table CSV; `#` lines (the `# tire:` / `# frame:` markers, comments) and blank
+/// lines are skipped, as the format allows.
 pub fn parse_table(csv: &str) -> Vec<Row> {
-    let mut lines = csv.lines();
+    let mut lines = csv
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
     assert_eq!(
         lines.next(),
         Some("pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio")
