@@ -11,6 +11,7 @@ use clap::Parser;
 mod args;
 mod cmd;
 mod common;
+mod reference;
 
 /// The stream and OS error of a failed `print!`/`println!` (or `eprint!`): std reports a write error on the
 /// standard streams (closed pipe, full disk) by panicking with "failed printing to stdout: ...".

@@ -8,16 +8,7 @@ use common::*;
 #[test]
 fn ema_identifies_the_modes_of_a_synthetic_hammer_test() {
     let dir = tempfile::tempdir().unwrap();
-    let uff = dir.path().join("hammer.uff");
-    ok(&[
-        "frf",
-        "--export-uff",
-        uff.to_str().unwrap(),
-        "--angles-deg",
-        "0",
-        "--df-hz",
-        "10",
-    ]);
+    let uff = hammer_uff(dir.path(), "hammer.uff");
     let out_dir = dir.path().join("ema");
     ok(&[
         "ema",
@@ -60,12 +51,11 @@ fn ema_identifies_the_modes_of_a_synthetic_hammer_test() {
 #[test]
 fn fit_recovers_a_changed_parameter() {
     let dir = tempfile::tempdir().unwrap();
-    let table = dir.path().join("table.csv");
     // "Measured" = Eq. 39 with E_sI_s = 30 N m^2 instead of 38.479.
-    let out = ok(&["modes", "--model", "closed-form", "--set", "EsIs=30"]);
-    std::fs::write(&table, &out.stdout).unwrap();
+    let table =
+        std::path::PathBuf::from(model_table(dir.path(), "table.csv", &["--set", "EsIs=30"]));
     let fitted = dir.path().join("fitted.toml");
-    let out = ok(&[
+    let v = ok_json(&[
         "fit",
         table.to_str().unwrap(),
         "--free",
@@ -74,13 +64,11 @@ fn fit_recovers_a_changed_parameter() {
         fitted.to_str().unwrap(),
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     let val = v["values"][0]["value"].as_f64().unwrap();
     assert!((val - 30.0).abs() < 1e-6 * 30.0, "EsIs = {val}");
     assert!(v["rms_rel_error"].as_f64().unwrap() < 1e-9);
     // The fitted file is a valid parameter file carrying the new value.
-    let chk = ok(&["params", "check", fitted.to_str().unwrap(), "--json"]);
-    let c: serde_json::Value = serde_json::from_str(&chk.stdout).unwrap();
+    let c = ok_json(&["params", "check", fitted.to_str().unwrap(), "--json"]);
     assert!((c["symbols"]["EsIs"].as_f64().unwrap() - 30.0).abs() < 1e-6);
     fails(
         &["fit", table.to_str().unwrap(), "--free", "EsIs:9:1"],
@@ -100,17 +88,13 @@ fn fit_recovers_a_changed_parameter() {
 #[test]
 fn diagnose_finds_nothing_on_model_data_and_writes_the_report() {
     let dir = tempfile::tempdir().unwrap();
-    let table = dir.path().join("table.csv");
-    let out = ok(&[
-        "modes",
-        "--model",
-        "closed-form",
-        "--pressure",
-        "0.4e6,0.6e6,0.8e6",
-    ]);
-    std::fs::write(&table, &out.stdout).unwrap();
+    let table = std::path::PathBuf::from(model_table(
+        dir.path(),
+        "table.csv",
+        &["--pressure", "0.4e6,0.6e6,0.8e6"],
+    ));
     let d = dir.path().join("diag");
-    let out = ok(&[
+    let v = ok_json(&[
         "diagnose",
         table.to_str().unwrap(),
         "--noise",
@@ -119,7 +103,6 @@ fn diagnose_finds_nothing_on_model_data_and_writes_the_report() {
         d.to_str().unwrap(),
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     // The data are the model itself: the baseline reproduces them and no cause is significant.
     assert_eq!(v["verdict"], "none", "{}", v["verdict"]);
     assert!(v["findings"].as_array().unwrap().is_empty());

@@ -22,7 +22,7 @@ fn nearest(peaks: &[f64], f: f64) -> f64 {
 fn frf_peaks_sit_on_modal_frequencies_at_light_damping() {
     // ζ = 0.2 %: half-power bandwidth 2ζf ≤ 0.9 Hz, well below the 5 Hz spacing of family 2, so
     // neighbour overlap shifts a peak by < 0.06 Hz; plus the 0.005 Hz rounding of the reference.
-    let out = ok(&[
+    let v = ok_json(&[
         "frf",
         "--zeta",
         "0.002",
@@ -34,13 +34,7 @@ fn frf_peaks_sit_on_modal_frequencies_at_light_damping() {
         "240",
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
-    let peaks: Vec<f64> = v["channels"][0]["peaks_Hz"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let peaks: Vec<f64> = f64s(&v["channels"][0]["peaks_Hz"]);
     for f in F1.iter().chain(F2.iter()) {
         let p = nearest(&peaks, *f);
         assert!((p - f).abs() < 0.08, "peak {p} for mode {f}");
@@ -99,7 +93,7 @@ fn frf_bad_inputs() {
 fn simulate_hammer_spectrum_matches_modes() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().to_str().unwrap();
-    let out = ok(&[
+    let v = ok_json(&[
         "simulate",
         "hammer",
         "--duration-s",
@@ -108,13 +102,7 @@ fn simulate_hammer_spectrum_matches_modes() {
         d,
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
-    let peaks: Vec<f64> = v["summary"]["peaks_Hz"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let peaks: Vec<f64> = f64s(&v["summary"]["peaks_Hz"]);
     // 1 s Hann-windowed record: resolution ~1 Hz; MODEL.md §7.6 finds the peaks within 0.12 Hz on 4 s.
     for f in &F1[..7] {
         let p = nearest(&peaks, *f);
@@ -133,7 +121,7 @@ fn simulate_hammer_spectrum_matches_modes() {
 fn simulate_static_load_grows_with_deflection() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().to_str().unwrap();
-    let out = ok(&[
+    let v = ok_json(&[
         "simulate",
         "static",
         "--deflection-m",
@@ -142,19 +130,8 @@ fn simulate_static_load_grows_with_deflection() {
         d,
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
-    let fz: Vec<f64> = v["summary"]["fz_hub_n"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
-    let cl: Vec<f64> = v["summary"]["contact_length_m"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let fz: Vec<f64> = f64s(&v["summary"]["fz_hub_n"]);
+    let cl: Vec<f64> = f64s(&v["summary"]["contact_length_m"]);
     // Fz > 0: the tire pushes the hub up (ARCHITECTURE sign convention); stiffening with deflection.
     assert!(fz[0] > 0.0 && fz[1] > fz[0] && fz[2] > fz[1], "{fz:?}");
     assert!(
@@ -168,7 +145,7 @@ fn simulate_static_load_grows_with_deflection() {
 fn simulate_cleat_raises_vertical_force() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().to_str().unwrap();
-    let out = ok(&[
+    let v = ok_json(&[
         "simulate",
         "cleat",
         "--speed-mps",
@@ -179,7 +156,6 @@ fn simulate_cleat_raises_vertical_force() {
         d,
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     let s = &v["summary"];
     let before = s["before"]["fz_mean_n"].as_f64().unwrap();
     let peak = s["after"]["fz_max_n"].as_f64().unwrap();

@@ -66,15 +66,8 @@ fn is_json(s: &str) -> bool {
 }
 
 fn table(dir: &Path) -> String {
-    let out = ok(&[
-        "modes",
-        "--model",
-        "closed-form",
-        "--pressure",
-        "0.4e6,0.6e6,0.8e6",
-    ]);
-    std::fs::write(dir.join("good.csv"), &out.stdout).unwrap();
-    out.stdout
+    let p = model_table(dir, "good.csv", &["--pressure", "0.4e6,0.6e6,0.8e6"]);
+    std::fs::read_to_string(p).unwrap()
 }
 
 #[test]
@@ -156,16 +149,7 @@ fn uff_targets(lines: &[&str]) -> Vec<usize> {
 #[test]
 fn ema_on_value_mutated_uff_gives_a_result_or_an_error() {
     let dir = tempfile::tempdir().unwrap();
-    let uff = dir.path().join("h.uff");
-    ok(&[
-        "frf",
-        "--export-uff",
-        uff.to_str().unwrap(),
-        "--angles-deg",
-        "0",
-        "--df-hz",
-        "10",
-    ]);
+    let uff = hammer_uff(dir.path(), "h.uff");
     let text = std::fs::read_to_string(&uff).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     let m = dir.path().join("m.uff");

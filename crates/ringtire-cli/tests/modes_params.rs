@@ -4,18 +4,10 @@
 mod common;
 use common::*;
 
+#[path = "../src/reference.rs"]
+mod reference;
 /// MODEL.md §7.1: Eq. 39 at 0.8 MPa, GL073A (f_n1, f_n2), n = 0..8.
-const EQ39: [(f64, f64); 9] = [
-    (35.26, 160.37),
-    (54.61, 170.59),
-    (63.98, 180.01),
-    (77.82, 184.87),
-    (94.06, 189.18),
-    (110.60, 194.68),
-    (126.10, 202.53),
-    (139.67, 213.67),
-    (151.11, 228.44),
-];
+use reference::EQ39_GL073A_0P8MPA as EQ39;
 
 #[test]
 fn modes_closed_form_reproduces_eq39_table() {
@@ -28,16 +20,8 @@ fn modes_closed_form_reproduces_eq39_table() {
         let got1 = find(&rows, 0.8e6, n, 1, 0);
         let got2 = find(&rows, 0.8e6, n, 2, 0);
         assert_eq!((got1.len(), got2.len()), (1, 1), "n = {n}");
-        assert!(
-            (got1[0] - f1).abs() < 0.0051,
-            "n={n} f1 {} vs {f1}",
-            got1[0]
-        );
-        assert!(
-            (got2[0] - f2).abs() < 0.0051,
-            "n={n} f2 {} vs {f2}",
-            got2[0]
-        );
+        assert_near(got1[0], *f1, 0.0051, &format!("n={n} f1"));
+        assert_near(got2[0], *f2, 0.0051, &format!("n={n} f2"));
     }
 }
 
@@ -91,16 +75,8 @@ fn modes_rotating_split_matches_d73() {
     for (n, fam, bwd, fwd) in cases {
         let b = find(&rows, p, n, fam, -1);
         let f = find(&rows, p, n, fam, 1);
-        assert!(
-            (b[0] - bwd).abs() < 0.011,
-            "n={n} backward {} vs {bwd}",
-            b[0]
-        );
-        assert!(
-            (f[0] - fwd).abs() < 0.011,
-            "n={n} forward {} vs {fwd}",
-            f[0]
-        );
+        assert_near(b[0], bwd, 0.011, &format!("n={n} backward"));
+        assert_near(f[0], fwd, 0.011, &format!("n={n} forward"));
     }
     // n = 1: no fixed-frame split (2nΩ(n²−1)/(n²+1) = 0).
     let b = find(&rows, p, 1, 1, -1)[0];
@@ -163,7 +139,7 @@ fn modes_pressure_list_follows_eq47() {
 #[test]
 fn modes_set_overrides_and_json() {
     // MODEL.md §8: keeping E_sI_s and taking R_s = 0.55 m gives f_81 = 155.99 Hz in Eq. 39.
-    let out = ok(&[
+    let v = ok_json(&[
         "modes",
         "--model",
         "closed-form",
@@ -171,7 +147,6 @@ fn modes_set_overrides_and_json() {
         "R_s=0.55",
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     let rows = v.as_array().unwrap();
     let f81 = rows
         .iter()
@@ -259,8 +234,7 @@ fn params_check_prints_derived_quantities() {
     assert!(row1.contains("54.61") && row1.contains("170.59"), "{row1}");
 
     let truck = data("data/tires/example_truck_315.toml");
-    let out = ok(&["params", "check", &truck, "--json"]);
-    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+    let v = ok_json(&["params", "check", &truck, "--json"]);
     assert_eq!(v["symbols"]["k_sr1"], 4.6e6);
     let esis = v["derived"]["EsIs_over_Rs4_N_per_m2"].as_f64().unwrap();
     assert!((esis - 20.0 / 0.5f64.powi(4)).abs() < 1e-9);
@@ -270,8 +244,7 @@ fn params_check_prints_derived_quantities() {
         "positive slopes keep k > 0"
     );
     // --set applies before the derived quantities.
-    let out = ok(&["params", "check", &truck, "--set", "R_s=0.25", "--json"]);
-    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+    let v = ok_json(&["params", "check", &truck, "--set", "R_s=0.25", "--json"]);
     let esis = v["derived"]["EsIs_over_Rs4_N_per_m2"].as_f64().unwrap();
     assert!((esis - 20.0 / 0.25f64.powi(4)).abs() < 1e-9);
 }

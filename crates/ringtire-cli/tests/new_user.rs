@@ -5,7 +5,7 @@
 
 mod common;
 use common::*;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 /// The subcommand names listed under `Commands:` of a help text (without `help`).
@@ -44,18 +44,6 @@ fn help(args: &[&str]) -> String {
         .expect("run ringtire");
     assert!(o.status.success(), "{args:?} --help");
     String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-/// The FMU library cargo built next to the test binary.
-fn built_so() -> Option<PathBuf> {
-    let exe = PathBuf::from(env!("CARGO_BIN_EXE_ringtire"));
-    let dir = exe.parent()?;
-    [
-        dir.join("libringtire_fmi.so"),
-        dir.join("deps/libringtire_fmi.so"),
-    ]
-    .into_iter()
-    .find(|p| p.is_file())
 }
 
 /// Runs one example line from the repository root: `A && B` in turn, `> FILE` to a file. Every
@@ -310,11 +298,7 @@ fn closed_stdout(args: &[&str]) -> Out {
         .current_dir(repo())
         .output()
         .expect("run sh");
-    Out {
-        code: o.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-    }
+    o.into()
 }
 
 #[test]

@@ -4,18 +4,6 @@ mod common;
 use common::*;
 use std::io::Read;
 
-/// The FMU library cargo built next to this test binary (cdylib of the ringtire-fmi dependency).
-fn built_so() -> Option<std::path::PathBuf> {
-    let exe = std::path::PathBuf::from(env!("CARGO_BIN_EXE_ringtire"));
-    let dir = exe.parent()?;
-    [
-        dir.join("libringtire_fmi.so"),
-        dir.join("deps/libringtire_fmi.so"),
-    ]
-    .into_iter()
-    .find(|p| p.is_file())
-}
-
 #[test]
 fn pack_writes_a_valid_fmu_archive() {
     let Some(so) = built_so() else {
@@ -26,7 +14,7 @@ fn pack_writes_a_valid_fmu_archive() {
     };
     let dir = tempfile::tempdir().unwrap();
     let fmu = dir.path().join("RingTire.fmu");
-    let out = ok(&[
+    let v = ok_json(&[
         "pack",
         "--no-build",
         "--so",
@@ -35,7 +23,6 @@ fn pack_writes_a_valid_fmu_archive() {
         fmu.to_str().unwrap(),
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     assert_eq!(
         v["bytes"].as_u64().unwrap(),
         std::fs::metadata(&fmu).unwrap().len()

@@ -3,20 +3,8 @@
 
 mod common;
 use common::*;
-use std::path::Path;
-use std::process::{Command, Stdio};
 
 const HEADER: &str = "pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio";
-
-/// Closed-form modes of `args` (a model table, so every row is a possible measurement).
-fn model_table(dir: &Path, name: &str, args: &[&str]) -> String {
-    let mut a = vec!["modes", "--model", "closed-form"];
-    a.extend_from_slice(args);
-    let out = ok(&a);
-    let p = dir.join(name);
-    std::fs::write(&p, &out.stdout).unwrap();
-    p.display().to_string()
-}
 
 /// The table text with field `col` of data row `row` (0-based, after the header) replaced.
 fn mutate(text: &str, row: usize, col: usize, value: &str) -> String {
@@ -131,13 +119,7 @@ fn stdout_fails(args: &[&str]) {
         .write(true)
         .open("/dev/full")
         .unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_ringtire"))
-        .args(args)
-        .current_dir(repo())
-        .stdout(full)
-        .stderr(Stdio::piped())
-        .output()
-        .unwrap();
+    let o = run_with_stdout(args, full);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{args:?} to /dev/full: {err}");
     let last = err.lines().last().unwrap_or("");
@@ -149,13 +131,7 @@ fn stdout_fails(args: &[&str]) {
     // output that would fit the pipe's buffer).
     let (reader, writer) = std::io::pipe().unwrap();
     drop(reader);
-    let o = Command::new(env!("CARGO_BIN_EXE_ringtire"))
-        .args(args)
-        .current_dir(repo())
-        .stdout(writer)
-        .stderr(Stdio::piped())
-        .output()
-        .unwrap();
+    let o = run_with_stdout(args, writer);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{args:?} to a closed pipe: {err}");
     assert!(
@@ -172,16 +148,7 @@ fn stdout_fails(args: &[&str]) {
 fn stdout_failures_are_errors_in_every_subcommand() {
     let dir = tempfile::tempdir().unwrap();
     let table = model_table(dir.path(), "t.csv", &["--pressure", "0.4e6,0.6e6,0.8e6"]);
-    let uff = dir.path().join("h.uff");
-    ok(&[
-        "frf",
-        "--export-uff",
-        uff.to_str().unwrap(),
-        "--angles-deg",
-        "0",
-        "--df-hz",
-        "10",
-    ]);
+    let uff = hammer_uff(dir.path(), "h.uff");
     let diag = dir.path().join("d");
     for args in [
         &["modes"][..],
@@ -216,8 +183,7 @@ fn the_tables_tire_is_fitted_and_a_missing_tire_is_a_warning() {
     // "Measured": the truck tyre's own modes. Its EI differs from GL073A's.
     let truck = data("data/tires/example_truck_315.toml");
     std::fs::copy(&truck, dir.path().join("tire.toml")).unwrap();
-    let chk = ok(&["params", "check", &truck, "--json"]);
-    let c: serde_json::Value = serde_json::from_str(&chk.stdout).unwrap();
+    let c = ok_json(&["params", "check", &truck, "--json"]);
     let ei_truck = c["symbols"]["EI"].as_f64().unwrap();
     let plain = model_table(dir.path(), "plain.csv", &["--params", &truck]);
     let text = std::fs::read_to_string(&plain).unwrap();
@@ -275,7 +241,7 @@ fn a_rolling_table_must_say_its_frame() {
         1,
         &["roll.csv:2", "--frame"],
     );
-    let o = ok(&[
+    let v = ok_json(&[
         "fit",
         &t,
         "--free",
@@ -284,12 +250,11 @@ fn a_rolling_table_must_say_its_frame() {
         "fixed",
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
     // `modes` reports fixed-frame frequencies by default: fitted in that frame they are the
     // model itself.
     assert!(v["rms_rel_error"].as_f64().unwrap() < 1e-9);
     // Read as rotating-frame data the same numbers are another tire: a worse fit.
-    let o = ok(&[
+    let v = ok_json(&[
         "fit",
         &t,
         "--free",
@@ -298,7 +263,6 @@ fn a_rolling_table_must_say_its_frame() {
         "rotating",
         "--json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
     assert!(v["rms_rel_error"].as_f64().unwrap() > 1e-4);
     let marked = dir.path().join("marked.csv");
     std::fs::write(&marked, format!("# frame: fixed\n{text}")).unwrap();
@@ -336,48 +300,40 @@ fn a_rotating_table_is_diagnosed_in_the_fixed_frame() {
         "--frame",
         "rotating",
     ]);
-    let t = dir.path().join("rot.csv");
-    std::fs::write(&t, format!("# frame: rotating\n{}", rot.stdout)).unwrap();
+    let tire = data("data/tires/gl073a.toml");
     let out = dir.path().join("d");
-    let o = ok(&[
-        "diagnose",
-        t.to_str().unwrap(),
-        "--params",
-        &data("data/tires/gl073a.toml"),
-        "--noise",
-        "0.005",
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-    ]);
+    // The rotating-frame rows under the marker `frame`, diagnosed against the tire itself.
+    let diagnose = |name: &str, frame: &str| {
+        let t = dir.path().join(name);
+        std::fs::write(&t, format!("# frame: {frame}\n{}", rot.stdout)).unwrap();
+        let t = t.to_str().unwrap();
+        let o = ok(&[
+            "diagnose",
+            t,
+            "--params",
+            &tire,
+            "--noise",
+            "0.005",
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+        (o.stderr, v)
+    };
+    let (stderr, v) = diagnose("rot.csv", "rotating");
     assert!(
-        o.stderr
-            .contains("rot.csv: rotating-frame frequencies converted to the fixed frame"),
-        "{}",
-        o.stderr
+        stderr.contains("rot.csv: rotating-frame frequencies converted to the fixed frame"),
+        "{stderr}"
     );
-    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
-    assert_eq!(v["verdict"], "none", "{}", o.stdout);
+    assert_eq!(v["verdict"], "none", "{v}");
     let before = v["extended"]["heldout_rms_rel_error_before"]
         .as_f64()
         .unwrap();
     assert!(before < 1e-9, "held-out rms {before}");
     // Unconverted (read as fixed-frame data) the same rows are another tire.
-    let fixed = dir.path().join("as_fixed.csv");
-    std::fs::write(&fixed, format!("# frame: fixed\n{}", rot.stdout)).unwrap();
-    let o = ok(&[
-        "diagnose",
-        fixed.to_str().unwrap(),
-        "--params",
-        &data("data/tires/gl073a.toml"),
-        "--noise",
-        "0.005",
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-    ]);
-    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
-    assert_ne!(v["verdict"], "none", "{}", o.stdout);
+    let (_, v) = diagnose("as_fixed.csv", "fixed");
+    assert_ne!(v["verdict"], "none", "{v}");
 }
 
 #[test]

@@ -14,19 +14,6 @@ use crate::args::{DemoArgs, ModelKind, Scenario};
 use crate::cmd::{closed, frf, modes, pack, simulate};
 use crate::common;
 
-/// MODEL.md §7.1: Eq. 39 at 0.8 MPa (f_n1, f_n2) for n = 0..=8, the independent reference.
-const REFERENCE_EQ39: [(f64, f64); 9] = [
-    (35.26, 160.37),
-    (54.61, 170.59),
-    (63.98, 180.01),
-    (77.82, 184.87),
-    (94.06, 189.18),
-    (110.60, 194.68),
-    (126.10, 202.53),
-    (139.67, 213.67),
-    (151.11, 228.44),
-];
-
 fn family_freqs(rows: &[ModalRow], n: u32, family: u8) -> Option<f64> {
     rows.iter()
         .filter(|r| r.n == Some(n) && r.family == Some(family) && r.direction == 0)
@@ -38,71 +25,115 @@ fn fmt_opt(v: Option<f64>) -> String {
     v.map_or_else(|| "-".to_string(), |f| format!("{f:.2}"))
 }
 
-pub fn run(a: &DemoArgs) -> Result<()> {
-    let out = &a.out;
-    common::ensure_dir(out)?;
-    let params = TireParams::gl073a();
-    let p0 = params.pressure_law.reference_pressure_pa;
-    let op = OperatingPoint {
-        pressure_pa: p0,
-        speed_mps: 0.0,
-    };
-    let pb = common::progress(6, "demo");
-    let mut failures: Vec<String> = Vec::new();
-    let mut md = String::new();
-    let _ = writeln!(
-        md,
-        "# ringtire demo: GL073A 16.00R20 at {:.1} MPa\n",
-        p0 / 1e6
-    );
-    let _ = writeln!(
-        md,
-        "Parameters: `TireParams::gl073a()` (= `data/tires/gl073a.toml`: Tables 1-3 of Appl. Sci. 2018, 8, 2064 \
-         with the documented choices R_s = R, EA = E_sA_s = 1e10 N, modal damping 2 %). All units SI.\n"
-    );
+/// What every step of the tour shares: the bundled tire at p0, the output folder, the report
+/// being written and the steps that failed.
+struct Demo<'a> {
+    args: &'a DemoArgs,
+    out: &'a std::path::Path,
+    params: TireParams,
+    p0: f64,
+    op: OperatingPoint,
+    pb: indicatif::ProgressBar,
+    md: String,
+    failures: Vec<String>,
+}
 
-    // 1. FMU
-    pb.set_message("FMU");
-    let _ = writeln!(md, "## 1. FMU\n");
-    if a.no_fmu {
-        let _ = writeln!(md, "Skipped (`--no-fmu`). Build it with `ringtire pack`.\n");
-    } else {
-        match pack::pack(&a.fmu, None, true) {
-            Ok(so) => {
-                let size = std::fs::metadata(&a.fmu).map(|m| m.len()).unwrap_or(0);
-                let _ = writeln!(
-                    md,
-                    "Built `{}` ({size} bytes) from `{}`; FMI 2.0 Co-Simulation, model identifier `RingTire`, GUID `{}`.\n",
-                    a.fmu.display(),
-                    so.display(),
-                    ringtire_fmi::GUID
-                );
-                println!("FMU: {} ({size} bytes)", a.fmu.display());
-            }
-            Err(e) => {
-                let msg = format!("FMU build failed: {e:#}");
-                eprintln!("warning: {msg}");
-                let _ = writeln!(md, "**{msg}**\n");
-                failures.push(msg);
-            }
-        }
-    }
-    pb.inc(1);
-
-    // 2. Modal table and the paper's comparison
-    pb.set_message("modal table");
-    let req = |model| modes::ModesRequest {
+/// The modes request of the modal-table step: wheel fixed, fixed frame, n = 0..=8, the paper's
+/// Table 2 beam values.
+fn standing_request(model: ModelKind) -> modes::ModesRequest {
+    modes::ModesRequest {
         model,
         wheel: WheelBc::Fixed,
         frame: Frame::Fixed,
         harmonics: 8,
         beam_table2: true,
+    }
+}
+
+pub fn run(a: &DemoArgs) -> Result<()> {
+    common::ensure_dir(&a.out)?;
+    let params = TireParams::gl073a();
+    let p0 = params.pressure_law.reference_pressure_pa;
+    let mut d = Demo {
+        args: a,
+        out: &a.out,
+        params,
+        p0,
+        op: OperatingPoint {
+            pressure_pa: p0,
+            speed_mps: 0.0,
+        },
+        pb: common::progress(6, "demo"),
+        md: String::new(),
+        failures: Vec::new(),
     };
-    let full = modes::compute(&params, &op, &req(ModelKind::Full))?;
-    let cf = modes::compute(&params, &op, &req(ModelKind::ClosedForm))?;
-    let beam = closed::beam_rows_with(&closed::beam_params(&params, p0, true), &op, 8);
+    let _ = writeln!(
+        d.md,
+        "# ringtire demo: GL073A 16.00R20 at {:.1} MPa\n",
+        d.p0 / 1e6
+    );
+    let _ = writeln!(
+        d.md,
+        "Parameters: `TireParams::gl073a()` (= `data/tires/gl073a.toml`: Tables 1-3 of Appl. Sci. 2018, 8, 2064 \
+         with the documented choices R_s = R, EA = E_sA_s = 1e10 N, modal damping 2 %). All units SI.\n"
+    );
+
+    fmu_step(&mut d);
+    d.pb.inc(1);
+    modal_table_step(&mut d)?;
+    d.pb.inc(1);
+    frf_step(&mut d)?;
+    d.pb.inc(1);
+    hammer_step(&mut d);
+    d.pb.inc(1);
+    cleat_step(&mut d);
+    d.pb.inc(1);
+    report_step(d)
+}
+
+/// Step 1: Builds the FMU (unless `--no-fmu`); a failed build is a failed step, not an abort.
+fn fmu_step(d: &mut Demo) {
+    // 1. FMU
+    d.pb.set_message("FMU");
+    let _ = writeln!(d.md, "## 1. FMU\n");
+    if d.args.no_fmu {
+        let _ = writeln!(
+            d.md,
+            "Skipped (`--no-fmu`). Build it with `ringtire pack`.\n"
+        );
+    } else {
+        match pack::pack(&d.args.fmu, None, true) {
+            Ok(so) => {
+                let size = std::fs::metadata(&d.args.fmu).map(|m| m.len()).unwrap_or(0);
+                let _ = writeln!(
+                    d.md,
+                    "Built `{}` ({size} bytes) from `{}`; FMI 2.0 Co-Simulation, model identifier `RingTire`, GUID `{}`.\n",
+                    d.args.fmu.display(),
+                    so.display(),
+                    ringtire_fmi::GUID
+                );
+                println!("FMU: {} ({size} bytes)", d.args.fmu.display());
+            }
+            Err(e) => {
+                let msg = format!("FMU build failed: {e:#}");
+                eprintln!("warning: {msg}");
+                let _ = writeln!(d.md, "**{msg}**\n");
+                d.failures.push(msg);
+            }
+        }
+    }
+}
+
+/// Step 2: The modal table at p0 (full, Eq. 39, beam) against the MODEL.md §7.1 reference, its plot,
+/// and Eq. 39 vs pressure.
+fn modal_table_step(d: &mut Demo) -> Result<()> {
+    // 2. Modal table and the paper's comparison
+    d.pb.set_message("modal table");
+    let full = modes::compute(&d.params, &d.op, &standing_request(ModelKind::Full))?;
+    let cf = modes::compute(&d.params, &d.op, &standing_request(ModelKind::ClosedForm))?;
+    let beam = closed::beam_rows_with(&closed::beam_params(&d.params, d.p0, true), &d.op, 8);
     let full_table = ModalTable { rows: full.clone() };
-    common::write_file(&out.join("modes.csv"), &full_table.to_csv_string())?;
+    common::write_file(&d.out.join("modes.csv"), &full_table.to_csv_string())?;
 
     let mut cmp = String::from(
         "| n | ring Eq. 39 f_n1 | ring full f_n1 | beam Eq. 1 f_n1 | ring Eq. 39 f_n2 | ring full f_n2 | beam Eq. 1 f_n2 | MODEL.md §7.1 f_n1 / f_n2 |\n\
@@ -113,11 +144,11 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     );
     println!(
         "\nModal frequencies [Hz] at {:.1} MPa, wheel fixed, standing tire (fixed frame):",
-        p0 / 1e6
+        d.p0 / 1e6
     );
     println!(
         "{:>2} | {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9} | {:>15}",
-        "n", "Eq39 f1", "full f1", "beam f1", "Eq39 f2", "full f2", "beam f2", "D7.1 reference"
+        "n", "Eq39 f1", "full f1", "beam f1", "Eq39 f2", "full f2", "beam f2", "MODEL.md §7.1"
     );
     let mut max_dev: f64 = 0.0;
     for n in 0..=8u32 {
@@ -127,7 +158,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         let f2 = family_freqs(&full, n, 2);
         let b1 = family_freqs(&beam, n, 1);
         let b2 = family_freqs(&beam, n, 2);
-        let (r1, r2) = REFERENCE_EQ39[n as usize];
+        let (r1, r2) = crate::reference::EQ39_GL073A_0P8MPA[n as usize];
         for (got, want) in [(c1, r1), (c2, r2)] {
             if let Some(g) = got {
                 max_dev = max_dev.max((g - want).abs());
@@ -164,18 +195,58 @@ pub fn run(a: &DemoArgs) -> Result<()> {
             o(b2)
         );
     }
-    println!("largest |Eq. 39 - D7.1 reference| = {max_dev:.4} Hz (reference printed to 0.01 Hz)");
-    common::write_file(&out.join("comparison.csv"), &csv)?;
+    println!(
+        "largest |Eq. 39 - MODEL.md §7.1 reference| = {max_dev:.4} Hz (reference printed to 0.01 Hz)"
+    );
+    common::write_file(&d.out.join("comparison.csv"), &csv)?;
     if max_dev > 0.006 {
-        failures.push(format!(
+        d.failures.push(format!(
             "Eq. 39 deviates from the MODEL.md §7.1 reference by {max_dev:.4} Hz"
         ));
     }
 
+    modes_chart(d, &full, &cf, &beam)?;
+    // Pressure dependence (Eq. 47, Table 3 as printed): family frequencies vs n per pressure.
+    let mut sweep = ModalTable { rows: Vec::new() };
+    for p in [0.3e6, 0.5e6, 0.8e6] {
+        let o = OperatingPoint {
+            pressure_pa: p,
+            speed_mps: 0.0,
+        };
+        sweep.rows.extend(modes::compute(
+            &d.params,
+            &o,
+            &standing_request(ModelKind::ClosedForm),
+        )?);
+    }
+    let pchart = modes::frequency_vs_n_chart(
+        &sweep,
+        "Eq. 39 vs pressure (Eq. 47, Table 3 as printed: erratum E20)",
+    );
+    ringtire_plot::save(&pchart, &d.out.join("modes_pressure"))?;
+    common::write_file(&d.out.join("modes_pressure.csv"), &sweep.to_csv_string())?;
+    let _ = writeln!(
+        d.md,
+        "## 2. Modal table at {:.1} MPa: ring vs beam\n\n\
+         Frequencies in Hz, fixed frame, wheel fixed, standing tire. *ring Eq. 39* = in-extensible closed form, \
+         *ring full* = extensible per-harmonic eigen-analysis (EA = 1e10 N, 2 % modal damping; family 0 = \
+         extensional/wheel modes omitted here, see `modes.csv`), *beam Eq. 1* = the earlier beam model with \
+         the paper's beam-identified Table 2 values. Reference: the independent implementation of docs/MODEL.md \
+         §7.1. Largest |Eq. 39 − reference| = {max_dev:.4} Hz.\n\n{cmp}\n\
+         ![modes](modes.png)\n\n![pressure](modes_pressure.png)\n\n\
+         Files: `modes.csv` (full model, modal-table format), `comparison.csv`, `modes_pressure.csv`.\n",
+        d.p0 / 1e6
+    );
+
+    Ok(())
+}
+
+/// The ring (full, Eq. 39) and beam family frequencies vs n at p0, `modes.png/svg`.
+fn modes_chart(d: &Demo, full: &[ModalRow], cf: &[ModalRow], beam: &[ModalRow]) -> Result<()> {
     let mut chart = Chart::new(
         format!(
             "GL073A natural frequencies at {:.1} MPa (wheel fixed, standing)",
-            p0 / 1e6
+            d.p0 / 1e6
         ),
         "circumferential order n [-]",
         "natural frequency [Hz]",
@@ -187,71 +258,45 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     };
     chart.series.push(Series::new(
         "ring, full model, family 1 (in phase)",
-        pts(&full, 1),
+        pts(full, 1),
         Style::LineAndPoints,
     ));
     chart.series.push(Series::new(
         "ring, full model, family 2 (anti-phase)",
-        pts(&full, 2),
+        pts(full, 2),
         Style::LineAndPoints,
     ));
     chart.series.push(Series::new(
         "ring, Eq. 39, family 1",
-        pts(&cf, 1),
+        pts(cf, 1),
         Style::Points,
     ));
     chart.series.push(Series::new(
         "ring, Eq. 39, family 2",
-        pts(&cf, 2),
+        pts(cf, 2),
         Style::Points,
     ));
     chart.series.push(Series::new(
         "beam Eq. 1 (Table 2 beam values), family 1",
-        pts(&beam, 1),
+        pts(beam, 1),
         Style::Line,
     ));
     chart.series.push(Series::new(
         "beam Eq. 1, family 2",
-        pts(&beam, 2),
+        pts(beam, 2),
         Style::Line,
     ));
-    ringtire_plot::save(&chart, &out.join("modes"))?;
+    ringtire_plot::save(&chart, &d.out.join("modes"))?;
 
-    // Pressure dependence (Eq. 47, Table 3 as printed): family frequencies vs n per pressure.
-    let mut sweep = ModalTable { rows: Vec::new() };
-    for p in [0.3e6, 0.5e6, 0.8e6] {
-        let o = OperatingPoint {
-            pressure_pa: p,
-            speed_mps: 0.0,
-        };
-        sweep
-            .rows
-            .extend(modes::compute(&params, &o, &req(ModelKind::ClosedForm))?);
-    }
-    let pchart = modes::frequency_vs_n_chart(
-        &sweep,
-        "Eq. 39 vs pressure (Eq. 47, Table 3 as printed: erratum E20)",
-    );
-    ringtire_plot::save(&pchart, &out.join("modes_pressure"))?;
-    common::write_file(&out.join("modes_pressure.csv"), &sweep.to_csv_string())?;
-    let _ = writeln!(
-        md,
-        "## 2. Modal table at {:.1} MPa: ring vs beam\n\n\
-         Frequencies in Hz, fixed frame, wheel fixed, standing tire. *ring Eq. 39* = in-extensible closed form, \
-         *ring full* = extensible per-harmonic eigen-analysis (EA = 1e10 N, 2 % modal damping; family 0 = \
-         extensional/wheel modes omitted here, see `modes.csv`), *beam Eq. 1* = the earlier beam model with \
-         the paper's beam-identified Table 2 values. Reference: the independent implementation of docs/MODEL.md \
-         §7.1. Largest |Eq. 39 − reference| = {max_dev:.4} Hz.\n\n{cmp}\n\
-         ![modes](modes.png)\n\n![pressure](modes_pressure.png)\n\n\
-         Files: `modes.csv` (full model, modal-table format), `comparison.csv`, `modes_pressure.csv`.\n",
-        p0 / 1e6
-    );
-    pb.inc(1);
+    Ok(())
+}
 
+/// Step 3: The hammer FRF of the modal model, `frf/`.
+fn frf_step(d: &mut Demo) -> Result<()> {
     // 3. Hammer FRF from the modal model
-    pb.set_message("FRF");
+    d.pb.set_message("FRF");
     let freq = frf::FrfRequest {
-        pressure_pa: p0,
+        pressure_pa: d.p0,
         speed_mps: 0.0,
         angles_deg: vec![0.0, 90.0, 180.0],
         drive_angle_deg: 0.0,
@@ -261,10 +306,10 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         wheel: WheelBc::Fixed,
         harmonics: 8,
     };
-    let fr = frf::compute(&params, &freq)?;
+    let fr = frf::compute(&d.params, &freq)?;
     frf::write_outputs(
         &fr,
-        &out.join("frf"),
+        &d.out.join("frf"),
         "GL073A belt receptance, radial drive at 0 deg",
     )?;
     let pk = frf::peaks(&fr.freqs_hz, &fr.h[0]);
@@ -274,29 +319,33 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         pk_txt.join(", ")
     );
     let _ = writeln!(
-        md,
+        d.md,
         "## 3. Hammer FRF (modal model)\n\nRadial unit force at φ = 0, radial belt receptance at 0°, 90°, 180°, \
          1-300 Hz, Δf = 0.25 Hz; vertical lines = family 1/2 modes. Driving-point peaks [Hz]: {}.\n\n\
          ![frf](frf/frf.png)\n\nFile: `frf/frf.csv`.\n",
         pk_txt.join(", ")
     );
-    pb.inc(1);
 
+    Ok(())
+}
+
+/// Step 4: The hammer test in the time domain (the FMU's engine), `hammer/`.
+fn hammer_step(d: &mut Demo) {
     // 4. Hammer in the time domain (the FMU's engine)
-    pb.set_message("hammer (time domain)");
-    let mut hreq = simulate::SimRequest {
+    d.pb.set_message("hammer (time domain)");
+    let hreq = simulate::SimRequest {
         scenario: Scenario::Hammer,
         speed_mps: 0.0,
         deflections_m: vec![0.0],
         cleat_height_m: 0.0,
         cleat_length_m: 0.02,
         impulse_ns: 1.0,
-        duration_s: if a.quick { 0.5 } else { 1.0 },
+        duration_s: if d.args.quick { 0.5 } else { 1.0 },
         dt_s: 2e-4,
         harmonics: 16,
     };
-    match simulate::run_scenario(&params, &hreq)
-        .and_then(|t| simulate::write_outputs(&t, &hreq, &out.join("hammer")))
+    match simulate::run_scenario(&d.params, &hreq)
+        .and_then(|t| simulate::write_outputs(&t, &hreq, &d.out.join("hammer")))
     {
         Ok(v) => {
             let peaks = v["summary"]["peaks_Hz"]
@@ -314,7 +363,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
                 txt.join(", ")
             );
             let _ = writeln!(
-                md,
+                d.md,
                 "## 4. Hammer test in the time domain\n\n1 N·s radial impulse (1 ms) at φ = 0 on the standing tire, \
                  hub fixed, no road contact, N = 16 harmonics, exact per-harmonic step (`ringtire-sim`, the FMU's \
                  engine), {} s record. Spectral peaks of u_r under the load [Hz]: {} — compare the modal table.\n\n\
@@ -324,30 +373,32 @@ pub fn run(a: &DemoArgs) -> Result<()> {
             );
         }
         Err(e) => {
-            failures.push(format!("hammer simulation: {e:#}"));
+            d.failures.push(format!("hammer simulation: {e:#}"));
             let _ = writeln!(
-                md,
+                d.md,
                 "## 4. Hammer test in the time domain\n\n**failed: {e:#}**\n"
             );
         }
     }
-    pb.inc(1);
+}
 
+/// Step 5: The cleat run, `cleat/`.
+fn cleat_step(d: &mut Demo) {
     // 5. Cleat
-    pb.set_message("cleat");
-    hreq = simulate::SimRequest {
+    d.pb.set_message("cleat");
+    let hreq = simulate::SimRequest {
         scenario: Scenario::Cleat,
         speed_mps: 5.0,
         deflections_m: vec![0.03],
         cleat_height_m: 0.02,
         cleat_length_m: 0.02,
         impulse_ns: 0.0,
-        duration_s: if a.quick { 0.6 } else { 1.0 },
+        duration_s: if d.args.quick { 0.6 } else { 1.0 },
         dt_s: 5e-4,
         harmonics: 16,
     };
-    match simulate::run_scenario(&params, &hreq)
-        .and_then(|t| simulate::write_outputs(&t, &hreq, &out.join("cleat")))
+    match simulate::run_scenario(&d.params, &hreq)
+        .and_then(|t| simulate::write_outputs(&t, &hreq, &d.out.join("cleat")))
     {
         Ok(v) => {
             let s = &v["summary"];
@@ -358,7 +409,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
                 "cleat (20 x 20 mm at 5 m/s, 30 mm deflection): Fz before {fz0:.0} N, during/after {fzmin:.0} .. {fzmax:.0} N"
             );
             let _ = writeln!(
-                md,
+                d.md,
                 "## 5. Cleat run\n\nAxle held at 30 mm deflection (drum/cleat rig), rolling at 5 m/s over a 20 mm × 20 mm \
                  cleat reached at t = {:.2} s. Forces are those the tire exerts on the hub (Z up). Fz before the cleat \
                  {fz0:.0} N; during and after: {fzmin:.0} … {fzmax:.0} N.\n\n![cleat](cleat/cleat.png)\n\n\
@@ -367,36 +418,39 @@ pub fn run(a: &DemoArgs) -> Result<()> {
             );
         }
         Err(e) => {
-            failures.push(format!("cleat simulation: {e:#}"));
-            let _ = writeln!(md, "## 5. Cleat run\n\n**failed: {e:#}**\n");
+            d.failures.push(format!("cleat simulation: {e:#}"));
+            let _ = writeln!(d.md, "## 5. Cleat run\n\n**failed: {e:#}**\n");
         }
     }
-    pb.inc(1);
+}
 
+/// Step 6: `report.md`, the folder on stdout, and an error naming the failed steps.
+fn report_step(mut d: Demo) -> Result<()> {
+    let p0 = d.p0;
     // 6. Report
-    pb.set_message("report");
+    d.pb.set_message("report");
     let _ = writeln!(
-        md,
+        d.md,
         "## Reproduce\n\n```\nringtire modes --model full --pressure {p0}\nringtire modes --model closed-form --pressure 0.3e6,0.5e6,0.8e6\n\
          ringtire modes --model beam\nringtire frf --angles-deg 0,90,180 --df-hz 0.25 --out frf\n\
          ringtire simulate hammer --out hammer\nringtire simulate cleat --speed-mps 5 --deflection-m 0.03 --out cleat\nringtire pack\n```\n"
     );
-    if !failures.is_empty() {
-        let _ = writeln!(md, "## Failed steps\n");
-        for f in &failures {
-            let _ = writeln!(md, "- {f}");
+    if !d.failures.is_empty() {
+        let _ = writeln!(d.md, "## Failed steps\n");
+        for f in &d.failures {
+            let _ = writeln!(d.md, "- {f}");
         }
     }
-    common::write_file(&out.join("report.md"), &md)?;
-    pb.inc(1);
-    pb.finish_and_clear();
-    let abs = std::fs::canonicalize(out).unwrap_or_else(|_| out.to_path_buf());
+    common::write_file(&d.out.join("report.md"), &d.md)?;
+    d.pb.inc(1);
+    d.pb.finish_and_clear();
+    let abs = std::fs::canonicalize(d.out).unwrap_or_else(|_| d.out.to_path_buf());
     println!("\ndemo output: {} (report.md, plots, CSV)", abs.display());
-    if !failures.is_empty() {
+    if !d.failures.is_empty() {
         bail!(
             "demo finished with {} failed step(s): {}",
-            failures.len(),
-            failures.join("; ")
+            d.failures.len(),
+            d.failures.join("; ")
         );
     }
     Ok(())

@@ -326,131 +326,144 @@ pub fn write_outputs(t: &Table, r: &SimRequest, dir: &Path) -> Result<serde_json
     common::ensure_dir(dir)?;
     let stem = name(r.scenario);
     common::write_file(&dir.join(format!("{stem}.csv")), &t.to_csv())?;
-    let mut files = vec![format!("{stem}.csv")];
+    let plot = dir.join(stem);
     let summary = match r.scenario {
-        Scenario::Hammer => {
-            // Sensor 4 sits at φ = 0, under the load (sensors every 22.5° from the contact at −90°).
-            let ur = t.column("ur_4");
-            let sp = spectrum(&ur, r.dt_s, 0.25, 300.0);
-            let mut c1 = Chart::new("hammer: belt radial displacement", "time [s]", "u_r [m]");
-            for (i, deg) in [(4, 0.0), (8, 90.0), (12, 180.0)] {
-                c1.series.push(series(
-                    t,
-                    "t_s",
-                    &format!("ur_{i}"),
-                    &format!("sensor at {deg} deg"),
-                ));
-            }
-            let mut c2 = Chart::new(
-                "spectrum of u_r under the load",
-                "frequency [Hz]",
-                "|U_r| [m s]",
-            );
-            c2.log_y = true;
-            c2.series
-                .push(Series::new("u_r(0 deg)", sp.clone(), Style::Line));
-            ringtire_plot::save_grid(&[c1, c2], 1, &dir.join(stem))?;
-            let e = t.column("energy_j");
-            serde_json::json!({
-                "peaks_Hz": spectral_peaks(&sp, 0.02),
-                "energy_start_J": e.first(), "energy_end_J": e.last(),
-            })
-        }
-        Scenario::Static => {
-            let mut c = Chart::new(
-                "static load-deflection",
-                "hub deflection [m]",
-                "F_z on the hub [N]",
-            );
-            c.series.push(Series::new(
-                "Fz_hub",
-                t.column("deflection_m")
-                    .into_iter()
-                    .zip(t.column("fz_hub_n"))
-                    .collect(),
-                Style::LineAndPoints,
-            ));
-            ringtire_plot::save(&c, &dir.join(stem))?;
-            serde_json::json!({
-                "deflection_m": t.column("deflection_m"), "fz_hub_n": t.column("fz_hub_n"),
-                "contact_length_m": t.column("contact_length_m"),
-            })
-        }
-        Scenario::PressureSweep => {
-            let p_mpa: Vec<f64> = t.column("pressure_Pa").iter().map(|p| p / 1e6).collect();
-            let mut c = Chart::new(
-                "vertical stiffness vs pressure",
-                "inflation pressure [MPa]",
-                "k_z [N/m]",
-            );
-            c.series.push(Series::new(
-                "simulated, settled static",
-                p_mpa
-                    .iter()
-                    .copied()
-                    .zip(t.column("vertical_stiffness_N_per_m"))
-                    .collect(),
-                Style::LineAndPoints,
-            ));
-            ringtire_plot::save(&c, &dir.join(stem))?;
-            serde_json::json!({ "columns": t.columns, "rows": t.rows })
-        }
-        Scenario::Rolling | Scenario::Cleat => {
-            let mut c1 = Chart::new(
-                format!("{stem}: hub forces ({} m/s)", r.speed_mps),
-                "time [s]",
-                "force on hub [N]",
-            );
-            c1.series.push(series(t, "t_s", "fz_hub_n", "Fz_hub"));
-            c1.series.push(series(t, "t_s", "fx_hub_n", "Fx_hub"));
-            let mut c2 = Chart::new("", "time [s]", "contact length [m]");
-            c2.series
-                .push(series(t, "t_s", "contact_length_m", "contact length"));
-            let tt = t.column("t_s");
-            let fz = t.column("fz_hub_n");
-            let fx = t.column("fx_hub_n");
-            // Windows: "before" = settled rolling, after the 0.1 s lowering ramp; "after" = the cleat
-            // passage (rolling: the second half of the run).
-            let tc = if r.scenario == Scenario::Cleat {
-                cleat_time(r)
-            } else {
-                0.5 * r.duration_s
-            };
-            let win = |lo: f64, hi: f64| -> Vec<usize> {
-                (0..tt.len())
-                    .filter(|&i| tt[i] >= lo && tt[i] < hi)
-                    .collect()
-            };
-            let before = win(0.6 * tc, 0.85 * tc);
-            let after = win(0.85 * tc, f64::INFINITY);
-            let mean = |v: &[f64], ix: &[usize]| {
-                ix.iter().map(|&i| v[i]).sum::<f64>() / ix.len().max(1) as f64
-            };
-            let max = |v: &[f64], ix: &[usize]| {
-                ix.iter().map(|&i| v[i]).fold(f64::NEG_INFINITY, f64::max)
-            };
-            let min =
-                |v: &[f64], ix: &[usize]| ix.iter().map(|&i| v[i]).fold(f64::INFINITY, f64::min);
-            if r.scenario == Scenario::Cleat {
-                let x = r.speed_mps * tc;
-                c1.vlines.push((tc, format!("cleat at x = {x:.2} m")));
-            }
-            ringtire_plot::save_grid(&[c1, c2], 1, &dir.join(stem))?;
-            serde_json::json!({
-                "t_cleat_s": if r.scenario == Scenario::Cleat { Some(tc) } else { None },
-                "before": { "fz_mean_n": mean(&fz, &before), "fx_mean_n": mean(&fx, &before),
-                            "fz_min_n": min(&fz, &before), "fz_max_n": max(&fz, &before) },
-                "after": { "fz_min_n": min(&fz, &after), "fz_max_n": max(&fz, &after),
-                           "fx_min_n": min(&fx, &after), "fx_max_n": max(&fx, &after) },
-                "fz_final_n": fz.last(),
-            })
-        }
+        Scenario::Hammer => hammer_outputs(t, r, &plot)?,
+        Scenario::Static => static_outputs(t, &plot)?,
+        Scenario::PressureSweep => sweep_outputs(t, &plot)?,
+        Scenario::Rolling | Scenario::Cleat => rolling_outputs(t, r, &plot)?,
     };
-    files.push(format!("{stem}.png"));
-    files.push(format!("{stem}.svg"));
+    let files = [
+        format!("{stem}.csv"),
+        format!("{stem}.png"),
+        format!("{stem}.svg"),
+    ];
     Ok(
         serde_json::json!({ "scenario": stem, "dir": dir.display().to_string(), "files": files, "summary": summary }),
     )
+}
+
+/// Hammer: displacements at 0/90/180 deg and the spectrum under the load (`plot`.png/svg); the
+/// summary's spectral peaks and the energy at the start and end.
+fn hammer_outputs(t: &Table, r: &SimRequest, plot: &Path) -> Result<serde_json::Value> {
+    // Sensor 4 sits at φ = 0, under the load (sensors every 22.5° from the contact at −90°).
+    let ur = t.column("ur_4");
+    let sp = spectrum(&ur, r.dt_s, 0.25, 300.0);
+    let mut c1 = Chart::new("hammer: belt radial displacement", "time [s]", "u_r [m]");
+    for (i, deg) in [(4, 0.0), (8, 90.0), (12, 180.0)] {
+        c1.series.push(series(
+            t,
+            "t_s",
+            &format!("ur_{i}"),
+            &format!("sensor at {deg} deg"),
+        ));
+    }
+    let mut c2 = Chart::new(
+        "spectrum of u_r under the load",
+        "frequency [Hz]",
+        "|U_r| [m s]",
+    );
+    c2.log_y = true;
+    c2.series
+        .push(Series::new("u_r(0 deg)", sp.clone(), Style::Line));
+    ringtire_plot::save_grid(&[c1, c2], 1, plot)?;
+    let e = t.column("energy_j");
+    Ok(serde_json::json!({
+        "peaks_Hz": spectral_peaks(&sp, 0.02),
+        "energy_start_J": e.first(), "energy_end_J": e.last(),
+    }))
+}
+
+/// Static: the load-deflection curve (`plot`.png/svg) and its columns.
+fn static_outputs(t: &Table, plot: &Path) -> Result<serde_json::Value> {
+    let mut c = Chart::new(
+        "static load-deflection",
+        "hub deflection [m]",
+        "F_z on the hub [N]",
+    );
+    c.series.push(Series::new(
+        "Fz_hub",
+        t.column("deflection_m")
+            .into_iter()
+            .zip(t.column("fz_hub_n"))
+            .collect(),
+        Style::LineAndPoints,
+    ));
+    ringtire_plot::save(&c, plot)?;
+    Ok(serde_json::json!({
+        "deflection_m": t.column("deflection_m"), "fz_hub_n": t.column("fz_hub_n"),
+        "contact_length_m": t.column("contact_length_m"),
+    }))
+}
+
+/// Pressure sweep: vertical stiffness vs pressure (`plot`.png/svg) and the whole table.
+fn sweep_outputs(t: &Table, plot: &Path) -> Result<serde_json::Value> {
+    let p_mpa: Vec<f64> = t.column("pressure_Pa").iter().map(|p| p / 1e6).collect();
+    let mut c = Chart::new(
+        "vertical stiffness vs pressure",
+        "inflation pressure [MPa]",
+        "k_z [N/m]",
+    );
+    c.series.push(Series::new(
+        "simulated, settled static",
+        p_mpa
+            .iter()
+            .copied()
+            .zip(t.column("vertical_stiffness_N_per_m"))
+            .collect(),
+        Style::LineAndPoints,
+    ));
+    ringtire_plot::save(&c, plot)?;
+    Ok(serde_json::json!({ "columns": t.columns, "rows": t.rows }))
+}
+
+/// Rolling and cleat: hub forces and contact length vs time (`plot`.png/svg); the summary's
+/// force statistics before and after the cleat (rolling: the first and second half).
+fn rolling_outputs(t: &Table, r: &SimRequest, plot: &Path) -> Result<serde_json::Value> {
+    let mut c1 = Chart::new(
+        format!("{}: hub forces ({} m/s)", name(r.scenario), r.speed_mps),
+        "time [s]",
+        "force on hub [N]",
+    );
+    c1.series.push(series(t, "t_s", "fz_hub_n", "Fz_hub"));
+    c1.series.push(series(t, "t_s", "fx_hub_n", "Fx_hub"));
+    let mut c2 = Chart::new("", "time [s]", "contact length [m]");
+    c2.series
+        .push(series(t, "t_s", "contact_length_m", "contact length"));
+    let tt = t.column("t_s");
+    let fz = t.column("fz_hub_n");
+    let fx = t.column("fx_hub_n");
+    // Windows: "before" = settled rolling, after the 0.1 s lowering ramp; "after" = the cleat
+    // passage (rolling: the second half of the run).
+    let tc = if r.scenario == Scenario::Cleat {
+        cleat_time(r)
+    } else {
+        0.5 * r.duration_s
+    };
+    let win = |lo: f64, hi: f64| -> Vec<usize> {
+        (0..tt.len())
+            .filter(|&i| tt[i] >= lo && tt[i] < hi)
+            .collect()
+    };
+    let before = win(0.6 * tc, 0.85 * tc);
+    let after = win(0.85 * tc, f64::INFINITY);
+    let mean =
+        |v: &[f64], ix: &[usize]| ix.iter().map(|&i| v[i]).sum::<f64>() / ix.len().max(1) as f64;
+    let max = |v: &[f64], ix: &[usize]| ix.iter().map(|&i| v[i]).fold(f64::NEG_INFINITY, f64::max);
+    let min = |v: &[f64], ix: &[usize]| ix.iter().map(|&i| v[i]).fold(f64::INFINITY, f64::min);
+    if r.scenario == Scenario::Cleat {
+        let x = r.speed_mps * tc;
+        c1.vlines.push((tc, format!("cleat at x = {x:.2} m")));
+    }
+    ringtire_plot::save_grid(&[c1, c2], 1, plot)?;
+    Ok(serde_json::json!({
+        "t_cleat_s": if r.scenario == Scenario::Cleat { Some(tc) } else { None },
+        "before": { "fz_mean_n": mean(&fz, &before), "fx_mean_n": mean(&fx, &before),
+                    "fz_min_n": min(&fz, &before), "fz_max_n": max(&fz, &before) },
+        "after": { "fz_min_n": min(&fz, &after), "fz_max_n": max(&fz, &after),
+                   "fx_min_n": min(&fx, &after), "fx_max_n": max(&fx, &after) },
+        "fz_final_n": fz.last(),
+    }))
 }
 
 pub fn run(a: &SimulateArgs) -> Result<()> {

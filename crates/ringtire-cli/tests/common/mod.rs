@@ -1,8 +1,8 @@
 //! Helpers for the CLI integration tests: run the built `ringtire` binary and parse its output.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
-use std::process::Command;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
 
 pub struct Out {
     pub code: i32,
@@ -10,17 +10,35 @@ pub struct Out {
     pub stderr: String,
 }
 
+impl From<std::process::Output> for Out {
+    fn from(o: std::process::Output) -> Self {
+        Out {
+            code: o.status.code().unwrap_or(-1),
+            stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
+            stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+        }
+    }
+}
+
 pub fn ringtire(args: &[&str]) -> Out {
-    let o = Command::new(env!("CARGO_BIN_EXE_ringtire"))
+    Command::new(env!("CARGO_BIN_EXE_ringtire"))
         .args(args)
         .current_dir(repo())
         .output()
-        .expect("run ringtire");
-    Out {
-        code: o.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-    }
+        .expect("run ringtire")
+        .into()
+}
+
+/// The FMU library cargo built next to the test binary (cdylib of the ringtire-fmi dependency).
+pub fn built_so() -> Option<PathBuf> {
+    let exe = PathBuf::from(env!("CARGO_BIN_EXE_ringtire"));
+    let dir = exe.parent()?;
+    [
+        dir.join("libringtire_fmi.so"),
+        dir.join("deps/libringtire_fmi.so"),
+    ]
+    .into_iter()
+    .find(|p| p.is_file())
 }
 
 pub fn ok(args: &[&str]) -> Out {
@@ -97,4 +115,71 @@ pub fn find(rows: &[Row], p: f64, n: u32, family: u8, direction: i8) -> Vec<f64>
         .filter(|r| r.p == p && r.n == n && r.family == family && r.direction == direction)
         .map(|r| r.f)
         .collect()
+}
+
+/// `ringtire ARGS` that must succeed, its stdout parsed as JSON.
+pub fn ok_json(args: &[&str]) -> serde_json::Value {
+    let o = ok(args);
+    serde_json::from_str(&o.stdout)
+        .unwrap_or_else(|e| panic!("ringtire {args:?}: stdout is not JSON ({e}): {}", o.stdout))
+}
+
+/// The numbers of a JSON array.
+pub fn f64s(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("not an array: {v}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// The stdout of the successful `ringtire ARGS` written to `dir/name`; returns the path.
+pub fn stdout_to_file(dir: &Path, name: &str, args: &[&str]) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, ok(args).stdout).unwrap();
+    p.display().to_string()
+}
+
+/// Closed-form modes of `args` written to `dir/name` (a model table: every row is a possible
+/// measurement and the true answer is known).
+pub fn model_table(dir: &Path, name: &str, args: &[&str]) -> String {
+    let mut a = vec!["modes", "--model", "closed-form"];
+    a.extend_from_slice(args);
+    stdout_to_file(dir, name, &a)
+}
+
+/// A synthetic hammer test of the bundled tire (`frf --export-uff`, one FRF angle on a 10 Hz
+/// grid: the UFF is the fixed 32-sensor export) at `dir/name`.
+pub fn hammer_uff(dir: &Path, name: &str) -> PathBuf {
+    let uff = dir.join(name);
+    ok(&[
+        "frf",
+        "--export-uff",
+        uff.to_str().unwrap(),
+        "--angles-deg",
+        "0",
+        "--df-hz",
+        "10",
+    ]);
+    uff
+}
+
+/// The built `ringtire ARGS` run from the repository root with stdout on `stdout` (stderr
+/// captured).
+pub fn run_with_stdout(args: &[&str], stdout: impl Into<Stdio>) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_ringtire"))
+        .args(args)
+        .current_dir(repo())
+        .stdout(stdout)
+        .stderr(Stdio::piped())
+        .output()
+        .expect("run ringtire")
+}
+
+/// Asserts `got` is within `tol` (absolute, in the unit of `want`) of `want`.
+pub fn assert_near(got: f64, want: f64, tol: f64, what: &str) {
+    assert!(
+        (got - want).abs() < tol,
+        "{what}: {got} vs {want} (tol {tol})"
+    );
 }
