@@ -341,10 +341,22 @@ fn effect_at(cause: Cause, tire: &TireSpec, a: f64, dir: &[f64; 4]) -> Effects {
     e
 }
 
-/// Generates the case of `seed` with `cause` hidden.
-pub fn generate(seed: u64, cause: Cause, opts: &CaseOptions) -> Case {
-    let mut rng =
-        ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ cause as u64);
+/// The draws that set up a case, in the order the seed's stream gives them.
+struct Setup {
+    nominal: TireSpec,
+    truth: TireSpec,
+    pressures: Vec<f64>,
+    noise: f64,
+    habits: Habits,
+    /// Direction of the effect in its parameter space (each component in −1..1).
+    dir: [f64; 4],
+    /// Detectability aimed at: unabsorbable rms / noise.
+    t_target: f64,
+}
+
+/// The nominal tire, the truth (its unknowns jittered), 4-6 pressures, the noise level, the
+/// reporting habits, the effect's direction and the target detectability, drawn from `rng`.
+fn draw_setup(rng: &mut ChaCha8Rng, opts: &CaseOptions) -> Setup {
     let tires = TireSpec::all();
     let nominal = tires[rng.gen_range(0..tires.len())].clone();
     let mut truth = nominal.clone();
@@ -366,7 +378,7 @@ pub fn generate(seed: u64, cause: Cause, opts: &CaseOptions) -> Case {
         pressures.push(grid.swap_remove(rng.gen_range(0..grid.len())));
     }
     pressures.sort_by(f64::total_cmp);
-    let mut noise = opts.noise.0 + (opts.noise.1 - opts.noise.0) * rng.r#gen::<f64>();
+    let noise = opts.noise.0 + (opts.noise.1 - opts.noise.0) * rng.r#gen::<f64>();
     let habits = Habits {
         doublets_two_rows: rng.gen_bool(0.5),
         extras_with_n: rng.gen_bool(0.5),
@@ -376,34 +388,64 @@ pub fn generate(seed: u64, cause: Cause, opts: &CaseOptions) -> Case {
     let t_target =
         opts.detectability.0 + (opts.detectability.1 - opts.detectability.0) * rng.r#gen::<f64>();
 
-    let base = baseline(&truth, &pressures, opts);
-    // Signature rows (pressure index, label, relative shift) of the effect at strength a.
-    let signature = |a: f64| -> (SignatureRows, Solved) {
-        let eff = effect_at(cause, &truth, a, &dir);
-        let mut rows = Vec::new();
-        let mut solved = Vec::new();
-        for (pi, &p) in pressures.iter().enumerate() {
-            let sys = assemble(&truth, &eff, p, &opts.grid);
-            let modes = solve(&sys, opts.f_max_hz * 1.3);
-            let g = ring_groups(&modes, opts.n_max);
-            for (key, f) in report_rows(&g, &base.groups[pi], habits.doublets_two_rows) {
-                let fb = base.groups[pi]
-                    .iter()
-                    .find(|(k, _)| *k == key)
-                    .map(|(_, v)| v[0])
-                    .unwrap_or(f);
-                rows.push((pi, key, f / fb - 1.0));
-            }
-            solved.push((sys, modes));
+    Setup {
+        nominal,
+        truth,
+        pressures,
+        noise,
+        habits,
+        dir,
+        t_target,
+    }
+}
+
+/// Signature rows (pressure index, label, relative shift against the baseline) of `cause` at
+/// strength `a`, with the solved systems.
+fn signature(
+    cause: Cause,
+    set: &Setup,
+    base: &Baseline,
+    a: f64,
+    opts: &CaseOptions,
+) -> (SignatureRows, Solved) {
+    let (truth, dir, pressures, habits) = (&set.truth, &set.dir, &set.pressures, &set.habits);
+    let eff = effect_at(cause, truth, a, dir);
+    let mut rows = Vec::new();
+    let mut solved = Vec::new();
+    for (pi, &p) in pressures.iter().enumerate() {
+        let sys = assemble(truth, &eff, p, &opts.grid);
+        let modes = solve(&sys, opts.f_max_hz * 1.3);
+        let g = ring_groups(&modes, opts.n_max);
+        for (key, f) in report_rows(&g, &base.groups[pi], habits.doublets_two_rows) {
+            let fb = base.groups[pi]
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map(|(_, v)| v[0])
+                .unwrap_or(f);
+            rows.push((pi, key, f / fb - 1.0));
         }
-        (rows, solved)
-    };
-    let (a, detectability, solved) = if cause == Cause::Null {
-        (0.0, 0.0, signature(0.0).1)
+        solved.push((sys, modes));
+    }
+    (rows, solved)
+}
+
+/// The strength a of the effect whose unabsorbable rms is `t_target` × the noise (Illinois
+/// regula falsi on (ln a, ln rms)), its detectability and solved systems; the noise is lowered
+/// (not below 0.1 %) when even a = 1 is not detectable enough. The null case has a = 0.
+fn calibrate_strength(
+    cause: Cause,
+    set: &mut Setup,
+    base: &Baseline,
+    opts: &CaseOptions,
+) -> (f64, f64, Solved) {
+    let t_target = set.t_target;
+    let mut noise = set.noise;
+    let calibrated = if cause == Cause::Null {
+        (0.0, 0.0, signature(cause, set, base, 0.0, opts).1)
     } else {
         let t_of = |a: f64| {
-            let (rows, solved) = signature(a);
-            (unabsorbable_rms(&base, &rows), solved)
+            let (rows, solved) = signature(cause, set, base, a, opts);
+            (unabsorbable_rms(base, &rows), solved)
         };
         let (r_max, s_max) = t_of(1.0);
         if r_max < t_target * noise {
@@ -449,9 +491,19 @@ pub fn generate(seed: u64, cause: Cause, opts: &CaseOptions) -> Case {
             (best.0, best.1 / noise, best.2)
         }
     };
-    let effects = effect_at(cause, &truth, a, &dir);
+    set.noise = noise;
+    calibrated
+}
 
-    // Reported rows: structural (labelled) and extras (unlabelled), noisy, some missing.
+/// The rows a test would report from the solved systems: the structural modes (labelled, as
+/// `report_rows` merges doublets) and the extras (cavity, wheel) in the band, exact.
+fn reported_rows(
+    solved: &Solved,
+    set: &Setup,
+    base: &Baseline,
+    opts: &CaseOptions,
+) -> (Vec<Row>, Vec<Vec<f64>>) {
+    let (pressures, habits) = (&set.pressures, &set.habits);
     let mut rows = Vec::new();
     let mut damping = Vec::new();
     for (pi, (_, modes)) in solved.iter().enumerate() {
@@ -498,12 +550,19 @@ pub fn generate(seed: u64, cause: Cause, opts: &CaseOptions) -> Case {
             });
         }
     }
+    (rows, damping)
+}
+
+/// `rows` with the frequency noise, the damping scatter (or no damping) and the missing rows
+/// of the reporting habits, drawn from `rng`.
+fn perturb_rows(rows: Vec<Row>, set: &Setup, opts: &CaseOptions, rng: &mut ChaCha8Rng) -> Vec<Row> {
+    let (noise, habits) = (set.noise, &set.habits);
     let mut kept = Vec::new();
     for mut r in rows {
-        r.freq_hz *= 1.0 + noise * gauss(&mut rng);
+        r.freq_hz *= 1.0 + noise * gauss(rng);
         r.damping_ratio = if habits.damping_given {
             r.damping_ratio
-                .map(|z| z * (1.0 + 0.1 * gauss(&mut rng)).max(0.1))
+                .map(|z| z * (1.0 + 0.1 * gauss(rng)).max(0.1))
         } else {
             None
         };
@@ -511,18 +570,31 @@ pub fn generate(seed: u64, cause: Cause, opts: &CaseOptions) -> Case {
             kept.push(r);
         }
     }
+    kept
+}
+
+/// Generates the case of `seed` with `cause` hidden.
+pub fn generate(seed: u64, cause: Cause, opts: &CaseOptions) -> Case {
+    let mut rng =
+        ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ cause as u64);
+    let mut set = draw_setup(&mut rng, opts);
+    let base = baseline(&set.truth, &set.pressures, opts);
+    let (a, detectability, solved) = calibrate_strength(cause, &mut set, &base, opts);
+    let effects = effect_at(cause, &set.truth, a, &set.dir);
+    let (rows, damping) = reported_rows(&solved, &set, &base, opts);
+    let kept = perturb_rows(rows, &set, opts, &mut rng);
     let csv = to_csv(&kept);
     Case {
         seed,
         cause,
-        nominal_toml: nominal.to_core_toml(),
-        nominal,
-        truth,
+        nominal_toml: set.nominal.to_core_toml(),
+        nominal: set.nominal,
+        truth: set.truth,
         effects,
-        pressures_pa: pressures,
-        noise,
+        pressures_pa: set.pressures,
+        noise: set.noise,
         detectability,
-        habits,
+        habits: set.habits,
         rows: kept,
         csv,
         modes: solved,

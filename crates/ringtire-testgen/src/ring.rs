@@ -236,14 +236,64 @@ pub fn cavity_geometry(tire: &TireSpec) -> (f64, f64) {
     (0.5 * (r + rim), tire.belt_width_m * (r - rim))
 }
 
+/// The periodic staggered grid: `m` stations a step `h` [rad] apart, ring displacements at the
+/// nodes (u_r) and half nodes (u_θ), and the staggered first-derivative weights `c`.
+struct Stencil {
+    m: usize,
+    h: f64,
+    c: Vec<f64>,
+}
+
+impl Stencil {
+    fn wrap(&self, j: isize) -> usize {
+        j.rem_euclid(self.m as isize) as usize
+    }
+
+    /// First derivative at half node j+½ of a node field starting at `base`.
+    fn d_hn(&self, base: usize, j: usize) -> Row {
+        let mut row = Row::new();
+        for (q, &ck) in self.c.iter().enumerate() {
+            let q = q as isize;
+            row.push((base + self.wrap(j as isize + 1 + q), ck / self.h));
+            row.push((base + self.wrap(j as isize - q), -ck / self.h));
+        }
+        row
+    }
+
+    /// First derivative at node j of a half-node field starting at `base`.
+    fn d_nh(&self, base: usize, j: usize) -> Row {
+        let mut row = Row::new();
+        for (q, &ck) in self.c.iter().enumerate() {
+            let q = q as isize;
+            row.push((base + self.wrap(j as isize + q), ck / self.h));
+            row.push((base + self.wrap(j as isize - 1 - q), -ck / self.h));
+        }
+        row
+    }
+
+    fn node_angle(&self, j: usize) -> f64 {
+        j as f64 * self.h
+    }
+
+    fn half_angle(&self, j: usize) -> f64 {
+        (j as f64 + 0.5) * self.h
+    }
+}
+
+/// Whether `angle` [rad] lies on the arc of the defect `d`.
+fn in_arc(angle: f64, d: &DefectSpec) -> bool {
+    let x = (angle - d.angle_rad).rem_euclid(2.0 * std::f64::consts::PI);
+    x.min(2.0 * std::f64::consts::PI - x) <= d.half_width_rad + 1e-12
+}
+
 /// Assembles K and the lumped M at gauge pressure `pressure_pa` (Pa).
 pub fn assemble(tire: &TireSpec, eff: &Effects, pressure_pa: f64, grid: &Grid) -> System {
     let m = grid.stations;
-    let h = 2.0 * std::f64::consts::PI / m as f64;
-    let c = staggered_weights(grid.order);
-    let r = tire.radius_m;
-    let b = tire.belt_width_m;
-    let p = pressure_pa;
+    let st = Stencil {
+        m,
+        h: 2.0 * std::f64::consts::PI / m as f64,
+        c: staggered_weights(grid.order),
+    };
     let has_cavity = eff.cavity.is_some();
     let has_wheel = eff.hub.is_some();
     let ndof = 4 * m + if has_cavity { m } else { 0 } + if has_wheel { 3 } else { 0 };
@@ -256,34 +306,30 @@ pub fn assemble(tire: &TireSpec, eff: &Effects, pressure_pa: f64, grid: &Grid) -
     };
     let mut k = DMatrix::<f64>::zeros(ndof, ndof);
     let mut mass = DVector::<f64>::zeros(ndof);
-    let wrap = |j: isize| j.rem_euclid(m as isize) as usize;
-    // First derivative at half node j+½ of a node field starting at `base`.
-    let d_hn = |base: usize, j: usize| -> Row {
-        let mut row = Row::new();
-        for (q, &ck) in c.iter().enumerate() {
-            let q = q as isize;
-            row.push((base + wrap(j as isize + 1 + q), ck / h));
-            row.push((base + wrap(j as isize - q), -ck / h));
-        }
-        row
-    };
-    // First derivative at node j of a half-node field starting at `base`.
-    let d_nh = |base: usize, j: usize| -> Row {
-        let mut row = Row::new();
-        for (q, &ck) in c.iter().enumerate() {
-            let q = q as isize;
-            row.push((base + wrap(j as isize + q), ck / h));
-            row.push((base + wrap(j as isize - 1 - q), -ck / h));
-        }
-        row
-    };
-    let node_angle = |j: usize| j as f64 * h;
-    let half_angle = |j: usize| (j as f64 + 0.5) * h;
-    let in_arc = |angle: f64, d: &DefectSpec| {
-        let x = (angle - d.angle_rad).rem_euclid(2.0 * std::f64::consts::PI);
-        x.min(2.0 * std::f64::consts::PI - x) <= d.half_width_rad + 1e-12
-    };
+    add_rings(&mut k, &mut mass, tire, eff, pressure_pa, &st);
+    add_defect_mass(&mut mass, eff, &st);
+    add_springs_and_hub(&mut k, &mut mass, tire, eff, pressure_pa, &st, sys0.wheel());
+    add_cavity(&mut k, &mut mass, tire, eff, pressure_pa, &st);
+    System {
+        stiffness: k,
+        mass,
+        ..sys0
+    }
+}
 
+/// Belt and sidewall rings: membrane strain e, curvature κ, pre-tension through the rotation β,
+/// the belt's follower pressure work, and the ring masses; the defect's EI factor on its arc.
+fn add_rings(
+    k: &mut DMatrix<f64>,
+    mass: &mut DVector<f64>,
+    tire: &TireSpec,
+    eff: &Effects,
+    p: f64,
+    st: &Stencil,
+) {
+    let (m, h, c) = (st.m, st.h, &st.c);
+    let r = tire.radius_m;
+    let b = tire.belt_width_m;
     // Two rings: (radial base, tangential base, EA, EI, pre-tension, follower pb, mass/rad).
     let belt_tension = p * b * r;
     let side_tension = eff.sidewall_tension_ratio.unwrap_or(0.0) * p * b * r;
@@ -312,8 +358,8 @@ pub fn assemble(tire: &TireSpec, eff: &Effects, pressure_pa: f64, grid: &Grid) -
         let defect = if ring == 0 { eff.defect } else { None };
         for j in 0..m {
             // e at node j.
-            let e = scaled(&sum(&d_nh(tb, j), &vec![(rb + j, 1.0)]), 1.0 / r);
-            add_sq(&mut k, &e, h * r * (ea + CHI * tension));
+            let e = scaled(&sum(&st.d_nh(tb, j), &vec![(rb + j, 1.0)]), 1.0 / r);
+            add_sq(k, &e, h * r * (ea + CHI * tension));
             // κ at node j = −(β' at node j)/R, β at half nodes.
             let mut kappa = Row::new();
             for (q, &ck) in c.iter().enumerate() {
@@ -321,35 +367,41 @@ pub fn assemble(tire: &TireSpec, eff: &Effects, pressure_pa: f64, grid: &Grid) -
                     (j as isize + q as isize, 1.0),
                     (j as isize - 1 - q as isize, -1.0),
                 ] {
-                    let hj = wrap(hj);
-                    let beta = sum(&d_hn(rb, hj), &vec![(tb + hj, -1.0)]);
+                    let hj = st.wrap(hj);
+                    let beta = sum(&st.d_hn(rb, hj), &vec![(tb + hj, -1.0)]);
                     kappa.extend(scaled(&beta, -s * ck / h / (r * r)));
                 }
             }
             let ei_here = match defect {
-                Some(d) if in_arc(node_angle(j), &d) => ei * d.ei_factor,
+                Some(d) if in_arc(st.node_angle(j), &d) => ei * d.ei_factor,
                 _ => ei,
             };
-            add_sq(&mut k, &kappa, h * r * ei_here);
+            add_sq(k, &kappa, h * r * ei_here);
             // β at half node j (pre-tension acting through the rotation).
-            let beta = scaled(&sum(&d_hn(rb, j), &vec![(tb + j, -1.0)]), 1.0 / r);
-            add_sq(&mut k, &beta, h * r * tension);
+            let beta = scaled(&sum(&st.d_hn(rb, j), &vec![(tb + j, -1.0)]), 1.0 / r);
+            add_sq(k, &beta, h * r * tension);
             // Follower pressure work.
             if pb != 0.0 {
                 let ur = vec![(rb + j, 1.0)];
                 let ut = vec![(tb + j, 1.0)];
-                add_sq(&mut k, &ur, -pb * h);
-                add_sq(&mut k, &ut, -pb * h);
-                add_prod(&mut k, &ur, &d_nh(tb, j), -pb * h);
-                add_prod(&mut k, &ut, &d_hn(rb, j), pb * h);
+                add_sq(k, &ur, -pb * h);
+                add_sq(k, &ut, -pb * h);
+                add_prod(k, &ur, &st.d_nh(tb, j), -pb * h);
+                add_prod(k, &ut, &st.d_hn(rb, j), pb * h);
             }
             mass[rb + j] += rho * h;
             mass[tb + j] += rho * h;
         }
     }
+}
+
+/// The defect's extra mass, spread over the belt nodes (radial) and half nodes (tangential) of
+/// its arc.
+fn add_defect_mass(mass: &mut DVector<f64>, eff: &Effects, st: &Stencil) {
+    let m = st.m;
     if let Some(d) = eff.defect {
-        let nodes: Vec<usize> = (0..m).filter(|&j| in_arc(node_angle(j), &d)).collect();
-        let halves: Vec<usize> = (0..m).filter(|&j| in_arc(half_angle(j), &d)).collect();
+        let nodes: Vec<usize> = (0..m).filter(|&j| in_arc(st.node_angle(j), &d)).collect();
+        let halves: Vec<usize> = (0..m).filter(|&j| in_arc(st.half_angle(j), &d)).collect();
         for &j in &nodes {
             mass[j] += d.extra_mass_kg / nodes.len() as f64;
         }
@@ -357,22 +409,36 @@ pub fn assemble(tire: &TireSpec, eff: &Effects, pressure_pa: f64, grid: &Grid) -
             mass[m + j] += d.extra_mass_kg / halves.len() as f64;
         }
     }
+}
 
-    // Springs (L1 = L2 = r_w = R).
+/// Sidewall springs belt-sidewall (k_r1, k_θ1) and sidewall-wheel (k_r2, k_θ2) with
+/// L1 = L2 = r_w = R; with a compliant hub the wheel's DOFs (from `wheel` on), its springs and
+/// masses.
+fn add_springs_and_hub(
+    k: &mut DMatrix<f64>,
+    mass: &mut DVector<f64>,
+    tire: &TireSpec,
+    eff: &Effects,
+    p: f64,
+    st: &Stencil,
+    wheel: usize,
+) {
+    let (m, h) = (st.m, st.h);
+    let r = tire.radius_m;
+    let has_wheel = eff.hub.is_some();
     let [k_r1, k_r2, k_t1, k_t2] = springs(tire, eff, p);
-    let wheel = sys0.wheel();
     for j in 0..m {
-        add_sq(&mut k, &vec![(j, 1.0), (2 * m + j, -1.0)], h * r * k_r1);
-        add_sq(&mut k, &vec![(m + j, 1.0), (3 * m + j, -1.0)], h * r * k_t1);
-        let (a, bh) = (node_angle(j), half_angle(j));
+        add_sq(k, &vec![(j, 1.0), (2 * m + j, -1.0)], h * r * k_r1);
+        add_sq(k, &vec![(m + j, 1.0), (3 * m + j, -1.0)], h * r * k_t1);
+        let (a, bh) = (st.node_angle(j), st.half_angle(j));
         let mut rr = vec![(2 * m + j, 1.0)];
         let mut rt = vec![(3 * m + j, 1.0)];
         if has_wheel {
             rr.extend([(wheel, -a.cos()), (wheel + 1, -a.sin())]);
             rt.extend([(wheel, bh.sin()), (wheel + 1, -bh.cos()), (wheel + 2, -r)]);
         }
-        add_sq(&mut k, &rr, h * r * k_r2);
-        add_sq(&mut k, &rt, h * r * k_t2);
+        add_sq(k, &rr, h * r * k_r2);
+        add_sq(k, &rt, h * r * k_t2);
     }
     if let Some(hub) = eff.hub {
         k[(wheel, wheel)] += hub.k_trans_n_per_m;
@@ -382,8 +448,19 @@ pub fn assemble(tire: &TireSpec, eff: &Effects, pressure_pa: f64, grid: &Grid) -
         mass[wheel + 1] = tire.wheel_mass_kg;
         mass[wheel + 2] = tire.wheel_inertia_kg_m2;
     }
+}
 
-    // Cavity: ½ρc²(A ξ' + b_c R u_r)²/(A R_c) per radian, air mass ρ A R_c per radian.
+/// Cavity: ½ρc²(A ξ' + b_c R u_r)²/(A R_c) per radian, air mass ρ A R_c per radian.
+fn add_cavity(
+    k: &mut DMatrix<f64>,
+    mass: &mut DVector<f64>,
+    tire: &TireSpec,
+    eff: &Effects,
+    p: f64,
+    st: &Stencil,
+) {
+    let (m, h) = (st.m, st.h);
+    let r = tire.radius_m;
     if let Some(cav) = eff.cavity {
         let (rc, area) = cavity_geometry(tire);
         let p_abs = p + ATMOSPHERIC_PA;
@@ -392,17 +469,12 @@ pub fn assemble(tire: &TireSpec, eff: &Effects, pressure_pa: f64, grid: &Grid) -
         let base = 4 * m;
         for j in 0..m {
             let s = sum(
-                &scaled(&d_nh(base, j), area),
+                &scaled(&st.d_nh(base, j), area),
                 &vec![(j, cav.coupled_width_m * r)],
             );
-            add_sq(&mut k, &s, h * bulk / (area * rc));
+            add_sq(k, &s, h * bulk / (area * rc));
             mass[base + j] = rho_gas * area * rc * h;
         }
-    }
-    System {
-        stiffness: k,
-        mass,
-        ..sys0
     }
 }
 
