@@ -24,8 +24,9 @@ pub fn load_with(file: Option<&Path>, set: &[(String, f64)]) -> Result<TireParam
         None => TireParams::gl073a(),
     };
     for (sym, v) in set {
+        // a value the parameter set refuses is a bad command line, as any option value
         p.set_symbol(sym, *v)
-            .with_context(|| format!("--set {sym}={v}"))?;
+            .map_err(|e| usage(format!("--set {sym}={v}: {e}")))?;
     }
     Ok(p)
 }

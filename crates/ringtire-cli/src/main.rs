@@ -2,7 +2,8 @@
 //! the project's docs/MODEL.md). Every subcommand prints `error: <cause>` on one line and exits
 //! with a non-zero code on failure: 1 = the work failed (bad file, invalid parameter, solver),
 //! 2 = the command line itself is wrong (unknown option, unparsable value, a value out of its
-//! range or contradicting another option: `common::UsageError`).
+//! range, refused by the parameter set (`--set`) or contradicting another option:
+//! `common::UsageError`).
 
 use std::process::ExitCode;
 

@@ -77,7 +77,7 @@ fn fit_recovers_a_changed_parameter() {
     );
     fails(
         &["fit", table.to_str().unwrap(), "--free", "NOPE:1:2"],
-        1,
+        2,
         &["NOPE"],
     );
     let bad = dir.path().join("bad.csv");

@@ -85,7 +85,7 @@ fn frf_bad_inputs() {
         &["--fmax-hz"],
     );
     fails(&["frf", "--df-hz", "0"], 2, &["--df-hz"]);
-    fails(&["frf", "--zeta", "1.5"], 1, &["zeta"]);
+    fails(&["frf", "--zeta", "1.5"], 2, &["zeta"]);
     fails(&["frf", "--angles-deg", "x"], 2, &["--angles-deg"]);
 }
 

@@ -200,8 +200,8 @@ fn modes_plot_writes_png_and_svg() {
 
 #[test]
 fn modes_bad_inputs_give_documented_errors() {
-    fails(&["modes", "--set", "FOO=1"], 1, &["FOO"]);
-    fails(&["modes", "--set", "EI=-5"], 1, &["EI"]);
+    fails(&["modes", "--set", "FOO=1"], 2, &["FOO"]);
+    fails(&["modes", "--set", "EI=-5"], 2, &["EI"]);
     fails(&["modes", "--pressure", "-1"], 2, &["--pressure"]);
     fails(&["modes", "--pressure", "abc"], 2, &["--pressure"]);
     fails(

@@ -264,6 +264,10 @@ fn out_of_range_option_values_are_usage_errors_in_every_subcommand() {
     let d = dir.path().to_str().unwrap();
     for (args, needle) in [
         (&["modes", "--pressure", "5e6"][..], "--pressure"),
+        (&["modes", "--set", "EI=-5"], "--set EI=-5"),
+        (&["fit", table, "--set", "EI=-5"], "--set EI=-5"),
+        (&["frf", "--zeta", "1.5"], "--zeta"),
+        (&["fit", table, "--free", "NOPE:1:2"], "--free NOPE"),
         (&["frf", "--fmin-hz", "-1"], "--fmin-hz"),
         (
             &["ema", "data/examples/gl073a_0p8MPa.uff", "--fmin-hz", "-1"],

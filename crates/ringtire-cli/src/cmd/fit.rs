@@ -130,7 +130,7 @@ pub fn run(a: &FitArgs) -> Result<()> {
         spec.free = free;
         for f in &spec.free {
             base.get_symbol(&f.symbol)
-                .with_context(|| format!("--free {}", f.symbol))?;
+                .map_err(|e| common::usage(format!("--free {}: {e}", f.symbol)))?;
         }
     }
     spec.method = match a.method {

@@ -169,7 +169,9 @@ pub fn charts(res: &FrfResult, title: &str) -> Vec<Chart> {
 pub fn run(a: &FrfArgs) -> Result<()> {
     let mut params = common::load_params(&a.p)?;
     if let Some(z) = a.zeta {
-        params.set_symbol("zeta", z).context("--zeta")?;
+        params
+            .set_symbol("zeta", z)
+            .map_err(|e| common::usage(format!("--zeta: {e}")))?;
     }
     let req = FrfRequest {
         pressure_pa: a
