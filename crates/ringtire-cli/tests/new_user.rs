@@ -50,8 +50,14 @@ fn help(args: &[&str]) -> String {
 /// output path (after --out, --export-uff, --fmu, --plot, a `> FILE`, and every `/tmp/...`) goes
 /// into `tmp`, so an earlier part's output is a later part's input as written. `pack` runs on the
 /// library cargo already built (`--no-build --so`, never a nested cargo) and `demo` as `--quick
-/// --no-fmu` (the same steps, shorter): the full runs build with cargo and take minutes.
+/// --no-fmu` (the same steps, shorter): the full runs call cargo to build the FMU library.
 fn run_example(line: &str, tmp: &Path) {
+    run_in_turn(line, tmp, &mut Vec::new());
+}
+
+/// As [`run_example`]; `written` holds the files earlier lines wrote (`> FILE`), which later
+/// lines read from `tmp`, as they read every `out/...` path from there.
+fn run_in_turn(line: &str, tmp: &Path, written: &mut Vec<String>) {
     let map = |a: &str| {
         tmp.join(a.trim_start_matches("/tmp/"))
             .display()
@@ -77,7 +83,8 @@ fn run_example(line: &str, tmp: &Path) {
                 i += 2;
                 continue;
             }
-            args.push(if w.starts_with("/tmp/") {
+            let earlier = written.iter().any(|f| f == w) || w.starts_with("out/");
+            args.push(if w.starts_with("/tmp/") || earlier {
                 map(w)
             } else {
                 w.to_string()
@@ -113,7 +120,10 @@ fn run_example(line: &str, tmp: &Path) {
             o.stderr
         );
         if let Some(f) = redirect {
-            std::fs::write(f, &o.stdout).unwrap();
+            std::fs::write(&f, &o.stdout).unwrap();
+            if let Some((_, name)) = part.split_once(" > ") {
+                written.push(name.trim().to_string());
+            }
         }
     }
 }
@@ -154,6 +164,27 @@ fn every_help_example_and_readme_call_runs() {
         lines.push(call.trim_matches('`').to_string());
     }
     let dir = tempfile::tempdir().unwrap();
+    // The tire engineers' guide: its calls in turn, each reading what the earlier ones wrote.
+    let guide: String = readme
+        .lines()
+        .skip_while(|l| *l != "## Guide for tire engineers")
+        .skip(1)
+        .take_while(|l| !l.starts_with("## "))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let calls: Vec<&str> = guide
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .filter(|c| c.starts_with("ringtire "))
+        .collect();
+    assert!(calls.len() >= 6, "{calls:?}");
+    let steps = dir.path().join("guide");
+    std::fs::create_dir_all(&steps).unwrap();
+    let mut written = Vec::new();
+    for c in calls {
+        run_in_turn(c, &steps, &mut written);
+    }
     for (k, l) in lines.iter().enumerate() {
         let tmp = dir.path().join(k.to_string());
         std::fs::create_dir_all(&tmp).unwrap();
