@@ -51,7 +51,10 @@ fn main() -> ExitCode {
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
                 || e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
             {
-                if common::stdout_is_closed() {
+                // help asked for goes to stdout (the help of a bare `ringtire` to stderr)
+                if e.kind() != ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+                    && common::stdout_is_closed()
+                {
                     return report("cannot write to stdout: it is closed (bad file descriptor)");
                 }
                 if let Err(w) = e.print() {
