@@ -501,7 +501,7 @@ pub fn fit_profiled(
             free,
             prob,
             de_count,
-            seed.wrapping_add(pass as u64 * 7919),
+            crate::diagnose::streams::Stream::FitPass { pass }.seed(seed),
             budget,
         );
         let evals = out.evaluations + next.evaluations;

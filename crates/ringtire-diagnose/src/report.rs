@@ -253,9 +253,20 @@ impl Report {
         Ok(files)
     }
 
+    /// The report as Markdown (`report.md`), section by section.
     pub fn to_markdown(&self) -> String {
-        let pct = |x: f64| format!("{:.2} %", 100.0 * x);
         let mut s = String::new();
+        self.md_verdict(&mut s);
+        self.md_baseline(&mut s);
+        self.md_extras_and_outliers(&mut s);
+        self.md_findings(&mut s);
+        self.md_candidates(&mut s);
+        self.md_extended(&mut s);
+        s
+    }
+
+    /// Title, verdict and warnings.
+    fn md_verdict(&self, s: &mut String) {
         s.push_str(&format!(
             "# Diagnosis of {} ({} baseline)\n\n",
             self.tire, self.model
@@ -271,6 +282,11 @@ impl Report {
             }
             s.push('\n');
         }
+    }
+
+    /// What the baseline gets wrong: its errors, its largest ones, and the tests against the
+    /// noise.
+    fn md_baseline(&self, s: &mut String) {
         s.push_str("## What the baseline gets wrong\n\n");
         s.push_str(&format!(
             "The fitted {} model misses the measured frequencies by {} rms (worst {}) in-sample and {} on held-out data ({}). The noise level is {} ({}).\n\n",
@@ -317,6 +333,10 @@ impl Report {
             "Against the noise: baseline {}; {}. Final model {}; {}.\n\n",
             g.baseline.text, g.baseline_trend.text, g.extended.text, g.extended_trend.text
         ));
+    }
+
+    /// The extra measured modes and the rows left out as outliers.
+    fn md_extras_and_outliers(&self, s: &mut String) {
         let x = &self.extra_modes;
         if x.given > 0 {
             s.push_str(&format!(
@@ -352,6 +372,10 @@ impl Report {
                     .join(", ")
             ));
         }
+    }
+
+    /// The named causes with their evidence and parameters.
+    fn md_findings(&self, s: &mut String) {
         s.push_str("## Named causes\n\n");
         if self.findings.is_empty() {
             if self.verdict == "none" {
@@ -380,6 +404,10 @@ impl Report {
                 f.gain_std
             ));
         }
+    }
+
+    /// Every candidate of every round.
+    fn md_candidates(&self, s: &mut String) {
         s.push_str("## All candidates\n\n| round | effect | held-out before | after | gain | p | significant |\n|---|---|---|---|---|---|---|\n");
         for c in &self.candidates {
             s.push_str(&format!(
@@ -393,6 +421,10 @@ impl Report {
                 if c.significant { "yes" } else { "no" }
             ));
         }
+    }
+
+    /// The extended model and the FRF comparison.
+    fn md_extended(&self, s: &mut String) {
         s.push_str(&format!(
             "\n## Extended model\n\nEffects added: {}. Held-out rms error {} (baseline) → {} (extended). Parameters: `extended_params.toml`. Plots: `freq_vs_n.svg`, `error_vs_pressure.svg`{}.\n",
             if self.extended.effects.is_empty() { "none".to_string() } else { self.extended.effects.join(", ") },
@@ -406,8 +438,12 @@ impl Report {
                 f.lines, f.damping_ratio, f.baseline_rms_log10_error, f.extended_rms_log10_error
             ));
         }
-        s
     }
+}
+
+/// A relative value in percent with two decimals.
+fn pct(x: f64) -> String {
+    format!("{:.2} %", 100.0 * x)
 }
 
 impl TireModel {

@@ -22,6 +22,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::causes::catalogue;
 use crate::diagnose::baseline_free;
+use crate::diagnose::streams::Stream;
 use crate::fitting::{FreeParam, Problem};
 use crate::model::TireModel;
 use crate::table::{Frf, Measured, ModalRow};
@@ -186,9 +187,58 @@ const STRENGTH_TOLERANCE: f64 = 0.1;
 
 /// [`generate`] with all options.
 pub fn generate_with(seed: u64, hidden: &Hidden, opts: &SynthOptions) -> SynthCase {
-    let with_frf = opts.frf;
-    let mut rng =
-        ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x2545_F491_4F6C_DD1D).wrapping_add(17));
+    let mut rng = ChaCha8Rng::seed_from_u64(Stream::SynthCase.seed(seed));
+    let mut setup = draw_setup(&mut rng, opts.rotating);
+    let names = draw_hidden(&mut rng, hidden, opts.rotating);
+    let placed = hide_causes(&mut rng, &mut setup, &names);
+    let strength: Vec<f64> = placed.unabsorbed.iter().map(|u| u / setup.noise).collect();
+    let rows = noisy_rows(&mut rng, &setup);
+    let unassigned = if opts.extras {
+        noisy_extras(&mut rng, &setup)
+    } else {
+        Vec::new()
+    };
+    let frf_on = opts.frf.unwrap_or_else(|| rng.gen_bool(0.3));
+    let frfs = if frf_on {
+        noisy_frfs(&mut rng, &setup, &rows)
+    } else {
+        Vec::new()
+    };
+    SynthCase {
+        seed,
+        base: setup.base,
+        truth: setup.truth,
+        effects: placed.effects,
+        truth_parameters: placed.truth_parameters,
+        noise: setup.noise,
+        strength,
+        measured: Measured {
+            rows,
+            frfs,
+            unassigned,
+            freq_rel_sigma: Vec::new(),
+        },
+    }
+}
+
+/// The drawn tyre and test of a case.
+struct Setup {
+    /// Nominal parameters (what the diagnosis starts from).
+    base: TireModel,
+    /// True parameters: the nominal ones perturbed, then the hidden causes.
+    truth: TireModel,
+    /// Inflation pressures [Pa], ascending.
+    pressures: Vec<f64>,
+    /// Relative 1-σ frequency noise.
+    noise: f64,
+    /// Lowest measured n (0 or 1).
+    n_min: usize,
+    /// Operating points (pressure Pa, speed m/s).
+    ops: Vec<(f64, f64)>,
+}
+
+/// Tyre, true baseline parameters (±15 %), 4-6 pressures, noise, n range and operating points.
+fn draw_setup(rng: &mut ChaCha8Rng, rotating: bool) -> Setup {
     let base = if rng.gen_bool(0.5) {
         TireModel::gl073a()
     } else {
@@ -212,14 +262,26 @@ pub fn generate_with(seed: u64, hidden: &Hidden, opts: &SynthOptions) -> SynthCa
     }
     let mut pressures: Vec<f64> = idx[..k].iter().map(|&i| grid[i]).collect();
     pressures.sort_by(f64::total_cmp);
-    let mut noise = rng.gen_range(NOISE_MIN..0.01);
+    let noise = rng.gen_range(NOISE_MIN..0.01);
     let n_min = if rng.gen_bool(0.5) { 0 } else { 1 };
     let mut ops: Vec<(f64, f64)> = pressures.iter().map(|&p| (p, 0.0)).collect();
-    if opts.rotating {
+    if rotating {
         let v = rng.gen_range(8.0..25.0);
         let p = pressures[rng.gen_range(0..pressures.len())];
         ops.push((p, v));
     }
+    Setup {
+        base,
+        truth,
+        pressures,
+        noise,
+        n_min,
+        ops,
+    }
+}
+
+/// The names of the causes to hide.
+fn draw_hidden(rng: &mut ChaCha8Rng, hidden: &Hidden, rotating: bool) -> Vec<String> {
     let pool: Vec<&str> = [
         "cavity",
         "pressure_nonlinearity",
@@ -228,9 +290,9 @@ pub fn generate_with(seed: u64, hidden: &Hidden, opts: &SynthOptions) -> SynthCa
         "hub_compliance",
     ]
     .into_iter()
-    .filter(|c| !(opts.rotating && *c == "nonuniformity"))
+    .filter(|c| !(rotating && *c == "nonuniformity"))
     .collect();
-    let names: Vec<String> = match hidden {
+    match hidden {
         Hidden::Null => Vec::new(),
         Hidden::Random => vec![pool[rng.gen_range(0..pool.len())].to_string()],
         Hidden::RandomPair => {
@@ -239,164 +301,195 @@ pub fn generate_with(seed: u64, hidden: &Hidden, opts: &SynthOptions) -> SynthCa
             vec![pool[a].to_string(), pool[b].to_string()]
         }
         Hidden::Given(v) => v.clone(),
-    };
+    }
+}
+
+/// The causes actually hidden (a name the catalogue lacks, or one no draw could place, is not).
+struct Placed {
+    effects: Vec<String>,
+    truth_parameters: Vec<(String, f64)>,
+    /// Achieved unabsorbable rms of every effect.
+    unabsorbed: Vec<f64>,
+}
+
+/// Hides the causes `names` in `setup.truth`, each at a drawn detectability t (lowering
+/// `setup.noise` when a cause's largest magnitude cannot reach t·σ).
+fn hide_causes(rng: &mut ChaCha8Rng, setup: &mut Setup, names: &[String]) -> Placed {
     let causes = catalogue();
-    let mut unabsorbed = Vec::new();
-    let mut truth_parameters = Vec::new();
+    let mut out = Placed {
+        effects: Vec::new(),
+        truth_parameters: Vec::new(),
+        unabsorbed: Vec::new(),
+    };
     // Parameters of the causes already hidden: free in the detectability refit of the next one,
     // so "detectable" means "not absorbable by the baseline plus the other hidden causes".
     let mut placed: Vec<FreeParam> = Vec::new();
     let data = crate::causes::DataSummary {
-        pressures: pressures.len(),
-        has_n0: n_min == 0,
+        pressures: setup.pressures.len(),
+        has_n0: setup.n_min == 0,
         ..Default::default()
     };
-    // the causes actually hidden (a name the catalogue lacks, or one no draw could place, is not)
-    let mut effects: Vec<String> = Vec::new();
-    for name in &names {
+    for name in names {
         let Some(cause) = causes.iter().find(|c| c.name() == name) else {
             continue;
         };
-        let plain = truth.clone();
-        let mut free = baseline_free(&plain, &data);
+        let mut free = baseline_free(&setup.truth, &data);
         free.extend(placed.iter().cloned());
-        // Bisection on s for unabsorbed rms = t·σ. The unabsorbed rms is not always monotone or
-        // continuous in s (a cavity mode crossing a structural one relabels the pair), so the
-        // bisection can end on a jump: the achieved strength is checked and the draw (direction,
-        // c, t) repeated when it misses t by more than STRENGTH_TOLERANCE. The recorded strength is
-        // the achieved one, never the requested one.
-        // (|achieved/t − 1|, model, achieved unabsorbed rms)
-        let mut best: Option<(f64, TireModel, f64)> = None;
-        for _ in 0..STRENGTH_ATTEMPTS {
-            let dir: [f64; 4] = std::array::from_fn(|_| {
-                let m: f64 = rng.gen_range(0.3..1.0);
-                if rng.gen_bool(0.5) { m } else { -m }
-            });
-            let cavity_c = rng.gen_range(300.0..390.0);
-            let t = rng.gen_range(1.0..2.0);
-            let with = |s: f64| {
-                let mut m = plain.clone();
-                cause.enable(&mut m);
-                set_strength(name, &mut m, s, &dir, cavity_c);
-                m
-            };
-            let u_of = |s: f64| unabsorbed_rms(&[&plain, &base], &with(s), &ops, n_min, &free);
-            // The strongest physical magnitude (s = 1) cannot reach t·σ (e.g. a cavity coupling at
-            // its positive-definiteness limit against 1 % noise): use it and record what it reaches.
-            let u1 = u_of(1.0);
-            if u1.is_finite() && u1 < t * noise {
-                // Then the case's noise is lowered to u1/t (kept ≥ the 0.2 % floor of the range):
-                // the case stays "detectable" by the same criterion instead of silently weaker.
-                noise = (u1 / t).max(NOISE_MIN);
-                best = Some((0.0, with(1.0), u1));
-                break;
-            }
-            let (mut lo, mut hi) = (0.0, 1.0);
-            let (mut u_lo, mut u_hi) = (0.0, f64::NAN);
-            for _ in 0..14 {
-                let mid = 0.5 * (lo + hi);
-                let u = u_of(mid);
-                if u.is_finite() && u < t * noise {
-                    (lo, u_lo) = (mid, u);
-                } else {
-                    (hi, u_hi) = (mid, u);
-                }
-            }
-            if u_hi.is_nan() {
-                u_hi = u_of(hi);
-            }
-            let (s, u) = if (u_hi / (t * noise) - 1.0).abs() < (u_lo / (t * noise) - 1.0).abs() {
-                (hi, u_hi)
-            } else {
-                (lo, u_lo)
-            };
-            let miss = (u / (t * noise) - 1.0).abs();
-            if !miss.is_finite() {
-                continue;
-            }
-            if best.as_ref().is_none_or(|b| miss < b.0) {
-                best = Some((miss, with(s), u));
-            }
-            if miss <= STRENGTH_TOLERANCE {
-                break;
-            }
-        }
-        let Some((_, model, achieved)) = best else {
+        let Some((model, achieved)) = calibrate(rng, setup, cause.as_ref(), name, &free) else {
             continue;
         };
-        truth = model;
-        effects.push(name.clone());
-        unabsorbed.push(achieved);
-        let own = cause.parameters(&base, &data);
+        setup.truth = model;
+        out.effects.push(name.clone());
+        out.unabsorbed.push(achieved);
+        let own = cause.parameters(&setup.base, &data);
         for fp in &own {
-            truth_parameters.push((
+            out.truth_parameters.push((
                 fp.symbol.clone(),
-                truth.get_symbol(&fp.symbol).unwrap_or(f64::NAN),
+                setup.truth.get_symbol(&fp.symbol).unwrap_or(f64::NAN),
             ));
         }
-        placed.extend(cause.extra_baseline(&base, &data));
+        placed.extend(cause.extra_baseline(&setup.base, &data));
         placed.extend(own);
     }
-    let strength: Vec<f64> = unabsorbed.iter().map(|u| u / noise).collect();
-    let mut rows = clean_rows(&truth, &ops, n_min);
-    for r in rows.iter_mut() {
-        r.freq_hz *= 1.0 + noise * gauss(&mut rng);
-        let w = 2.0 * std::f64::consts::PI * r.freq_hz;
-        r.damping_ratio =
-            ((2.0 / (2.0 * w) + 4e-5 * w / 2.0) * (1.0 + 0.05 * gauss(&mut rng))).max(1e-4);
-    }
-    let mut unassigned = Vec::new();
-    if opts.extras {
-        for &(p, v) in ops.iter().filter(|o| o.1 == 0.0) {
-            for m in truth.modes(p, v) {
-                if m.family != 0 || m.n < n_min || !m.freq_hz.is_finite() {
-                    continue;
-                }
-                let k = unassigned.len();
-                unassigned.push(crate::table::UnassignedRow {
-                    pressure_pa: p,
-                    speed_mps: v,
-                    n: (k % 2 == 0).then_some(m.n),
-                    family: None,
-                    direction: m.direction,
-                    freq_hz: m.freq_hz * (1.0 + noise * gauss(&mut rng)),
-                    damping_ratio: f64::NAN,
-                });
+    out
+}
+
+/// `setup.truth` with `cause` at the strength whose unabsorbed rms (refit over `free`) is t·σ,
+/// and that rms. Bisection on s. The unabsorbed rms is not always monotone or continuous in s (a
+/// cavity mode crossing a structural one relabels the pair), so the bisection can end on a jump:
+/// the achieved strength is checked and the draw (direction, c, t) repeated when it misses t by
+/// more than STRENGTH_TOLERANCE. The recorded strength is the achieved one, never the requested
+/// one. None when no draw gives a finite rms.
+fn calibrate(
+    rng: &mut ChaCha8Rng,
+    setup: &mut Setup,
+    cause: &dyn crate::causes::Cause,
+    name: &str,
+    free: &[FreeParam],
+) -> Option<(TireModel, f64)> {
+    let plain = setup.truth.clone();
+    // (|achieved/t − 1|, model, achieved unabsorbed rms)
+    let mut best: Option<(f64, TireModel, f64)> = None;
+    for _ in 0..STRENGTH_ATTEMPTS {
+        let dir: [f64; 4] = std::array::from_fn(|_| {
+            let m: f64 = rng.gen_range(0.3..1.0);
+            if rng.gen_bool(0.5) { m } else { -m }
+        });
+        let cavity_c = rng.gen_range(300.0..390.0);
+        let t = rng.gen_range(1.0..2.0);
+        let with = |s: f64| {
+            let mut m = plain.clone();
+            cause.enable(&mut m);
+            set_strength(name, &mut m, s, &dir, cavity_c);
+            m
+        };
+        let u_of = |s: f64| {
+            unabsorbed_rms(
+                &[&plain, &setup.base],
+                &with(s),
+                &setup.ops,
+                setup.n_min,
+                free,
+            )
+        };
+        let noise = setup.noise;
+        // The strongest physical magnitude (s = 1) cannot reach t·σ (e.g. a cavity coupling at
+        // its positive-definiteness limit against 1 % noise): use it and record what it reaches.
+        let u1 = u_of(1.0);
+        if u1.is_finite() && u1 < t * noise {
+            // Then the case's noise is lowered to u1/t (kept ≥ the 0.2 % floor of the range):
+            // the case stays "detectable" by the same criterion instead of silently weaker.
+            setup.noise = (u1 / t).max(NOISE_MIN);
+            return Some((with(1.0), u1));
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        let (mut u_lo, mut u_hi) = (0.0, f64::NAN);
+        for _ in 0..14 {
+            let mid = 0.5 * (lo + hi);
+            let u = u_of(mid);
+            if u.is_finite() && u < t * noise {
+                (lo, u_lo) = (mid, u);
+            } else {
+                (hi, u_hi) = (mid, u);
             }
         }
+        if u_hi.is_nan() {
+            u_hi = u_of(hi);
+        }
+        let (s, u) = if (u_hi / (t * noise) - 1.0).abs() < (u_lo / (t * noise) - 1.0).abs() {
+            (hi, u_hi)
+        } else {
+            (lo, u_lo)
+        };
+        let miss = (u / (t * noise) - 1.0).abs();
+        if !miss.is_finite() {
+            continue;
+        }
+        if best.as_ref().is_none_or(|b| miss < b.0) {
+            best = Some((miss, with(s), u));
+        }
+        if miss <= STRENGTH_TOLERANCE {
+            break;
+        }
     }
-    let frf_on = with_frf.unwrap_or_else(|| rng.gen_bool(0.3));
-    let mut frfs = Vec::new();
-    if frf_on {
-        let freq: Vec<f64> = (0..=560).map(|i| 20.0 + 0.5 * i as f64).collect();
-        for &p in &pressures {
-            let h = crate::frf::point_receptance(&truth, p, &freq, &rows);
-            let magnitude = h
-                .iter()
-                .map(|&v| v * (1.0 + 0.02 * gauss(&mut rng)).abs())
-                .collect();
-            frfs.push(Frf {
+    best.map(|(_, model, achieved)| (model, achieved))
+}
+
+/// The truth's structural rows with relative frequency noise and a Rayleigh damping
+/// (ζ = α/(2ω) + βω/2, α = 2 1/s, β = 4e-5 s) with 5 % scatter.
+fn noisy_rows(rng: &mut ChaCha8Rng, setup: &Setup) -> Vec<ModalRow> {
+    let mut rows = clean_rows(&setup.truth, &setup.ops, setup.n_min);
+    for r in rows.iter_mut() {
+        r.freq_hz *= 1.0 + setup.noise * gauss(rng);
+        let w = 2.0 * std::f64::consts::PI * r.freq_hz;
+        r.damping_ratio =
+            ((2.0 / (2.0 * w) + 4e-5 * w / 2.0) * (1.0 + 0.05 * gauss(rng))).max(1e-4);
+    }
+    rows
+}
+
+/// The truth's non-structural modes at the standing operating points as unassigned rows (see
+/// [`SynthOptions::extras`]).
+fn noisy_extras(rng: &mut ChaCha8Rng, setup: &Setup) -> Vec<crate::table::UnassignedRow> {
+    let mut unassigned = Vec::new();
+    for &(p, v) in setup.ops.iter().filter(|o| o.1 == 0.0) {
+        for m in setup.truth.modes(p, v) {
+            if m.family != 0 || m.n < setup.n_min || !m.freq_hz.is_finite() {
+                continue;
+            }
+            let k = unassigned.len();
+            unassigned.push(crate::table::UnassignedRow {
                 pressure_pa: p,
-                freq_hz: freq.clone(),
-                magnitude,
+                speed_mps: v,
+                n: (k % 2 == 0).then_some(m.n),
+                family: None,
+                direction: m.direction,
+                freq_hz: m.freq_hz * (1.0 + setup.noise * gauss(rng)),
+                damping_ratio: f64::NAN,
             });
         }
     }
-    SynthCase {
-        seed,
-        base,
-        truth,
-        effects,
-        truth_parameters,
-        noise,
-        strength,
-        measured: Measured {
-            rows,
-            frfs,
-            unassigned,
-            freq_rel_sigma: Vec::new(),
-        },
+    unassigned
+}
+
+/// Point receptance FRFs of the truth at every pressure, 20-300 Hz in 0.5 Hz steps, with 2 %
+/// multiplicative amplitude noise.
+fn noisy_frfs(rng: &mut ChaCha8Rng, setup: &Setup, rows: &[ModalRow]) -> Vec<Frf> {
+    let freq: Vec<f64> = (0..=560).map(|i| 20.0 + 0.5 * i as f64).collect();
+    let mut frfs = Vec::new();
+    for &p in &setup.pressures {
+        let h = crate::frf::point_receptance(&setup.truth, p, &freq, rows);
+        let magnitude = h
+            .iter()
+            .map(|&v| v * (1.0 + 0.02 * gauss(rng)).abs())
+            .collect();
+        frfs.push(Frf {
+            pressure_pa: p,
+            freq_hz: freq.clone(),
+            magnitude,
+        });
     }
+    frfs
 }
 
 /// The paper's Fig. 14 case: ring-model data (GL073A truth, one or several pressures) to be fitted

@@ -49,8 +49,6 @@ pub trait Cause: Sync + Send {
     fn applies(&self, base: &TireModel, data: &DataSummary) -> bool;
     /// Switches the extension on at its nested "off" point (so the fit starts from the baseline).
     fn enable(&self, model: &mut TireModel);
-    /// Baseline parameters that the cause adds besides its own (e.g. the ring's Eq. 47 terms for
-    /// its tangential springs). Default: none.
     /// Multiplier of the DE population and generations for causes with a multimodal landscape
     /// (e.g. the cavity frequency crossing structural modes). Default 1.
     fn search_effort(&self) -> usize {
@@ -62,6 +60,8 @@ pub trait Cause: Sync + Send {
     fn profile(&self) -> Option<(usize, Vec<f64>)> {
         None
     }
+    /// Baseline parameters that the cause adds besides its own (e.g. the ring's Eq. 47 terms for
+    /// its tangential springs). Default: none.
     fn extra_baseline(&self, _base: &TireModel, _data: &DataSummary) -> Vec<FreeParam> {
         Vec::new()
     }
