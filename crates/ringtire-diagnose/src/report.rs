@@ -441,9 +441,14 @@ impl Report {
     }
 }
 
-/// A relative value in percent with two decimals.
+/// A relative value in percent with two decimals; `n/a` when there is none (e.g. the rms of no
+/// matched row).
 fn pct(x: f64) -> String {
-    format!("{:.2} %", 100.0 * x)
+    if x.is_finite() {
+        format!("{:.2} %", 100.0 * x)
+    } else {
+        "n/a".into()
+    }
 }
 
 impl TireModel {

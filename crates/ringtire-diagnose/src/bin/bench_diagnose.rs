@@ -1,12 +1,63 @@
 //! Benchmark: full diagnosis of a 6-pressure × 16-mode table over the whole catalogue.
 //! Target ≤ 10 s wall. Run: `cargo run --release -p ringtire-diagnose --bin bench_diagnose`.
+//! With the argument `large`: one diagnosis of a 1000-row table (25 pressures × n = 1..20 × 2
+//! families), which shows how the work grows with the number of pressures.
 
 use std::time::Instant;
 
 use ringtire_diagnose::synth::{Hidden, generate};
 use ringtire_diagnose::{DiagnoseOptions, Measured, ModalRow, diagnose};
 
+/// The table of `case`'s truth at `pressures` for n = 1..=`n_max`, both families, with a
+/// deterministic ±0.4 % pattern in place of noise.
+fn table(case: &ringtire_diagnose::synth::SynthCase, pressures: &[f64], n_max: usize) -> Measured {
+    let mut truth = case.truth.clone();
+    truth.harmonics = truth.harmonics.max(n_max);
+    let mut rows: Vec<ModalRow> = Vec::new();
+    for &p in pressures {
+        for m in truth.modes(p, 0.0) {
+            if m.family != 0 && m.n >= 1 && m.n <= n_max {
+                rows.push(ModalRow {
+                    pressure_pa: p,
+                    speed_mps: 0.0,
+                    n: m.n,
+                    family: m.family,
+                    direction: 0,
+                    freq_hz: m.freq_hz
+                        * (1.0
+                            + 0.004 * (((m.n * 7 + m.family as usize * 3) % 5) as f64 - 2.0) / 2.0),
+                    damping_ratio: 0.02,
+                });
+            }
+        }
+    }
+    Measured::from_rows(rows)
+}
+
 fn main() {
+    if std::env::args().nth(1).as_deref() == Some("large") {
+        let mut case = generate(
+            1000,
+            &Hidden::Given(vec!["sidewall_pretension".into()]),
+            Some(false),
+        );
+        let pressures: Vec<f64> = (0..25).map(|i| 3e5 + 2.5e4 * i as f64).collect();
+        case.measured = table(&case, &pressures, 20);
+        let t0 = Instant::now();
+        let rep =
+            diagnose(&case.measured, &case.base, &DiagnoseOptions::default()).expect("diagnosis");
+        println!(
+            "bench_diagnose large: {} rows at {} pressures, {} candidates, verdict {}, held-out scheme {}: wall {:.3} s, threads {}",
+            case.measured.rows.len(),
+            pressures.len(),
+            rep.candidates.len(),
+            rep.verdict,
+            rep.heldout_scheme,
+            t0.elapsed().as_secs_f64(),
+            rayon::current_num_threads()
+        );
+        return;
+    }
     let reps = 3;
     let mut walls = Vec::new();
     for rep in 0..reps {
@@ -17,27 +68,7 @@ fn main() {
             Some(false),
         );
         let grid = [3e5, 4e5, 5e5, 6e5, 7e5, 8e5];
-        let mut rows: Vec<ModalRow> = Vec::new();
-        let truth = &case.truth;
-        for &p in &grid {
-            for m in truth.modes(p, 0.0) {
-                if m.family != 0 && m.n >= 1 {
-                    rows.push(ModalRow {
-                        pressure_pa: p,
-                        speed_mps: 0.0,
-                        n: m.n,
-                        family: m.family,
-                        direction: 0,
-                        freq_hz: m.freq_hz
-                            * (1.0
-                                + 0.004 * (((m.n * 7 + m.family as usize * 3) % 5) as f64 - 2.0)
-                                    / 2.0),
-                        damping_ratio: 0.02,
-                    });
-                }
-            }
-        }
-        case.measured = Measured::from_rows(rows);
+        case.measured = table(&case, &grid, 8);
         let t0 = Instant::now();
         let rep_out =
             diagnose(&case.measured, &case.base, &DiagnoseOptions::default()).expect("diagnosis");

@@ -37,6 +37,12 @@ impl Rows {
                 damping_ratio: r.damping_ratio,
             })
             .chain(measured.unassigned.iter().copied())
+            .map(|mut x| {
+                if x.speed_mps == 0.0 {
+                    x.direction = 0;
+                }
+                x
+            })
             .collect();
         Rows::from_index(measured, struct_index, extras)
     }
@@ -53,7 +59,10 @@ impl Rows {
         struct_index: Vec<usize>,
         extras: Vec<UnassignedRow>,
     ) -> Rows {
-        let structural: Vec<ModalRow> = struct_index.iter().map(|&i| measured.rows[i]).collect();
+        let structural: Vec<ModalRow> = struct_index
+            .iter()
+            .map(|&i| standing(measured.rows[i]))
+            .collect();
         let data = summarize(&structural, &extras);
         Rows {
             struct_index,
@@ -126,6 +135,32 @@ fn summarize(rows: &[ModalRow], extras: &[UnassignedRow]) -> DataSummary {
         has_n1: rows.iter().any(|r| r.n == 1),
         max_n: rows.iter().map(|r| r.n).max().unwrap_or(0),
     }
+}
+
+/// Rows at speed 0 labelled forward or backward (direction ±1), structural or not. A standing
+/// tyre's forward and backward waves are the two members of one degenerate doublet (the model
+/// predicts them as direction 0), so such rows are compared as direction 0.
+pub(super) fn travelling_at_rest(measured: &Measured) -> usize {
+    measured
+        .rows
+        .iter()
+        .map(|r| (r.speed_mps, r.direction))
+        .chain(
+            measured
+                .unassigned
+                .iter()
+                .map(|x| (x.speed_mps, x.direction)),
+        )
+        .filter(|&(v, d)| v == 0.0 && d != 0)
+        .count()
+}
+
+/// `r` with direction 0 at speed 0 (see [`travelling_at_rest`]).
+fn standing(mut r: ModalRow) -> ModalRow {
+    if r.speed_mps == 0.0 {
+        r.direction = 0;
+    }
+    r
 }
 
 /// Distinct pressures of `rows` [Pa], ascending.

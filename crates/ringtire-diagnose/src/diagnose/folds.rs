@@ -30,20 +30,36 @@ fn pressure_folds(rows: &[ModalRow], extras: &[UnassignedRow]) -> Vec<Vec<usize>
     // range, not to extrapolate beyond it (a quadratic pressure law fitted to 3 of 4 pressures
     // and evaluated outside them judges the extrapolation, not the physics). The end pressures
     // are held out by the mode split.
-    ps[1..ps.len() - 1]
-        .iter()
-        .map(|p| {
+    // More interior pressures than MAX_PRESSURE_FOLDS are grouped, interleaved by rank.
+    let interior = &ps[1..ps.len() - 1];
+    let groups = interior.len().min(MAX_PRESSURE_FOLDS);
+    (0..groups)
+        .map(|g| {
+            let held = |p: f64| {
+                interior
+                    .iter()
+                    .position(|&q| same(q, p))
+                    .is_some_and(|i| i % groups == g)
+            };
             (0..rows.len())
-                .filter(|&i| same(rows[i].pressure_pa, *p))
+                .filter(|&i| held(rows[i].pressure_pa))
                 .chain(
                     (0..extras.len())
-                        .filter(|&e| same(extras[e].pressure_pa, *p))
+                        .filter(|&e| held(extras[e].pressure_pa))
                         .map(|e| rows.len() + e),
                 )
                 .collect()
         })
         .collect()
 }
+
+/// Most folds of the pressure scheme. Each candidate cause costs one training fit per fold, so
+/// a table of many pressures would multiply the work without a better judgement: with the
+/// interior pressures interleaved into this many groups every held-out pressure still has
+/// training pressures on both sides (neighbouring ranks fall in different groups), and each
+/// training fit keeps at least 3/4 of the interior pressures (the mode split's 4 folds keep the
+/// same share).
+const MAX_PRESSURE_FOLDS: usize = 4;
 
 fn mode_folds(rows: &[ModalRow], extras: &[UnassignedRow], k_modes: usize) -> Vec<Vec<usize>> {
     // Interleaved (Latin-square) split: fold = (rank of the mode key (family, n, direction) +
@@ -95,10 +111,15 @@ pub(super) fn make_folds(
     let mut names = Vec::new();
     if data.pressures >= 3 {
         let t = pressure_folds(rows, extras);
-        names.push(format!(
-            "leave-one-pressure-out over the {} interior pressures",
-            t.len()
-        ));
+        let interior = data.pressures - 2;
+        names.push(if t.len() == interior {
+            format!("leave-one-pressure-out over the {interior} interior pressures")
+        } else {
+            format!(
+                "leave-pressures-out over the {interior} interior pressures ({} interleaved groups)",
+                t.len()
+            )
+        });
         sets.push(t);
     }
     let t = mode_folds(rows, extras, k_modes);

@@ -124,6 +124,12 @@ pub fn diagnose(
 ) -> Result<Report, DiagnoseError> {
     check_inputs(measured, opts)?;
     let mut warnings: Vec<String> = Vec::new();
+    let at_rest = data::travelling_at_rest(measured);
+    if at_rest > 0 {
+        warnings.push(format!(
+            "{at_rest} row(s) at speed 0 are labelled forward/backward (direction +1/-1): at rest the two travelling waves are the two members of one standing doublet, so they are compared with the model's standing (direction 0) modes"
+        ));
+    }
     let rows = data::Rows::split(measured);
     let base = rows.model_for(base);
     let bl = baseline::fit_baseline(measured, rows, &base, opts, &mut warnings)?;
