@@ -2,9 +2,10 @@
 //! deflection, flat rolling, cleat at 30 and 60 km/h, a pressure step, rolling stepped by the
 //! RK4 reference and rolling without lane groups, each at N = 8 and 16,
 //! with a rigid and a compliant hub, motion-in and force-in coupling. Each run hashes (FNV-1a)
-//! the bytes of every output after every communication step and of `serialize_state` at the
-//! end; `cargo test --release -p ringtire-sim --test kernel_hashes -- --nocapture` prints one
-//! line per run, which is how a restructure of the engine is shown to leave every bit of the
+//! the bytes of every output after every communication step (the output hash) and, apart, the
+//! bytes of `serialize_state` at the end (the state hash, which also changes with the state
+//! format); `cargo test --release -p ringtire-sim --test kernel_hashes -- --nocapture` prints
+//! one line per run, which is how a restructure of the engine is shown to leave every bit of the
 //! trajectory unchanged (the hashes differ between kernels, so they are not constants here).
 //!
 //! What the tests assert is what must hold whatever the hashes are:
@@ -211,7 +212,10 @@ fn step_size(case: &Case) -> f64 {
 
 /// A run's fingerprint and the hub force history (for the cross-kernel comparison).
 struct Run {
+    /// Every output of every step.
     hash: u64,
+    /// The serialised end state.
+    state_hash: u64,
     fz: Vec<f64>,
     fx: Vec<f64>,
     ur0: Vec<f64>,
@@ -274,9 +278,11 @@ fn run(case: &Case, kernels: Kernels, read_outputs: bool, restore_at: Option<usi
     h.f64s(s.station_pressures());
     let mut bytes = Vec::new();
     s.serialize_state(&mut bytes);
-    h.bytes(&bytes);
+    let mut hs = Fnv::new();
+    hs.bytes(&bytes);
     Run {
         hash: h.0,
+        state_hash: hs.0,
         fz,
         fx,
         ur0,
@@ -305,14 +311,21 @@ fn fingerprints_and_bit_exact_restore() {
         for c in all_cases() {
             let full = run(&c, k, true, None);
             println!(
-                "hash {:<44} {:<8} {:016x}",
+                "hash {:<44} {:<8} {:016x} state {:016x}",
                 label(&c),
                 format!("{k:?}"),
-                full.hash
+                full.hash,
+                full.state_hash
             );
             let n = steps(c.scenario);
             let restored = run(&c, k, true, Some(n / 2));
             assert_eq!(full.hash, restored.hash, "restore: {} {k:?}", label(&c));
+            assert_eq!(
+                full.state_hash,
+                restored.state_hash,
+                "restore, end state: {} {k:?}",
+                label(&c)
+            );
             // not reading the outputs until the end: the same hub histories and end state
             let lazy = run(&c, k, false, None);
             assert_eq!(full.fz, lazy.fz, "lazy outputs: {} {k:?}", label(&c));
