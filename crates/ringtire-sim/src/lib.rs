@@ -34,8 +34,8 @@ pub mod tread;
 pub use contact::{ContactParams, Road, RoadProfile};
 pub use error::SimError;
 pub use slave::{
-    BlockMatrices, HubCoupling, HubOutputs, HubRates, Kernels, SensorOutputs, SlaveConfig,
-    SlaveInputs, SlaveOutputs, TireSlave,
+    BlockMatrices, EngineState, HubCoupling, HubOutputs, HubRates, Kernels, SensorOutputs,
+    SlaveConfig, SlaveInputs, SlaveOutputs, TireSlave, fnv1a, read_sealed, write_sealed,
 };
 
 /// The README's Rust examples, compiled and run as doctests.

@@ -4,10 +4,11 @@
 use crate::blocks::Coord;
 use crate::contact::{ContactParams, Road};
 use ringtire::params::TireParams;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// How the wheel centre is coupled to the vehicle.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum HubCoupling {
     /// Inputs hub_x, hub_z, hub_vx, hub_vz, wheel_omega → outputs Fx, Fz, My (STI/TYDEX style).
     MotionIn,
@@ -71,7 +72,7 @@ impl SlaveConfig {
 }
 
 /// Inputs, SI. Which ones are read depends on [`HubCoupling`].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SlaveInputs {
     /// Wheel-centre forward position (m) (motion-in).
     pub hub_x_m: f64,

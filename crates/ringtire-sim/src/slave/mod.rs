@@ -77,7 +77,8 @@
 //! - `contact_pass`: the station law at the contact stations and its projection;
 //! - `outputs`: hub outputs and the deferred detail outputs;
 //! - `coupling`: the hub's first-order hold, the step-mean hub forces, the runaway check;
-//! - `state`: `serialize_state` / `deserialize_state`;
+//! - `state`: [`EngineState`], `serialize_state` / `deserialize_state` and the sealed format
+//!   ([`write_sealed`], [`read_sealed`]) the FMU state uses too;
 //! - `reference`: the RK4 reference step.
 
 mod assembly;
@@ -95,6 +96,7 @@ pub use io::{
     BlockMatrices, HubCoupling, HubOutputs, SLIP_MIN_SPEED_MPS, SensorOutputs, SlaveConfig,
     SlaveInputs, SlaveOutputs,
 };
+pub use state::{EngineState, fnv1a, read_sealed, write_sealed};
 
 use crate::error::SimError;
 use crate::expm::ExpmScratch;
