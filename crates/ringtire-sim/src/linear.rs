@@ -349,6 +349,46 @@ impl ModalBlock {
         use nalgebra::Complex;
         let s = 2 * cb.d;
         let h = disc.h;
+        let (smat, sinv) = Self::balancing(cb, mk);
+        let af = DMatrix::from_row_slice(s, s, &cb.a);
+        let a = &sinv * af * &smat;
+        let ac = a.map(|x| Complex::new(x, 0.0));
+        let (t, vc, small) = Self::complex_eigenvectors(ac)?;
+        let (v, e) = Self::real_basis(&t, &vc, small, h)?;
+        let vinv = v.clone().try_inverse()?;
+        if !Self::reproduces_phi(&v, &vinv, &e, &smat, &sinv, disc) {
+            return None;
+        }
+        // back to the physical state: V = S V', V⁻¹ = V'⁻¹ S⁻¹
+        let v = &smat * v;
+        let vinv = vinv * &sinv;
+        let g0 = DMatrix::from_row_slice(s, cb.d, &disc.gam0);
+        let g0m = &vinv * g0;
+        let mut g0t = vec![0.0; s * ncol];
+        for j in 0..ncol {
+            for i in 0..s {
+                g0t[j * s + i] = g0m[(i, j)];
+            }
+        }
+        Some(Self {
+            s,
+            ncol,
+            v: v.transpose().as_slice().to_vec(),
+            vc: Aligned::from_slice(v.as_slice()),
+            vinv: vinv.transpose().as_slice().to_vec(),
+            ea: Aligned::from_slice(&e.iter().flat_map(|e| [e[0], e[3]]).collect::<Vec<_>>()),
+            eb: Aligned::from_slice(&e.iter().flat_map(|e| [e[1], e[2]]).collect::<Vec<_>>()),
+            e,
+            g0t: Aligned::from_slice(&g0t),
+        })
+    }
+
+    /// The balancing S (and S⁻¹) of the state, x = S y.
+    fn balancing(
+        cb: &ContinuousBlock,
+        mk: Option<(&DMatrix<f64>, &DMatrix<f64>)>,
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
+        let s = 2 * cb.d;
         let d = cb.d;
         // Energy coordinates x = S y, q = L_K⁻ᵀ y₁, q̇ = L_M⁻ᵀ y₂ (K_sym = L_K L_Kᵀ, M = L_M L_Mᵀ):
         // there the undamped gyroscopic A is skew-symmetric, so its eigenvectors are orthonormal
@@ -384,9 +424,21 @@ impl ModalBlock {
                 }
             }
         }
-        let af = DMatrix::from_row_slice(s, s, &cb.a);
-        let a = &sinv * af * &smat;
-        let ac = a.map(|x| Complex::new(x, 0.0));
+        (smat, sinv)
+    }
+
+    /// Schur form T of the (balanced) A and the complex eigenvectors Q·Y of A, Y those of T;
+    /// `small` is the magnitude below which T's entries count as 0.
+    #[allow(clippy::type_complexity)]
+    fn complex_eigenvectors(
+        ac: DMatrix<nalgebra::Complex<f64>>,
+    ) -> Option<(
+        DMatrix<nalgebra::Complex<f64>>,
+        DMatrix<nalgebra::Complex<f64>>,
+        f64,
+    )> {
+        use nalgebra::Complex;
+        let s = ac.nrows();
         let (q, t) = nalgebra::Schur::try_new(ac, 1e-15, 10_000)?.unpack();
         let tn = t.iter().map(|z| z.norm()).fold(0.0, f64::max);
         let small = 1e-14 * tn.max(f64::MIN_POSITIVE);
@@ -408,6 +460,20 @@ impl ModalBlock {
             }
         }
         let vc = &q * &y;
+        Some((t, vc, small))
+    }
+
+    /// The real modal basis V (columns [Re v, Im v] per conjugate pair, then the real
+    /// eigenvalues in consecutive pairs) and the 2×2 step blocks E over h; `None` when the
+    /// eigenvalues do not fill the columns in pairs.
+    #[allow(clippy::type_complexity)]
+    fn real_basis(
+        t: &DMatrix<nalgebra::Complex<f64>>,
+        vc: &DMatrix<nalgebra::Complex<f64>>,
+        small: f64,
+        h: f64,
+    ) -> Option<(DMatrix<f64>, Vec<[f64; 4]>)> {
+        let s = t.nrows();
         let mut v = DMatrix::<f64>::zeros(s, s);
         let mut e = Vec::with_capacity(s / 2);
         let mut reals: Vec<(usize, f64)> = Vec::new();
@@ -470,7 +536,19 @@ impl ModalBlock {
                 e.push([(p[0].1 * h).exp(), 0.0, 0.0, (p[1].1 * h).exp()]);
             }
         }
-        let vinv = v.clone().try_inverse()?;
+        Some((v, e))
+    }
+
+    /// Whether V E V⁻¹ reproduces the dense Φ of `disc` (balanced by S) to 1e-11.
+    fn reproduces_phi(
+        v: &DMatrix<f64>,
+        vinv: &DMatrix<f64>,
+        e: &[[f64; 4]],
+        smat: &DMatrix<f64>,
+        sinv: &DMatrix<f64>,
+        disc: &DiscreteBlock,
+    ) -> bool {
+        let s = v.nrows();
         // check V E V⁻¹ = Φ entry by entry, scaled by the row and column magnitudes of Φ
         let mut ev = DMatrix::<f64>::zeros(s, s);
         for (p, ep) in e.iter().enumerate() {
@@ -481,35 +559,11 @@ impl ModalBlock {
             ev[(j, j)] = ep[3];
         }
         // check V' E V'⁻¹ = Φ' = S⁻¹ Φ S (balanced, entries O(1)) entry by entry
-        let phim = &v * ev * &vinv;
-        let phis = &sinv * DMatrix::from_row_slice(s, s, &disc.phi) * &smat;
+        let phim = v * ev * vinv;
+        let phis = sinv * DMatrix::from_row_slice(s, s, &disc.phi) * smat;
         let scale = phis.abs().max();
         let err = (&phim - &phis).abs().max();
-        if err.is_nan() || err > 1e-11 * scale {
-            return None;
-        }
-        // back to the physical state: V = S V', V⁻¹ = V'⁻¹ S⁻¹
-        let v = &smat * v;
-        let vinv = vinv * &sinv;
-        let g0 = DMatrix::from_row_slice(s, cb.d, &disc.gam0);
-        let g0m = &vinv * g0;
-        let mut g0t = vec![0.0; s * ncol];
-        for j in 0..ncol {
-            for i in 0..s {
-                g0t[j * s + i] = g0m[(i, j)];
-            }
-        }
-        Some(Self {
-            s,
-            ncol,
-            v: v.transpose().as_slice().to_vec(),
-            vc: Aligned::from_slice(v.as_slice()),
-            vinv: vinv.transpose().as_slice().to_vec(),
-            ea: Aligned::from_slice(&e.iter().flat_map(|e| [e[0], e[3]]).collect::<Vec<_>>()),
-            eb: Aligned::from_slice(&e.iter().flat_map(|e| [e[1], e[2]]).collect::<Vec<_>>()),
-            e,
-            g0t: Aligned::from_slice(&g0t),
-        })
+        !(err.is_nan() || err > 1e-11 * scale)
     }
 
     /// `out = E z + (V⁻¹ Γ0) f` (zero-order hold), first `ncol` entries of `f`.

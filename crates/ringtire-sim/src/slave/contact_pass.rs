@@ -363,38 +363,31 @@ impl TireSlave {
     /// loads onto the belt harmonics q_r, q_t.
     #[inline(always)]
     fn station_pass<const F: bool>(&mut self, modal: bool, advance_s: Option<f64>) {
-        let (kc, kp) = (self.n_coeffs, self.coeff_stride);
-        let c = &self.cfg.contact;
-        let r = self.cfg.params.geometry.belt_radius_m;
-        let om = -self.inputs.wheel_omega_radps;
-        let vframe = self.inputs.hub_vx_mps;
-        let (kt, ct, mu) = (
-            c.tread_stiffness_n_per_m2,
-            c.tread_damping_ns_per_m2,
-            c.friction_mu,
-        );
-        let c_px = c.tread_shear_stiffness_n_per_m3 * self.cfg.params.geometry.belt_width_m;
+        let (lo, hi) = self.candidate_range(modal);
+        let delta_hi = self.evaluate_candidates::<F>(lo, hi, modal);
+        // contact stations: δ > 0 (an excluded station's δ is its bound ≤ 0, and so is every
+        // station from hi on up to the padding's −∞)
         let np = self.station_angle_rad.len();
-        let dphi = 2.0 * c.window_half_angle_rad / (c.points - 1) as f64;
-        // From here on only disjoint field borrows (pointers and lengths stay in registers).
+        let (clo, chi) = match positive_range(&self.penetration_m[lo..delta_hi]) {
+            Some((l, h)) => (lo + l, lo + h),
+            None => (np, 0),
+        };
+        self.contact_range = (clo, chi);
+        self.tread_and_projection::<F>((clo, chi), modal, advance_s);
+    }
+
+    /// δ before the station pass and zero pressures at every station; returns the range
+    /// [lo, hi) of the candidate stations (δ > 0). Hot path: δ = the skip bound (an excluded
+    /// station keeps it, ≤ 0); otherwise δ = +∞ at every station. Both loops vectorise.
+    #[inline(always)]
+    fn candidate_range(&mut self, modal: bool) -> (usize, usize) {
+        let np = self.station_angle_rad.len();
         // Station arrays are pp long; the padding stations j ≥ np have gap = δ = −∞.
         let pp = self.station_stride;
         let dr = self.drift_m;
-        // 32 vector registers (AVX-512): one 16-station trig pass; AVX2: blocks of 8
-        let wide = self.kernels == Kernels::Avx512;
         let delta = &mut self.penetration_m[..pp];
-        let press = &mut self.pressure_n_per_m[..pp];
-        let (ur_last, drift_at) = (&mut self.ur_last_m[..pp], &mut self.drift_at_m[..pp]);
-        let (gap, dhs) = (&self.gap_m[..pp], &self.road_slope[..pp]);
-        let (sinp, cosp) = (&self.station_sin[..pp], &self.station_cos[..pp]);
-        let (inv_sinp, wt) = (&self.station_inv_sin[..pp], &self.station_weight_m[..pp]);
-        let (c_qr, c_vs, c_en) = (
-            &mut self.station_load_r_n[..pp],
-            &mut self.station_slip_mps[..pp],
-            &mut self.station_energy_j[..pp],
-        );
-        // candidates: δ > 0 before the station pass. Hot path: δ = the bound (an excluded
-        // station keeps it, ≤ 0); otherwise δ = +∞ at every station. Both loops vectorise.
+        let (ur_last, drift_at) = (&self.ur_last_m[..pp], &self.drift_at_m[..pp]);
+        let gap = &self.gap_m[..pp];
         if modal && self.skip_enabled {
             for ((d, &g), (&ul, &da)) in delta
                 .iter_mut()
@@ -407,42 +400,52 @@ impl TireSlave {
             delta[..np].fill(f64::INFINITY);
             delta[np..].fill(f64::NEG_INFINITY);
         }
-        press.fill(0.0);
+        self.pressure_n_per_m[..pp].fill(0.0);
         // (δ at the padding stations np.. is −∞)
-        let (lo, hi) = positive_range(&delta[..kern::padded(np)]).unwrap_or((np, np));
+        positive_range(&delta[..kern::padded(np)]).unwrap_or((np, np))
+    }
+
+    /// The station law at the candidate stations [lo, hi) in passes of 16 stations (one of 24
+    /// where 17..24 are left: the usual ~20-station patch in 24 lanes instead of 32); returns
+    /// the end of the padded range in which the contact stations lie.
+    #[inline(always)]
+    fn evaluate_candidates<const F: bool>(&mut self, lo: usize, hi: usize, modal: bool) -> usize {
+        let kc = self.n_coeffs;
+        let c = &self.cfg.contact;
+        // From here on only disjoint field borrows (pointers and lengths stay in registers).
+        let pp = self.station_stride;
+        // 32 vector registers (AVX-512): one 16-station trig pass; AVX2: blocks of 8
+        let wide = self.kernels == Kernels::Avx512;
         let (tt, tr) = (self.trig_by_harmonic.get(), self.trig_recurrence.get());
-        let (a_ur, a_vr, a_w) = (&self.a_ur[..kc], &self.a_vr[..kc], &self.a_w[..kc]);
         let mut st = Stations {
-            penetration_m: delta,
-            pressure_n_per_m: press,
-            ur_last_m: ur_last,
-            drift_at_m: drift_at,
-            station_load_r_n: c_qr,
-            station_slip_mps: c_vs,
-            station_energy_j: c_en,
-            gap_m: gap,
-            road_slope: dhs,
-            station_inv_sin: inv_sinp,
-            station_sin: sinp,
-            station_cos: cosp,
-            station_weight_m: wt,
+            penetration_m: &mut self.penetration_m[..pp],
+            pressure_n_per_m: &mut self.pressure_n_per_m[..pp],
+            ur_last_m: &mut self.ur_last_m[..pp],
+            drift_at_m: &mut self.drift_at_m[..pp],
+            station_load_r_n: &mut self.station_load_r_n[..pp],
+            station_slip_mps: &mut self.station_slip_mps[..pp],
+            station_energy_j: &mut self.station_energy_j[..pp],
+            gap_m: &self.gap_m[..pp],
+            road_slope: &self.road_slope[..pp],
+            station_inv_sin: &self.station_inv_sin[..pp],
+            station_sin: &self.station_sin[..pp],
+            station_cos: &self.station_cos[..pp],
+            station_weight_m: &self.station_weight_m[..pp],
             trig_by_harmonic: tt,
             trig_recurrence: tr,
             station_stride: pp,
-            a_ur,
-            a_vr,
-            a_w,
+            a_ur: &self.a_ur[..kc],
+            a_vr: &self.a_vr[..kc],
+            a_w: &self.a_w[..kc],
             law: Law {
-                tread_stiffness_n_per_m2: kt,
-                tread_damping_ns_per_m2: ct,
-                spin_radps: om,
-                frame_speed_mps: vframe,
-                belt_radius_m: r,
-                drift_bound_m: dr,
+                tread_stiffness_n_per_m2: c.tread_stiffness_n_per_m2,
+                tread_damping_ns_per_m2: c.tread_damping_ns_per_m2,
+                spin_radps: -self.inputs.wheel_omega_radps,
+                frame_speed_mps: self.inputs.hub_vx_mps,
+                belt_radius_m: self.cfg.params.geometry.belt_radius_m,
+                drift_bound_m: self.drift_m,
             },
         };
-        // passes of 16 stations; one of 24 where 17..24 are left (the usual ~20-station patch:
-        // 24 lanes instead of 32)
         let mut evaluated = 0u64;
         let mut j0 = lo;
         while j0 < hi {
@@ -454,30 +457,40 @@ impl TireSlave {
                 j0 += 16;
             }
         }
-        let (delta, press, c_qr, c_vs, c_en) = (
-            st.penetration_m,
-            st.pressure_n_per_m,
-            st.station_load_r_n,
-            st.station_slip_mps,
-            st.station_energy_j,
-        );
-        let c_qt = &mut self.station_load_t_n[..pp];
         self.station_eval_count += evaluated;
-        // contact stations: δ > 0 (an excluded station's δ is its bound ≤ 0, and so is every
-        // station from hi on up to the padding's −∞)
-        let (clo, chi) = match positive_range(&delta[lo..lo + kern::padded(hi - lo)]) {
-            Some((l, h)) => (lo + l, lo + h),
-            None => (np, 0),
-        };
-        self.contact_range = (clo, chi);
-        // brush tread at the contact stations: shear loads (q_t written, q_r added to)
+        lo + kern::padded(hi - lo)
+    }
+
+    /// The brush tread at the contact stations [clo, chi) (shear loads q_t written, q_r added
+    /// to), the patch energy for the detail outputs, then the projection of the station loads
+    /// onto the belt harmonics q_r, q_t.
+    #[inline(always)]
+    fn tread_and_projection<const F: bool>(
+        &mut self,
+        (clo, chi): (usize, usize),
+        modal: bool,
+        advance_s: Option<f64>,
+    ) {
+        let kp = self.coeff_stride;
+        let c = &self.cfg.contact;
+        let om = -self.inputs.wheel_omega_radps;
+        let c_px = c.tread_shear_stiffness_n_per_m3 * self.cfg.params.geometry.belt_width_m;
+        let mu = c.friction_mu;
+        let dphi = 2.0 * c.window_half_angle_rad / (c.points - 1) as f64;
+        let pp = self.station_stride;
+        let wide = self.kernels == Kernels::Avx512;
+        let (c_qr, c_qt) = (
+            &mut self.station_load_r_n[..pp],
+            &mut self.station_load_t_n[..pp],
+        );
+        let (sinp, cosp) = (&self.station_sin[..pp], &self.station_cos[..pp]);
         self.tread.apply(
-            delta,
-            press,
-            c_vs,
+            &self.penetration_m[..pp],
+            &self.pressure_n_per_m[..pp],
+            &self.station_slip_mps[..pp],
             cosp,
             sinp,
-            wt,
+            &self.station_weight_m[..pp],
             (clo, chi),
             om,
             dphi,
@@ -492,7 +505,7 @@ impl TireSlave {
             // read it, after their own evaluation off the hot path
             if !modal {
                 let mut e = 0.0;
-                for x in &c_en[clo..chi] {
+                for x in &self.station_energy_j[clo..chi] {
                     e += x;
                 }
                 self.contact_energy_j = e + self.tread.energy_j((clo, chi), c_px);

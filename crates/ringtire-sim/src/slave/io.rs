@@ -123,21 +123,21 @@ pub struct SensorOutputs {
 /// [`TireSlave::hub_outputs`](super::TireSlave::hub_outputs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct HubOutputs {
-    /// Force of the tyre on the wheel centre along X (N).
+    /// [`SlaveOutputs::fx_hub_n`] (N).
     pub fx_hub_n: f64,
-    /// Force of the tyre on the wheel centre along Z (N); > 0 under static load.
+    /// [`SlaveOutputs::fz_hub_n`] (N).
     pub fz_hub_n: f64,
-    /// Moment of the tyre on the wheel about +Y (N·m).
+    /// [`SlaveOutputs::my_hub_nm`] (N·m).
     pub my_hub_nm: f64,
-    /// Wheel-centre X (m).
+    /// [`SlaveOutputs::hub_x_m`] (m).
     pub hub_x_m: f64,
-    /// Wheel-centre Z (m).
+    /// [`SlaveOutputs::hub_z_m`] (m).
     pub hub_z_m: f64,
-    /// Wheel-centre X speed (m/s).
+    /// [`SlaveOutputs::hub_vx_mps`] (m/s).
     pub hub_vx_mps: f64,
-    /// Wheel-centre Z speed (m/s).
+    /// [`SlaveOutputs::hub_vz_mps`] (m/s).
     pub hub_vz_mps: f64,
-    /// Tyre deflection: road height under the centre minus hub z (m).
+    /// [`SlaveOutputs::deflection_m`] (m).
     pub deflection_m: f64,
 }
 
@@ -181,6 +181,40 @@ pub struct SlaveOutputs {
     pub contact_point_z_m: f64,
     /// The 16 sensors.
     pub sensors: [SensorOutputs; 16],
+}
+
+impl SlaveOutputs {
+    /// The hub part of the outputs.
+    pub fn hub(&self) -> HubOutputs {
+        HubOutputs {
+            fx_hub_n: self.fx_hub_n,
+            fz_hub_n: self.fz_hub_n,
+            my_hub_nm: self.my_hub_nm,
+            hub_x_m: self.hub_x_m,
+            hub_z_m: self.hub_z_m,
+            hub_vx_mps: self.hub_vx_mps,
+            hub_vz_mps: self.hub_vz_mps,
+            deflection_m: self.deflection_m,
+        }
+    }
+
+    /// Overwrite the hub part of the outputs with `h`.
+    pub fn set_hub(&mut self, h: &HubOutputs) {
+        let HubOutputs {
+            fx_hub_n,
+            fz_hub_n,
+            my_hub_nm,
+            hub_x_m,
+            hub_z_m,
+            hub_vx_mps,
+            hub_vz_mps,
+            deflection_m,
+        } = *h;
+        (self.fx_hub_n, self.fz_hub_n, self.my_hub_nm) = (fx_hub_n, fz_hub_n, my_hub_nm);
+        (self.hub_x_m, self.hub_z_m) = (hub_x_m, hub_z_m);
+        (self.hub_vx_mps, self.hub_vz_mps) = (hub_vx_mps, hub_vz_mps);
+        self.deflection_m = deflection_m;
+    }
 }
 
 /// Speed below which [`SlaveOutputs::longitudinal_slip`] divides by this value instead of |v|

@@ -380,17 +380,7 @@ impl TireSlave {
     /// from the wheel rows of harmonics 0 and 1, no contact evaluation); equal to the same
     /// fields of [`TireSlave::outputs`].
     pub fn hub_outputs(&self) -> HubOutputs {
-        let o = &self.outputs;
-        HubOutputs {
-            fx_hub_n: o.fx_hub_n,
-            fz_hub_n: o.fz_hub_n,
-            my_hub_nm: o.my_hub_nm,
-            hub_x_m: o.hub_x_m,
-            hub_z_m: o.hub_z_m,
-            hub_vx_mps: o.hub_vx_mps,
-            hub_vz_mps: o.hub_vz_mps,
-            deflection_m: o.deflection_m,
-        }
+        self.outputs.hub()
     }
 
     /// Simulated time (s).
