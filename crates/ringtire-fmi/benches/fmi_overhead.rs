@@ -8,8 +8,8 @@ use criterion::{Criterion, black_box, criterion_group, criterion_main};
 use ringtire::params::TireParams;
 use ringtire_fmi::ffi::*;
 use ringtire_fmi::instance::start_setup;
-use ringtire_fmi::sim_engine::{slave_config, slave_inputs};
-use ringtire_fmi::variables::{Causality, N_INPUTS, variables};
+use ringtire_fmi::setup::slave_config;
+use ringtire_fmi::variables::{Causality, variables};
 use ringtire_sim::TireSlave;
 use std::ffi::CString;
 
@@ -76,12 +76,14 @@ fn bench(cr: &mut Criterion) {
     let mut g = cr.benchmark_group("fmi");
     {
         let mut slave = TireSlave::new(slave_config(&setup).unwrap()).unwrap();
-        let mut u = [0.0; N_INPUTS];
-        u[1] = -0.02;
-        u[12] = 8.0e5;
+        let u = ringtire_sim::SlaveInputs {
+            hub_z_m: -0.02,
+            inflation_pressure_pa: 8.0e5,
+            ..Default::default()
+        };
         g.bench_function("engine_step_plus_io_structs", |b| {
             b.iter(|| {
-                *slave.inputs_mut() = slave_inputs(black_box(&u));
+                *slave.inputs_mut() = *black_box(&u);
                 let t = slave.time();
                 slave.do_step(t, h).unwrap();
                 black_box(slave.outputs().fz_hub_n);

@@ -147,106 +147,142 @@ pub fn validate(vars: &[Var]) -> Vec<String> {
     let units: HashSet<&str> = UNITS.iter().map(|u| u.0).collect();
     for (idx, v) in vars.iter().enumerate() {
         let at = format!("variable {} \"{}\" (vr {})", idx + 1, v.name, v.vr);
-        // §2.2.7: names unique.
-        if !names.insert(v.name.as_str()) {
-            p.push(format!("{at}: duplicate name"));
-        }
-        // §2.2.7: value references unique per base type; we require them unique overall.
-        if !vrs.insert(v.vr) {
-            p.push(format!("{at}: duplicate value reference"));
-        }
-        if !structured_name_ok(&v.name) {
-            p.push(format!(
-                "{at}: name is not a legal structured name (§2.2.9)"
-            ));
-        }
-        match allowed_initial(v.causality, v.variability) {
-            None => p.push(format!(
-                "{at}: illegal combination causality={} variability={}",
-                causality_str(v.causality),
-                variability_str(v.variability)
-            )),
-            Some(allowed) if !allowed.contains(&v.initial) => p.push(format!(
-                "{at}: initial={:?} not allowed for causality={} variability={}",
-                v.initial,
-                causality_str(v.causality),
-                variability_str(v.variability)
-            )),
-            _ => {}
-        }
-        // §2.2.7: Real variables must not be 'continuous' unless Real.
-        if v.ty != VarType::Real && v.variability == Variability::Continuous {
-            p.push(format!("{at}: only Real variables may be continuous"));
-        }
-        // Start value rules: required for exact/approx and inputs, forbidden for calculated.
-        let needs_start = matches!(v.initial, Initial::Exact | Initial::Approx)
-            || v.causality == Causality::Input;
-        let has_start = v.start != Start::None;
-        if needs_start && !has_start {
-            p.push(format!("{at}: start value required"));
-        }
-        if v.initial == Initial::Calculated && has_start {
-            p.push(format!(
-                "{at}: no start value allowed with initial=calculated"
-            ));
-        }
-        let type_ok = matches!(
-            (&v.start, v.ty),
-            (Start::None, _)
-                | (Start::Real(_), VarType::Real)
-                | (Start::Integer(_), VarType::Integer)
-                | (Start::Boolean(_), VarType::Boolean)
-                | (Start::String(_), VarType::String)
-        );
-        if !type_ok {
-            p.push(format!("{at}: start value type does not match {:?}", v.ty));
-        }
-        if let Start::Real(x) = v.start
-            && !x.is_finite()
-        {
-            p.push(format!("{at}: start value {x} is not finite"));
-        }
-        if let Some((lo, hi)) = v.real_range {
-            let (lo, hi) = (lo.unwrap_or(f64::NEG_INFINITY), hi.unwrap_or(f64::INFINITY));
-            if v.ty != VarType::Real || lo.is_nan() || hi.is_nan() || lo > hi {
-                p.push(format!("{at}: bad real range [{lo}, {hi}]"));
-            } else if let Start::Real(x) = v.start
-                && (x < lo || x > hi)
-            {
-                p.push(format!("{at}: start {x} outside [{lo}, {hi}]"));
-            }
-        }
-        if let (Start::Integer(x), Some((lo, hi))) = (&v.start, v.int_range)
-            && (*x < lo || *x > hi)
+        check_identity(v, &at, &mut names, &mut vrs, &mut p);
+        check_kind(v, &at, &mut p);
+        check_start(v, &at, &mut p);
+        check_unit_and_description(v, &at, &units, &mut p);
+    }
+    check_unit_definitions(&mut p);
+    check_structure(vars, &mut p);
+    p
+}
+
+/// Name and value reference: unique, and the name a legal structured name.
+fn check_identity<'a>(
+    v: &'a Var,
+    at: &str,
+    names: &mut HashSet<&'a str>,
+    vrs: &mut HashSet<u32>,
+    p: &mut Vec<String>,
+) {
+    // §2.2.7: names unique.
+    if !names.insert(v.name.as_str()) {
+        p.push(format!("{at}: duplicate name"));
+    }
+    // §2.2.7: value references unique per base type; we require them unique overall.
+    if !vrs.insert(v.vr) {
+        p.push(format!("{at}: duplicate value reference"));
+    }
+    if !structured_name_ok(&v.name) {
+        p.push(format!(
+            "{at}: name is not a legal structured name (§2.2.9)"
+        ));
+    }
+}
+
+/// Causality, variability and initial: a legal combination (FMI 2.0 §2.2.7).
+fn check_kind(v: &Var, at: &str, p: &mut Vec<String>) {
+    match allowed_initial(v.causality, v.variability) {
+        None => p.push(format!(
+            "{at}: illegal combination causality={} variability={}",
+            causality_str(v.causality),
+            variability_str(v.variability)
+        )),
+        Some(allowed) if !allowed.contains(&v.initial) => p.push(format!(
+            "{at}: initial={:?} not allowed for causality={} variability={}",
+            v.initial,
+            causality_str(v.causality),
+            variability_str(v.variability)
+        )),
+        _ => {}
+    }
+    // §2.2.7: Real variables must not be 'continuous' unless Real.
+    if v.ty != VarType::Real && v.variability == Variability::Continuous {
+        p.push(format!("{at}: only Real variables may be continuous"));
+    }
+}
+
+/// The start value: present when required, of the variable's type, finite, inside its range.
+fn check_start(v: &Var, at: &str, p: &mut Vec<String>) {
+    // Start value rules: required for exact/approx and inputs, forbidden for calculated.
+    let needs_start =
+        matches!(v.initial, Initial::Exact | Initial::Approx) || v.causality == Causality::Input;
+    let has_start = v.start != Start::None;
+    if needs_start && !has_start {
+        p.push(format!("{at}: start value required"));
+    }
+    if v.initial == Initial::Calculated && has_start {
+        p.push(format!(
+            "{at}: no start value allowed with initial=calculated"
+        ));
+    }
+    let type_ok = matches!(
+        (&v.start, v.ty),
+        (Start::None, _)
+            | (Start::Real(_), VarType::Real)
+            | (Start::Integer(_), VarType::Integer)
+            | (Start::Boolean(_), VarType::Boolean)
+            | (Start::String(_), VarType::String)
+    );
+    if !type_ok {
+        p.push(format!("{at}: start value type does not match {:?}", v.ty));
+    }
+    if let Start::Real(x) = v.start
+        && !x.is_finite()
+    {
+        p.push(format!("{at}: start value {x} is not finite"));
+    }
+    if let Some((lo, hi)) = v.real_range {
+        let (lo, hi) = (lo.unwrap_or(f64::NEG_INFINITY), hi.unwrap_or(f64::INFINITY));
+        if v.ty != VarType::Real || lo.is_nan() || hi.is_nan() || lo > hi {
+            p.push(format!("{at}: bad real range [{lo}, {hi}]"));
+        } else if let Start::Real(x) = v.start
+            && (x < lo || x > hi)
         {
             p.push(format!("{at}: start {x} outside [{lo}, {hi}]"));
         }
-        // Units: every Real has one and it is declared.
-        if v.ty == VarType::Real {
-            if v.unit.is_empty() {
-                p.push(format!("{at}: Real variable without unit"));
-            } else if !units.contains(v.unit) {
-                p.push(format!(
-                    "{at}: unit \"{}\" not declared in UnitDefinitions",
-                    v.unit
-                ));
-            }
-        } else if !v.unit.is_empty() {
-            p.push(format!("{at}: unit on a non-Real variable"));
-        }
-        if v.description.is_empty() {
-            p.push(format!("{at}: missing description"));
-        }
     }
+    if let (Start::Integer(x), Some((lo, hi))) = (&v.start, v.int_range)
+        && (*x < lo || *x > hi)
+    {
+        p.push(format!("{at}: start {x} outside [{lo}, {hi}]"));
+    }
+}
+
+/// A declared unit on every Real (and only there), and a description.
+fn check_unit_and_description(v: &Var, at: &str, units: &HashSet<&str>, p: &mut Vec<String>) {
+    // Units: every Real has one and it is declared.
+    if v.ty == VarType::Real {
+        if v.unit.is_empty() {
+            p.push(format!("{at}: Real variable without unit"));
+        } else if !units.contains(v.unit) {
+            p.push(format!(
+                "{at}: unit \"{}\" not declared in UnitDefinitions",
+                v.unit
+            ));
+        }
+    } else if !v.unit.is_empty() {
+        p.push(format!("{at}: unit on a non-Real variable"));
+    }
+    if v.description.is_empty() {
+        p.push(format!("{at}: missing description"));
+    }
+}
+
+/// Every unit declared once.
+fn check_unit_definitions(p: &mut Vec<String>) {
     let mut unit_names = HashSet::new();
     for (u, _) in UNITS {
         if !unit_names.insert(*u) {
             p.push(format!("unit \"{u}\" declared twice"));
         }
     }
-    // §2.2.8 ModelStructure: Outputs = exactly the outputs, ascending; InitialUnknowns = outputs
-    // with initial approx/calculated (+ calculated parameters), ascending; dependencies only on
-    // knowns.
+}
+
+/// §2.2.8 ModelStructure: Outputs = exactly the outputs, ascending; InitialUnknowns = outputs
+/// with initial approx/calculated (+ calculated parameters), ascending; dependencies only on
+/// knowns.
+fn check_structure(vars: &[Var], p: &mut Vec<String>) {
     let s = structure(vars);
     let expect_out: Vec<usize> = vars
         .iter()
@@ -261,11 +297,11 @@ pub fn validate(vars: &[Var]) -> Vec<String> {
     if expect_out.is_empty() {
         p.push("the model has no outputs".into());
     }
-    check_sorted_unique(&got_out, "ModelStructure/Outputs", &mut p);
+    check_sorted_unique(&got_out, "ModelStructure/Outputs", p);
     let got_iu: Vec<usize> = s.initial_unknowns.iter().map(|o| o.0).collect();
-    check_sorted_unique(&got_iu, "ModelStructure/InitialUnknowns", &mut p);
+    check_sorted_unique(&got_iu, "ModelStructure/InitialUnknowns", p);
     for (i, deps) in &s.outputs {
-        check_sorted_unique(deps, &format!("dependencies of output {i}"), &mut p);
+        check_sorted_unique(deps, &format!("dependencies of output {i}"), p);
         for d in deps {
             match vars.get(d - 1) {
                 Some(k) if k.causality == Causality::Input => {}
@@ -274,11 +310,7 @@ pub fn validate(vars: &[Var]) -> Vec<String> {
         }
     }
     for (i, deps) in &s.initial_unknowns {
-        check_sorted_unique(
-            deps,
-            &format!("dependencies of initial unknown {i}"),
-            &mut p,
-        );
+        check_sorted_unique(deps, &format!("dependencies of initial unknown {i}"), p);
         for d in deps {
             match vars.get(d - 1) {
                 Some(k)
@@ -291,7 +323,6 @@ pub fn validate(vars: &[Var]) -> Vec<String> {
             }
         }
     }
-    p
 }
 
 fn check_sorted_unique(v: &[usize], what: &str, p: &mut Vec<String>) {
@@ -327,6 +358,22 @@ pub fn structured_name_ok(name: &str) -> bool {
 /// Render `modelDescription.xml` with the given GUID.
 pub fn render(vars: &[Var], guid: &str, version: &str) -> String {
     let mut x = String::new();
+    render_header(&mut x, guid, version);
+    render_unit_definitions(&mut x);
+    render_type_definitions(&mut x);
+    render_log_categories_and_experiment(&mut x);
+    let _ = writeln!(x, "  <ModelVariables>");
+    for (i, v) in vars.iter().enumerate() {
+        render_variable(&mut x, i, v);
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    render_model_structure(&mut x, vars);
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}
+
+/// The XML declaration, the root element's opening tag and the CoSimulation capabilities.
+fn render_header(x: &mut String, guid: &str, version: &str) {
     let _ = writeln!(x, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
     let _ = writeln!(
         x,
@@ -348,6 +395,10 @@ pub fn render(vars: &[Var], guid: &str, version: &str) -> String {
          canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" \
          providesDirectionalDerivative=\"true\"/>"
     );
+}
+
+/// UnitDefinitions: every unit of [`UNITS`] with its SI exponents.
+fn render_unit_definitions(x: &mut String) {
     let _ = writeln!(x, "  <UnitDefinitions>");
     const BASE: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
     for (name, exps) in UNITS {
@@ -364,6 +415,10 @@ pub fn render(vars: &[Var], guid: &str, version: &str) -> String {
         );
     }
     let _ = writeln!(x, "  </UnitDefinitions>");
+}
+
+/// TypeDefinitions: the `hub_coupling` enumeration.
+fn render_type_definitions(x: &mut String) {
     let _ = writeln!(x, "  <TypeDefinitions>");
     let _ = writeln!(x, "    <SimpleType name=\"HubCoupling\">");
     let _ = writeln!(x, "      <Enumeration>");
@@ -378,6 +433,10 @@ pub fn render(vars: &[Var], guid: &str, version: &str) -> String {
     let _ = writeln!(x, "      </Enumeration>");
     let _ = writeln!(x, "    </SimpleType>");
     let _ = writeln!(x, "  </TypeDefinitions>");
+}
+
+/// LogCategories and DefaultExperiment.
+fn render_log_categories_and_experiment(x: &mut String) {
     let _ = writeln!(x, "  <LogCategories>");
     for (n, d) in LOG_CATEGORIES {
         let _ = writeln!(x, "    <Category name=\"{n}\" description=\"{d}\"/>");
@@ -390,55 +449,59 @@ pub fn render(vars: &[Var], guid: &str, version: &str) -> String {
         real_str(DEFAULT_STOP),
         real_str(DEFAULT_STEP)
     );
-    let _ = writeln!(x, "  <ModelVariables>");
-    for (i, v) in vars.iter().enumerate() {
-        let _ = writeln!(x, "    <!-- index {} -->", i + 1);
-        let mut head = format!(
-            "    <ScalarVariable name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
-            xml_escape(&v.name),
-            v.vr,
-            xml_escape(&v.description),
-            causality_str(v.causality),
-            variability_str(v.variability)
-        );
-        if let Some(init) = initial_str(v.initial) {
-            let _ = write!(head, " initial=\"{init}\"");
-        }
-        let _ = writeln!(x, "{head}>");
-        let start = match &v.start {
-            Start::None => String::new(),
-            Start::Real(r) => format!(" start=\"{}\"", real_str(*r)),
-            Start::Integer(k) => format!(" start=\"{k}\""),
-            Start::Boolean(b) => format!(" start=\"{b}\""),
-            Start::String(s) => format!(" start=\"{}\"", xml_escape(s)),
-        };
-        let elem = match v.ty {
-            VarType::Real => {
-                let mut range = String::new();
-                if let Some((lo, hi)) = v.real_range {
-                    if let Some(lo) = lo {
-                        range.push_str(&format!(" min=\"{}\"", real_str(lo)));
-                    }
-                    if let Some(hi) = hi {
-                        range.push_str(&format!(" max=\"{}\"", real_str(hi)));
-                    }
-                }
-                format!("<Real unit=\"{}\"{range}{start}/>", xml_escape(v.unit))
-            }
-            VarType::Integer if v.name == "hub_coupling" => {
-                format!("<Enumeration declaredType=\"HubCoupling\"{start}/>")
-            }
-            VarType::Integer => match v.int_range {
-                Some((lo, hi)) => format!("<Integer min=\"{lo}\" max=\"{hi}\"{start}/>"),
-                None => format!("<Integer{start}/>"),
-            },
-            VarType::Boolean => format!("<Boolean{start}/>"),
-            VarType::String => format!("<String{start}/>"),
-        };
-        let _ = writeln!(x, "      {elem}");
-        let _ = writeln!(x, "    </ScalarVariable>");
+}
+
+/// One ScalarVariable (index `i` + 1).
+fn render_variable(x: &mut String, i: usize, v: &Var) {
+    let _ = writeln!(x, "    <!-- index {} -->", i + 1);
+    let mut head = format!(
+        "    <ScalarVariable name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
+        xml_escape(&v.name),
+        v.vr,
+        xml_escape(&v.description),
+        causality_str(v.causality),
+        variability_str(v.variability)
+    );
+    if let Some(init) = initial_str(v.initial) {
+        let _ = write!(head, " initial=\"{init}\"");
     }
-    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "{head}>");
+    let start = match &v.start {
+        Start::None => String::new(),
+        Start::Real(r) => format!(" start=\"{}\"", real_str(*r)),
+        Start::Integer(k) => format!(" start=\"{k}\""),
+        Start::Boolean(b) => format!(" start=\"{b}\""),
+        Start::String(s) => format!(" start=\"{}\"", xml_escape(s)),
+    };
+    let elem = match v.ty {
+        VarType::Real => {
+            let mut range = String::new();
+            if let Some((lo, hi)) = v.real_range {
+                if let Some(lo) = lo {
+                    range.push_str(&format!(" min=\"{}\"", real_str(lo)));
+                }
+                if let Some(hi) = hi {
+                    range.push_str(&format!(" max=\"{}\"", real_str(hi)));
+                }
+            }
+            format!("<Real unit=\"{}\"{range}{start}/>", xml_escape(v.unit))
+        }
+        VarType::Integer if v.name == "hub_coupling" => {
+            format!("<Enumeration declaredType=\"HubCoupling\"{start}/>")
+        }
+        VarType::Integer => match v.int_range {
+            Some((lo, hi)) => format!("<Integer min=\"{lo}\" max=\"{hi}\"{start}/>"),
+            None => format!("<Integer{start}/>"),
+        },
+        VarType::Boolean => format!("<Boolean{start}/>"),
+        VarType::String => format!("<String{start}/>"),
+    };
+    let _ = writeln!(x, "      {elem}");
+    let _ = writeln!(x, "    </ScalarVariable>");
+}
+
+/// ModelStructure: Outputs and InitialUnknowns with their dependencies.
+fn render_model_structure(x: &mut String, vars: &[Var]) {
     let s = structure(vars);
     let deps = |d: &[usize]| {
         d.iter()
@@ -466,6 +529,4 @@ pub fn render(vars: &[Var], guid: &str, version: &str) -> String {
     }
     let _ = writeln!(x, "    </InitialUnknowns>");
     let _ = writeln!(x, "  </ModelStructure>");
-    let _ = writeln!(x, "</fmiModelDescription>");
-    x
 }

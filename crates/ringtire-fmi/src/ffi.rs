@@ -13,7 +13,6 @@
     clippy::missing_safety_doc
 )]
 
-use crate::ShippedEngine;
 use crate::instance::{Call, CallError, CallResult, Data, FmiState, GUID, Instance, Status};
 use crate::resources::parse_resource_location;
 use std::ffi::{CStr, CString, c_char, c_int, c_uint, c_void};
@@ -113,7 +112,7 @@ fn to_cstring(s: &str) -> CString {
 
 /// What an `fmi2Component` points to.
 struct Component {
-    inst: Instance<ShippedEngine>,
+    inst: Instance,
     /// Keeps the strings returned by fmi2GetString alive until the next call.
     strings: Vec<CString>,
     string_scratch: Vec<String>,
@@ -302,7 +301,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             },
         };
         let log_fn = Box::new(move |s: Status, cat: &str, msg: &str| logger.log(s, cat, msg));
-        match Instance::<ShippedEngine>::new(name, res, loggingOn != fmi2False, log_fn) {
+        match Instance::new(name, res, loggingOn != fmi2False, log_fn) {
             Ok(inst) => {
                 inst.log(Status::Ok, "logAll", "fmi2Instantiate: ok");
                 Box::into_raw(Box::new(Component {
@@ -544,7 +543,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
                 *FMUstate = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
             } else {
                 // Reuse a state this instance returned earlier (FMI 2.0.4 §2.1.8).
-                *(*FMUstate as *mut Data<ShippedEngine>) = snap;
+                *(*FMUstate as *mut Data) = snap;
             }
             Ok(())
         })
@@ -558,7 +557,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
             if FMUstate.is_null() {
                 return Err(null_arg("FMUstate"));
             }
-            let s = &*(FMUstate as *const Data<ShippedEngine>);
+            let s = &*(FMUstate as *const Data);
             comp.inst.restore(s);
             Ok(())
         })
@@ -575,7 +574,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
             if FMUstate.is_null() || (*FMUstate).is_null() {
                 return Ok(()); // nothing to free
             }
-            drop(Box::from_raw(*FMUstate as *mut Data<ShippedEngine>));
+            drop(Box::from_raw(*FMUstate as *mut Data));
             *FMUstate = std::ptr::null_mut();
             Ok(())
         })
@@ -596,8 +595,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
             if size.is_null() {
                 return Err(null_arg("size"));
             }
-            let s = &*(FMUstate as *const Data<ShippedEngine>);
-            *size = Instance::<ShippedEngine>::serialize(s).len();
+            let s = &*(FMUstate as *const Data);
+            *size = Instance::serialize(s)?.len();
             Ok(())
         })
     }
@@ -615,8 +614,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
             if FMUstate.is_null() {
                 return Err(null_arg("FMUstate"));
             }
-            let s = &*(FMUstate as *const Data<ShippedEngine>);
-            let bytes = Instance::<ShippedEngine>::serialize(s);
+            let s = &*(FMUstate as *const Data);
+            let bytes = Instance::serialize(s)?;
             if size < bytes.len() {
                 return Err(CallError {
                     status: Status::Error,
@@ -652,7 +651,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             if (*FMUstate).is_null() {
                 *FMUstate = Box::into_raw(Box::new(data)) as fmi2FMUstate;
             } else {
-                *(*FMUstate as *mut Data<ShippedEngine>) = data;
+                *(*FMUstate as *mut Data) = data;
             }
             Ok(())
         })

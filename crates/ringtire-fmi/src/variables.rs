@@ -1,7 +1,8 @@
 //! THE variable table of the RingTire FMU: the only place the FMI interface is written down.
 //!
-//! Standard library only: `build.rs` includes this file with `#[path]` to render and validate
-//! `modelDescription.xml`, and the instance dispatches `fmi2Get*/fmi2Set*` through the same rows.
+//! Standard library and the core's parameter table only: `build.rs` includes this file with
+//! `#[path]` to render and validate `modelDescription.xml`, and the instance dispatches
+//! `fmi2Get*/fmi2Set*` through the same rows.
 //!
 //! Value references are explicit and stable (never renumber a row; add new ones at free numbers).
 //! They are unique per base type *and* across the whole table, so a log line naming a value
@@ -21,6 +22,8 @@
 //!
 //! Units and symbols follow Appl. Sci. 2018, 8, 2064 as corrected in docs/MODEL.md §1
 //! (k in N/m² per unit length, EI in N·m², m_s in kg/m).
+
+use ringtire::params::{SYMBOL_INFO, TireParams};
 
 /// FMI 2.0 base type of a scalar variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -91,6 +94,25 @@ pub enum InputField {
 
 /// Number of [`InputField`]s (index = discriminant).
 pub const N_INPUTS: usize = 13;
+
+impl InputField {
+    /// Every input, in discriminant order.
+    pub const ALL: [InputField; N_INPUTS] = [
+        InputField::HubX,
+        InputField::HubZ,
+        InputField::HubVx,
+        InputField::HubVz,
+        InputField::WheelOmega,
+        InputField::HubFx,
+        InputField::HubFz,
+        InputField::HubMy,
+        InputField::BeltLoadRadial,
+        InputField::BeltLoadTangential,
+        InputField::RoadHeight,
+        InputField::RoadSlope,
+        InputField::InflationPressure,
+    ];
+}
 
 /// One field of the engine's outputs (`ringtire_sim::SlaveOutputs`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -201,317 +223,104 @@ pub const UNITS: &[(&str, [i8; 8])] = &[
     ("N.m/rad", [1, 2, -2, 0, 0, 0, 0, -1]),
 ];
 
-/// Tire parameters, one per `TireParams::SYMBOLS` entry: (paper symbol, value reference, unit,
-/// default = `TireParams::gl073a().get_symbol(..)`, description). Pinned against the core by the
-/// test `tire_param_rows_match_core`. Extension symbols: writing a value different from the
-/// current one enables that extension (see `ringtire::extensions`).
-pub const TIRE_PARAMS: &[(&str, u32, &str, f64, &str)] = &[
-    ("R", 500, "m", 0.65, "belt ring radius R (Table 1)"),
-    (
-        "R_s",
-        501,
-        "m",
-        0.65,
-        "sidewall ring radius R_s (D section 8: default R_s = R)",
-    ),
-    ("b", 502, "m", 0.35, "belt width b (Table 1)"),
-    (
-        "rhoA",
-        503,
-        "kg/m",
-        19.64,
-        "belt mass per unit length rhoA (Table 1)",
-    ),
-    (
-        "m_s",
-        504,
-        "kg/m",
-        10.0,
-        "sidewall mass per unit length m_s (Table 1, erratum E11)",
-    ),
-    (
-        "EI",
-        505,
-        "N.m2",
-        48.67,
-        "belt bending stiffness EI (Table 2, erratum E12)",
-    ),
-    (
-        "EsIs",
-        506,
-        "N.m2",
-        38.479,
-        "sidewall bending stiffness E_sI_s (Table 2)",
-    ),
-    (
-        "EA",
-        507,
-        "N",
-        10000000000.0,
-        "belt extensional stiffness EA (not in the paper, E19)",
-    ),
-    (
-        "EsAs",
-        508,
-        "N",
-        10000000000.0,
-        "sidewall extensional stiffness E_sA_s (not in the paper, E19)",
-    ),
-    (
-        "k_sr1",
-        509,
-        "N/m2",
-        7111000.0,
-        "radial spring belt-sidewall k_sr1 per unit length at p0 (Table 2)",
-    ),
-    (
-        "k_sr2",
-        510,
-        "N/m2",
-        3957000.0,
-        "radial spring sidewall-wheel k_sr2 per unit length at p0 (Table 2)",
-    ),
-    (
-        "k_st1",
-        511,
-        "N/m2",
-        1087000.0,
-        "tangential spring belt-sidewall k_stheta1 at p0 (Table 2)",
-    ),
-    (
-        "k_st2",
-        512,
-        "N/m2",
-        9003000.0,
-        "tangential spring sidewall-wheel k_stheta2 at p0 (Table 2)",
-    ),
-    (
-        "p0",
-        513,
-        "Pa",
-        800000.0,
-        "reference pressure p0 of the pressure law (Eq. 47)",
-    ),
-    (
-        "AA",
-        514,
-        "1",
-        -6.371,
-        "dk_sr1/dp of Eq. 47, N/m2 per Pa (Table 3, erratum E20)",
-    ),
-    (
-        "BB",
-        515,
-        "1",
-        -1.451,
-        "dk_sr2/dp of Eq. 47, N/m2 per Pa (Table 3, E20)",
-    ),
-    (
-        "CC",
-        516,
-        "1",
-        -1.537,
-        "dk_st1/dp of Eq. 47, N/m2 per Pa (Table 3, E20)",
-    ),
-    (
-        "DD",
-        517,
-        "1",
-        -1.244,
-        "dk_st2/dp of Eq. 47, N/m2 per Pa (Table 3, E20)",
-    ),
-    (
-        "m_w",
-        518,
-        "kg",
-        100.0,
-        "wheel (rim) mass m_w (not in the paper, E19)",
-    ),
-    (
-        "I_w",
-        519,
-        "kg.m2",
-        10.0,
-        "wheel polar inertia I_w (not in the paper, E19)",
-    ),
-    (
-        "r_w",
-        520,
-        "m",
-        0.65,
-        "radius at which k_stheta2 acts on the wheel (Eq. 17g: r_w = R_s)",
-    ),
-    (
-        "chi",
-        521,
-        "1",
-        1.0,
-        "pre-stress strain convention chi, 0..1 (D section 1, E7)",
-    ),
-    (
-        "L1",
-        522,
-        "m",
-        0.65,
-        "length element of k_sr1, k_st1 (D section 1, E6)",
-    ),
-    (
-        "L2",
-        523,
-        "m",
-        0.65,
-        "length element of k_sr2, k_st2 (D section 1, E6)",
-    ),
-    (
-        "alpha_R",
-        524,
-        "1/s",
-        0.0,
-        "Rayleigh mass-proportional damping coefficient (setting it selects Rayleigh damping)",
-    ),
-    (
-        "beta_R",
-        525,
-        "s",
-        0.0,
-        "Rayleigh stiffness-proportional damping coefficient (setting it selects Rayleigh damping)",
-    ),
-    (
-        "zeta",
-        526,
-        "1",
-        0.02,
-        "modal damping ratio (setting it selects modal damping)",
-    ),
-    (
-        "AA2",
-        527,
-        "1/Pa",
-        0.0,
-        "quadratic pressure term of k_sr1, N/m2 per Pa2 (extension pressure_nonlinearity)",
-    ),
-    (
-        "BB2",
-        528,
-        "1/Pa",
-        0.0,
-        "quadratic pressure term of k_sr2 (extension pressure_nonlinearity)",
-    ),
-    (
-        "CC2",
-        529,
-        "1/Pa",
-        0.0,
-        "quadratic pressure term of k_st1 (extension pressure_nonlinearity)",
-    ),
-    (
-        "DD2",
-        530,
-        "1/Pa",
-        0.0,
-        "quadratic pressure term of k_st2 (extension pressure_nonlinearity)",
-    ),
-    (
-        "cav_c",
-        531,
-        "m/s",
-        343.0,
-        "cavity speed of sound (extension cavity)",
-    ),
-    (
-        "cav_R",
-        532,
-        "m",
-        0.455,
-        "effective cavity radius (extension cavity)",
-    ),
-    (
-        "cav_m",
-        533,
-        "kg/m",
-        1.0,
-        "cavity modal mass per unit length (extension cavity)",
-    ),
-    (
-        "cav_k",
-        534,
-        "N/m2",
-        20000.0,
-        "belt-cavity coupling per unit length (extension cavity)",
-    ),
-    (
-        "eta_s",
-        535,
-        "1",
-        0.0,
-        "sidewall pre-tension factor, T_s = eta_s p b R_s (extension sidewall_pretension)",
-    ),
-    (
-        "nu_m",
-        536,
-        "kg",
-        0.0,
-        "belt point mass of a nonuniformity (extension nonuniformity)",
-    ),
-    (
-        "nu_angle",
-        537,
-        "rad",
-        0.0,
-        "belt material angle of the nonuniformity (extension nonuniformity)",
-    ),
-    (
-        "nu_k",
-        538,
-        "N/m",
-        0.0,
-        "local radial stiffness of the nonuniformity (extension nonuniformity)",
-    ),
-    (
-        "k_hub",
-        539,
-        "N/m",
-        1000000000000.0,
-        "hub translational stiffness (extension hub_compliance)",
-    ),
-    (
-        "k_hub_rot",
-        540,
-        "N.m/rad",
-        1000000000000.0,
-        "hub rotational stiffness (extension hub_compliance)",
-    ),
-    (
-        "h_sec",
-        541,
-        "m",
-        0.396,
-        "section height (rim seat to tread); a deflection beyond it returns fmi2Warning",
-    ),
-    (
-        "v_rated",
-        542,
-        "m/s",
-        33.333333333333336,
-        "rated speed (120 km/h, speed symbol L); a faster hub or belt returns fmi2Warning",
-    ),
+/// Tire parameters, one per `TireParams::SYMBOLS` entry, in its order: (paper symbol, value
+/// reference). Unit, start value (`TireParams::gl073a()`) and description come from the core's
+/// `ringtire::params::SYMBOL_INFO` ([`tire_param_row`]); the test `tire_param_rows_match_core`
+/// pins the order. Extension symbols: writing a value different from the current one enables
+/// that extension (see `ringtire::extensions`).
+pub const TIRE_PARAMS: &[(&str, u32)] = &[
+    ("R", 500),
+    ("R_s", 501),
+    ("b", 502),
+    ("rhoA", 503),
+    ("m_s", 504),
+    ("EI", 505),
+    ("EsIs", 506),
+    ("EA", 507),
+    ("EsAs", 508),
+    ("k_sr1", 509),
+    ("k_sr2", 510),
+    ("k_st1", 511),
+    ("k_st2", 512),
+    ("p0", 513),
+    ("AA", 514),
+    ("BB", 515),
+    ("CC", 516),
+    ("DD", 517),
+    ("m_w", 518),
+    ("I_w", 519),
+    ("r_w", 520),
+    ("chi", 521),
+    ("L1", 522),
+    ("L2", 523),
+    ("alpha_R", 524),
+    ("beta_R", 525),
+    ("zeta", 526),
+    ("AA2", 527),
+    ("BB2", 528),
+    ("CC2", 529),
+    ("DD2", 530),
+    ("cav_c", 531),
+    ("cav_R", 532),
+    ("cav_m", 533),
+    ("cav_k", 534),
+    ("eta_s", 535),
+    ("nu_m", 536),
+    ("nu_angle", 537),
+    ("nu_k", 538),
+    ("k_hub", 539),
+    ("k_hub_rot", 540),
+    ("h_sec", 541),
+    ("v_rated", 542),
 ];
+
+/// The FMI unit (a name of [`UNITS`]) of a unit as the core's symbol table spells it; `None`
+/// when the table has no unit of that dimension (the build then fails naming the symbol).
+pub fn fmi_unit(core_unit: &str) -> Option<&'static str> {
+    Some(match core_unit {
+        "m" => "m",
+        "kg/m" => "kg/m",
+        "N m^2" => "N.m2",
+        "N" => "N",
+        "N/m^2" => "N/m2",
+        "Pa" => "Pa",
+        // (N/m²)/Pa: a stiffness per unit length per pascal is dimensionless
+        "N/m^2/Pa" | "-" => "1",
+        "N/m^2/Pa^2" => "1/Pa",
+        "kg" => "kg",
+        "kg m^2" => "kg.m2",
+        "1/s" => "1/s",
+        "s" => "s",
+        "m/s" => "m/s",
+        "rad" => "rad",
+        "N/m" => "N/m",
+        "N m/rad" => "N.m/rad",
+        _ => return None,
+    })
+}
+
+/// The row of tire parameter `symbol` at value reference `vr`: unit, start value and
+/// description from the core.
+fn tire_param_row(symbol: &'static str, vr: u32, defaults: &TireParams) -> Var {
+    let info = SYMBOL_INFO.iter().find(|i| i.name == symbol);
+    let (unit, doc) = match info {
+        Some(i) => (fmi_unit(i.unit).unwrap_or(i.unit), i.doc),
+        None => ("", "not in ringtire::params::SYMBOL_INFO"),
+    };
+    let start = defaults.get_symbol(symbol).unwrap_or(f64::NAN);
+    fixed_real(symbol, vr, unit, start, Binding::TireParam(symbol), doc)
+}
 
 /// Smallest fraction of its value at p0 a sidewall spring may fall to inside the valid pressure
 /// range; equal to `ringtire::params::MIN_STIFFNESS_FRACTION` (pinned by a test).
 pub const MIN_STIFFNESS_FRACTION: f64 = 0.1;
 
-/// Valid `inflation_pressure` range [Pa] of the default tire (the [`TIRE_PARAMS`] defaults):
-/// (min, max), max `None` when unbounded. The same computation as the core's
-/// `TireParams::valid_pressure_range` for the linear Eq. 47 (no quadratic term by default),
-/// repeated here because this file is standard-library only; a test pins the two together.
+/// Valid `inflation_pressure` range [Pa] of the default tire (`TireParams::gl073a()`):
+/// (min, max), max `None` when unbounded, for the linear Eq. 47 (no quadratic term by default);
+/// a test pins it to the core's `TireParams::valid_pressure_range`.
 pub fn default_pressure_range() -> (f64, Option<f64>) {
-    let get = |sym: &str| {
-        TIRE_PARAMS
-            .iter()
-            .find(|r| r.0 == sym)
-            .map_or(f64::NAN, |r| r.3)
-    };
+    let defaults = TireParams::gl073a();
+    let get = |sym: &str| defaults.get_symbol(sym).unwrap_or(f64::NAN);
     let p0 = get("p0");
     let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
     for (k, c) in [
@@ -945,8 +754,9 @@ pub fn variables() -> Vec<Var> {
         ),
     ];
     // Tire parameters from the core's symbol table.
-    for &(sym, vr, unit, start, d) in TIRE_PARAMS {
-        v.push(fixed_real(sym, vr, unit, start, Binding::TireParam(sym), d));
+    let defaults = TireParams::gl073a();
+    for &(sym, vr) in TIRE_PARAMS {
+        v.push(tire_param_row(sym, vr, &defaults));
     }
     for i in 0..N_SENSORS {
         v.push(fixed_real(

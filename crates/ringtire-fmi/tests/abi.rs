@@ -326,6 +326,45 @@ fn rollback_and_serialization_continue_bit_identically() {
         fmi2Error
     );
     assert!(g.last_line().contains("bad magic"), "{}", g.last_line());
+    // Another format version (bytes 8..12 of the header) is named, not misread.
+    let mut newer = buf.clone();
+    newer[8] = newer[8].wrapping_add(1);
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(g.c, newer.as_ptr(), n, &mut s3) },
+        fmi2Error
+    );
+    assert!(g.last_line().contains("version"), "{}", g.last_line());
+    // Bytes after the state, and a buffer shorter than the header.
+    let mut longer = buf.clone();
+    longer.push(0);
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(g.c, longer.as_ptr(), n + 1, &mut s3) },
+        fmi2Error
+    );
+    assert!(g.last_line().contains("extended"), "{}", g.last_line());
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(g.c, buf.as_ptr(), 5, &mut s3) },
+        fmi2Error
+    );
+    assert!(g.last_line().contains("header"), "{}", g.last_line());
+    // A correct header and checksum over a payload that is not an FMU state (cut short):
+    // the decoder refuses it rather than reading past the end or panicking.
+    let payload: Vec<u8> = buf[28..n - 40].iter().map(|b| *b as u8).collect();
+    let mut resealed: Vec<u8> = buf[..12].iter().map(|b| *b as u8).collect();
+    resealed.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    resealed.extend_from_slice(&ringtire_sim::fnv1a(&payload).to_le_bytes());
+    resealed.extend_from_slice(&payload);
+    assert_eq!(
+        unsafe {
+            fmi2DeSerializeFMUstate(g.c, resealed.as_ptr() as *const i8, resealed.len(), &mut s3)
+        },
+        fmi2Error
+    );
+    assert!(
+        g.last_line().contains("does not decode"),
+        "{}",
+        g.last_line()
+    );
     assert!(s3.is_null());
     // A too-small buffer is an error, not an overflow.
     assert_eq!(

@@ -105,22 +105,36 @@ fn contract_value_references_are_stable() {
 #[test]
 fn tire_param_rows_match_core() {
     let core = TireParams::gl073a();
-    let ours: Vec<&str> = TIRE_PARAMS.iter().map(|r| r.0).collect();
+    let ours: Vec<&str> = TIRE_PARAMS.iter().map(|&(sym, _)| sym).collect();
     assert_eq!(
         ours,
         TireParams::SYMBOLS,
         "TIRE_PARAMS must list TireParams::SYMBOLS in order"
     );
     let mut bad = Vec::new();
-    for &(sym, _, _, start, _) in TIRE_PARAMS {
-        let v = core.get_symbol(sym).expect("symbol known to the core");
-        if v.to_bits() != start.to_bits() {
-            bad.push(format!("{sym}: table {start:?}, gl073a {v:?}"));
+    for v in variables() {
+        let Binding::TireParam(sym) = v.binding else {
+            continue;
+        };
+        let core_value = core.get_symbol(sym).expect("symbol known to the core");
+        let info = ringtire::params::SYMBOL_INFO
+            .iter()
+            .find(|i| i.name == sym)
+            .expect("symbol in SYMBOL_INFO");
+        match v.start {
+            Start::Real(x) if x.to_bits() == core_value.to_bits() => {}
+            ref s => bad.push(format!("{sym}: start {s:?}, gl073a {core_value:?}")),
+        }
+        if Some(v.unit) != ringtire_fmi::variables::fmi_unit(info.unit) {
+            bad.push(format!("{sym}: unit {}, core {}", v.unit, info.unit));
+        }
+        if v.description != info.doc {
+            bad.push(format!("{sym}: description is not the core's"));
         }
     }
     assert!(
         bad.is_empty(),
-        "update the start values in src/variables.rs: {bad:#?}"
+        "tire parameter rows differ from the core: {bad:#?}"
     );
     // Every row is bound to its own symbol.
     for v in variables() {
@@ -135,9 +149,8 @@ fn tire_param_rows_match_core() {
 #[test]
 fn start_values_match_sim_defaults() {
     let p = TireParams::gl073a();
-    let ours =
-        ringtire_fmi::sim_engine::slave_config(&ringtire_fmi::instance::start_setup(p.clone()))
-            .expect("start values are a valid configuration");
+    let ours = ringtire_fmi::setup::slave_config(&ringtire_fmi::instance::start_setup(p.clone()))
+        .expect("start values are a valid configuration");
     let sim = ringtire_sim::SlaveConfig::default_for(p);
     assert_eq!(ours.harmonics, sim.harmonics);
     assert_eq!(ours.internal_step_s, sim.internal_step_s);
@@ -151,4 +164,18 @@ fn start_values_match_sim_defaults() {
         ringtire_fmi::variables::DEFAULT_PRESSURE,
         TireParams::gl073a().pressure_law.reference_pressure_pa
     );
+}
+
+/// Descriptions cite only what the repository holds (docs/MODEL.md, its errata E1..E22, the
+/// paper's equations): no pointer to an outside derivation document.
+#[test]
+fn descriptions_point_inside_the_repository() {
+    for v in variables() {
+        assert!(
+            !v.description.contains("D section"),
+            "{}: {}",
+            v.name,
+            v.description
+        );
+    }
 }

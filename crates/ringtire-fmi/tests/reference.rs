@@ -8,7 +8,7 @@
 
 use ringtire::params::TireParams;
 use ringtire_fmi::instance::start_setup;
-use ringtire_fmi::sim_engine::slave_config;
+use ringtire_fmi::setup::slave_config;
 use ringtire_fmi::variables::DEFAULT_PRESSURE;
 use ringtire_sim::{Kernels, SlaveInputs, SlaveOutputs, TireSlave};
 use std::path::PathBuf;

@@ -7,7 +7,7 @@
 use ringtire::params::TireParams;
 use ringtire_fmi::ffi::*;
 use ringtire_fmi::instance::start_setup;
-use ringtire_fmi::sim_engine::slave_config;
+use ringtire_fmi::setup::slave_config;
 use std::ffi::CString;
 use std::time::Instant;
 
