@@ -119,68 +119,66 @@ pub struct SensorOutputs {
     pub side_ut_m: f64,
 }
 
-/// The hub part of [`SlaveOutputs`] (same fields, same meaning), see
-/// [`TireSlave::hub_outputs`](super::TireSlave::hub_outputs).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct HubOutputs {
-    /// [`SlaveOutputs::fx_hub_n`] (N).
-    pub fx_hub_n: f64,
-    /// [`SlaveOutputs::fz_hub_n`] (N).
-    pub fz_hub_n: f64,
-    /// [`SlaveOutputs::my_hub_nm`] (N·m).
-    pub my_hub_nm: f64,
-    /// [`SlaveOutputs::hub_x_m`] (m).
-    pub hub_x_m: f64,
-    /// [`SlaveOutputs::hub_z_m`] (m).
-    pub hub_z_m: f64,
-    /// [`SlaveOutputs::hub_vx_mps`] (m/s).
-    pub hub_vx_mps: f64,
-    /// [`SlaveOutputs::hub_vz_mps`] (m/s).
-    pub hub_vz_mps: f64,
-    /// [`SlaveOutputs::deflection_m`] (m).
-    pub deflection_m: f64,
+/// Declares a struct whose first fields are the hub outputs (written down once here, shared by
+/// [`HubOutputs`] and [`SlaveOutputs`]), followed by the fields given.
+macro_rules! with_hub_fields {
+    ($(#[$meta:meta])* pub struct $name:ident { $($(#[$fmeta:meta])* pub $field:ident: $ty:ty,)* }) => {
+        $(#[$meta])*
+        pub struct $name {
+            /// Force of the tyre on the wheel centre along X (N).
+            pub fx_hub_n: f64,
+            /// Force of the tyre on the wheel centre along Z (N); > 0 under static load.
+            pub fz_hub_n: f64,
+            /// Moment of the tyre on the wheel about +Y (N·m).
+            pub my_hub_nm: f64,
+            /// Wheel-centre X (m).
+            pub hub_x_m: f64,
+            /// Wheel-centre Z (m).
+            pub hub_z_m: f64,
+            /// Wheel-centre X speed (m/s).
+            pub hub_vx_mps: f64,
+            /// Wheel-centre Z speed (m/s).
+            pub hub_vz_mps: f64,
+            /// Tyre deflection: road height under the centre minus hub z (m).
+            pub deflection_m: f64,
+            $($(#[$fmeta])* pub $field: $ty,)*
+        }
+    };
 }
 
-/// Outputs at the end of the last step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SlaveOutputs {
-    /// Force of the tyre on the wheel centre along X (N).
-    pub fx_hub_n: f64,
-    /// Force of the tyre on the wheel centre along Z (N); > 0 under static load.
-    pub fz_hub_n: f64,
-    /// Moment of the tyre on the wheel about +Y (N·m).
-    pub my_hub_nm: f64,
-    /// Wheel-centre X (m).
-    pub hub_x_m: f64,
-    /// Wheel-centre Z (m).
-    pub hub_z_m: f64,
-    /// Wheel-centre X speed (m/s).
-    pub hub_vx_mps: f64,
-    /// Wheel-centre Z speed (m/s).
-    pub hub_vz_mps: f64,
-    /// Contact patch length along the belt (m), edges interpolated between stations.
-    pub contact_length_m: f64,
-    /// Pressure centroid X of the patch, forward of the wheel centre (m).
-    pub contact_center_m: f64,
-    /// Tyre deflection: road height under the centre minus hub z (m).
-    pub deflection_m: f64,
-    /// Ring kinetic + elastic energy (fixed-frame Hamiltonian ½q̇ᵀMq̇ + ½qᵀK̃q) + tread energy
-    /// (radial ½k_t δ² and shear ½f²/c_px) (J).
-    pub total_energy_j: f64,
-    /// Effective rolling radius r_e (m): the ratio hub_vx / wheel_omega at which Fx = 0 for the
-    /// current load and speed, from the tread kinematics of the steady brush patch (the belt
-    /// surface speed at the contact stations, weighted by how long the slip there acts on the
-    /// patch, [`crate::tread`]); the belt radius R without contact.
-    pub effective_rolling_radius_m: f64,
-    /// Longitudinal slip κ = (ω r_e − v)/|v| (-), ω the wheel spin input, v = hub_vx; drive
-    /// positive; |v| below [`SLIP_MIN_SPEED_MPS`] counts as that speed (standstill: κ = ω r_e/v_min).
-    pub longitudinal_slip: f64,
-    /// Contact point: pressure centroid of the road points under the contact stations, X forward
-    /// of and Z relative to the wheel centre, fixed frame (m); both 0 without contact.
-    pub contact_point_x_m: f64,
-    pub contact_point_z_m: f64,
-    /// The 16 sensors.
-    pub sensors: [SensorOutputs; 16],
+with_hub_fields! {
+    /// The hub part of [`SlaveOutputs`] (same fields, same meaning), see
+    /// [`TireSlave::hub_outputs`](super::TireSlave::hub_outputs).
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    pub struct HubOutputs {}
+}
+
+with_hub_fields! {
+    /// Outputs at the end of the last step.
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    pub struct SlaveOutputs {
+        /// Contact patch length along the belt (m), edges interpolated between stations.
+        pub contact_length_m: f64,
+        /// Pressure centroid X of the patch, forward of the wheel centre (m).
+        pub contact_center_m: f64,
+        /// Ring kinetic + elastic energy (fixed-frame Hamiltonian ½q̇ᵀMq̇ + ½qᵀK̃q) + tread energy
+        /// (radial ½k_t δ² and shear ½f²/c_px) (J).
+        pub total_energy_j: f64,
+        /// Effective rolling radius r_e (m): the ratio hub_vx / wheel_omega at which Fx = 0 for the
+        /// current load and speed, from the tread kinematics of the steady brush patch (the belt
+        /// surface speed at the contact stations, weighted by how long the slip there acts on the
+        /// patch, [`crate::tread`]); the belt radius R without contact.
+        pub effective_rolling_radius_m: f64,
+        /// Longitudinal slip κ = (ω r_e − v)/|v| (-), ω the wheel spin input, v = hub_vx; drive
+        /// positive; |v| below [`SLIP_MIN_SPEED_MPS`] counts as that speed (standstill: κ = ω r_e/v_min).
+        pub longitudinal_slip: f64,
+        /// Contact point: pressure centroid of the road points under the contact stations, X forward
+        /// of and Z relative to the wheel centre, fixed frame (m); both 0 without contact.
+        pub contact_point_x_m: f64,
+        pub contact_point_z_m: f64,
+        /// The 16 sensors.
+        pub sensors: [SensorOutputs; 16],
+    }
 }
 
 impl SlaveOutputs {
