@@ -77,7 +77,8 @@
 //! - `contact_pass`: the station law at the contact stations and its projection;
 //! - `outputs`: hub outputs and the deferred detail outputs;
 //! - `coupling`: the hub's first-order hold, the step-mean hub forces, the runaway check;
-//! - `state`: `serialize_state` / `deserialize_state`;
+//! - `state`: [`EngineState`], `serialize_state` / `deserialize_state` and the sealed format
+//!   ([`write_sealed`], [`read_sealed`]) the FMU state uses too;
 //! - `reference`: the RK4 reference step.
 
 mod assembly;
@@ -95,6 +96,7 @@ pub use io::{
     BlockMatrices, HubCoupling, HubOutputs, SLIP_MIN_SPEED_MPS, SensorOutputs, SlaveConfig,
     SlaveInputs, SlaveOutputs,
 };
+pub use state::{EngineState, fnv1a, read_sealed, write_sealed};
 
 use crate::error::SimError;
 use crate::expm::ExpmScratch;
@@ -378,17 +380,7 @@ impl TireSlave {
     /// from the wheel rows of harmonics 0 and 1, no contact evaluation); equal to the same
     /// fields of [`TireSlave::outputs`].
     pub fn hub_outputs(&self) -> HubOutputs {
-        let o = &self.outputs;
-        HubOutputs {
-            fx_hub_n: o.fx_hub_n,
-            fz_hub_n: o.fz_hub_n,
-            my_hub_nm: o.my_hub_nm,
-            hub_x_m: o.hub_x_m,
-            hub_z_m: o.hub_z_m,
-            hub_vx_mps: o.hub_vx_mps,
-            hub_vz_mps: o.hub_vz_mps,
-            deflection_m: o.deflection_m,
-        }
+        self.outputs.hub()
     }
 
     /// Simulated time (s).
