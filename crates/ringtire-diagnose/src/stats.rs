@@ -1,145 +1,69 @@
 //! Distribution tails for the significance tests: χ² (likelihood ratio with known noise) and
-//! F (nested least squares with estimated noise). Regularised incomplete gamma and beta by the
-//! standard series / Lentz continued fractions (Numerical Recipes §6.2, §6.4).
+//! F (nested least squares with estimated noise), from `statrs`'s regularised incomplete gamma
+//! and beta functions; the edge cases the diagnosis can meet are decided here, before them.
 
-fn ln_gamma(x: f64) -> f64 {
-    // Lanczos, g = 7, n = 9; |rel err| < 1e-14 for x > 0.
-    const C: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    if x < 0.5 {
-        let pi = std::f64::consts::PI;
-        return (pi / (pi * x).sin()).ln() - ln_gamma(1.0 - x);
-    }
-    let x = x - 1.0;
-    let mut a = C[0];
-    let t = x + 7.5;
-    for (i, c) in C.iter().enumerate().skip(1) {
-        a += c / (x + i as f64);
-    }
-    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+use statrs::function::{beta::checked_beta_reg, gamma::checked_gamma_ur};
+
+/// A degree-of-freedom count a distribution is defined for: finite and > 0.
+fn valid_dof(k: f64) -> bool {
+    k > 0.0 && k.is_finite()
 }
 
-/// Upper regularised incomplete gamma Q(a, x).
-fn gamma_q(a: f64, x: f64) -> f64 {
-    if x <= 0.0 {
+/// P(χ²_k > x). 1 for x ≤ 0, 0 for x = ∞, NaN when x or k is NaN or k is not a finite
+/// positive number (no distribution to take a tail of).
+pub fn chi2_sf(x: f64, k: f64) -> f64 {
+    if x.is_nan() {
+        return f64::NAN;
+    }
+    if 0.5 * x <= 0.0 {
         return 1.0;
     }
-    let gln = ln_gamma(a);
-    if x < a + 1.0 {
-        let (mut sum, mut del, mut ap) = (1.0 / a, 1.0 / a, a);
-        for _ in 0..1000 {
-            ap += 1.0;
-            del *= x / ap;
-            sum += del;
-            if del.abs() < sum.abs() * 1e-15 {
-                break;
-            }
-        }
-        1.0 - sum * (-x + a * x.ln() - gln).exp()
-    } else {
-        let tiny = 1e-300;
-        let mut b = x + 1.0 - a;
-        let mut c = 1.0 / tiny;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..1000 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
-            if d.abs() < tiny {
-                d = tiny;
-            }
-            c = b + an / c;
-            if c.abs() < tiny {
-                c = tiny;
-            }
-            d = 1.0 / d;
-            let del = d * c;
-            h *= del;
-            if (del - 1.0).abs() < 1e-15 {
-                break;
-            }
-        }
-        (-x + a * x.ln() - gln).exp() * h
+    if !valid_dof(k) {
+        return f64::NAN;
     }
-}
-
-/// P(χ²_k > x).
-pub fn chi2_sf(x: f64, k: f64) -> f64 {
-    gamma_q(0.5 * k, 0.5 * x).clamp(0.0, 1.0)
-}
-
-fn beta_cf(a: f64, b: f64, x: f64) -> f64 {
-    let tiny = 1e-300;
-    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
-    let mut c = 1.0;
-    let mut d = 1.0 - qab * x / qap;
-    if d.abs() < tiny {
-        d = tiny;
-    }
-    d = 1.0 / d;
-    let mut h = d;
-    for m in 1..1000 {
-        let m = m as f64;
-        let m2 = 2.0 * m;
-        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1.0 + aa * d;
-        d = if d.abs() < tiny { tiny } else { d };
-        c = 1.0 + aa / c;
-        c = if c.abs() < tiny { tiny } else { c };
-        d = 1.0 / d;
-        h *= d * c;
-        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1.0 + aa * d;
-        d = if d.abs() < tiny { tiny } else { d };
-        c = 1.0 + aa / c;
-        c = if c.abs() < tiny { tiny } else { c };
-        d = 1.0 / d;
-        let del = d * c;
-        h *= del;
-        if (del - 1.0).abs() < 1e-15 {
-            break;
-        }
-    }
-    h
-}
-
-/// Regularised incomplete beta I_x(a, b).
-fn beta_i(a: f64, b: f64, x: f64) -> f64 {
-    if x <= 0.0 {
+    if x == f64::INFINITY {
         return 0.0;
     }
-    if x >= 1.0 {
-        return 1.0;
-    }
-    let bt = (ln_gamma(a + b) - ln_gamma(a) - ln_gamma(b) + a * x.ln() + b * (1.0 - x).ln()).exp();
-    if x < (a + 1.0) / (a + b + 2.0) {
-        bt * beta_cf(a, b, x) / a
-    } else {
-        1.0 - bt * beta_cf(b, a, 1.0 - x) / b
-    }
+    // Q(k/2, x/2); both arguments are finite and > 0 here, the only domain error it reports.
+    checked_gamma_ur(0.5 * k, 0.5 * x).map_or(f64::NAN, |q| q.clamp(0.0, 1.0))
 }
 
-/// P(F_{d1,d2} > f).
+/// P(F_{d1,d2} > f) = I_{d2/(d2 + d1 f)}(d2/2, d1/2). 1 for f ≤ 0, 0 for f = ∞, NaN when an
+/// argument is NaN or a dof is not a finite positive number.
 pub fn f_sf(f: f64, d1: f64, d2: f64) -> f64 {
+    if f.is_nan() {
+        return f64::NAN;
+    }
     if f <= 0.0 {
         return 1.0;
     }
-    beta_i(0.5 * d2, 0.5 * d1, d2 / (d2 + d1 * f)).clamp(0.0, 1.0)
+    if !valid_dof(d1) || !valid_dof(d2) {
+        return f64::NAN;
+    }
+    if f == f64::INFINITY {
+        return 0.0;
+    }
+    let x = (d2 / (d2 + d1 * f)).clamp(0.0, 1.0);
+    checked_beta_reg(0.5 * d2, 0.5 * d1, x).map_or(f64::NAN, |p| p.clamp(0.0, 1.0))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The x at which a decreasing tail `sf` equals `alpha`, by bisection on [0, hi].
+    fn critical_value(sf: impl Fn(f64) -> f64, alpha: f64, hi: f64) -> f64 {
+        let (mut lo, mut hi) = (0.0, hi);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if sf(mid) > alpha {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
 
     /// Reference values from standard tables (scipy.stats): χ²_1 at 3.841 → 0.05, χ²_4 at 13.277 → 0.01,
     /// F(2, 20) at 3.493 → 0.05, F(4, 60) at 3.649 → 0.01. Tolerance 2e-4 absolute (table rounding).
@@ -150,6 +74,87 @@ mod tests {
         assert!((f_sf(3.493, 2.0, 20.0) - 0.05).abs() < 2e-4);
         assert!((f_sf(3.649, 4.0, 60.0) - 0.01).abs() < 2e-4);
         assert!((chi2_sf(0.0, 3.0) - 1.0).abs() < 1e-12);
+    }
+
+    /// Upper critical values of the printed χ² table (α = 0.05: k = 1, 5, 10 → 3.841, 11.070,
+    /// 18.307; α = 0.01: k = 4 → 13.277). The table rounds to three decimals, so the exact
+    /// quantile lies within half a unit of the last printed digit, 5e-4.
+    #[test]
+    fn chi2_critical_values_match_the_printed_table() {
+        for (alpha, k, table) in [
+            (0.05, 1.0, 3.841),
+            (0.05, 5.0, 11.070),
+            (0.05, 10.0, 18.307),
+            (0.01, 4.0, 13.277),
+        ] {
+            let q = critical_value(|x| chi2_sf(x, k), alpha, 100.0);
+            assert!(
+                (q - table).abs() <= 5e-4,
+                "chi2({alpha}; {k}) = {q}, table {table}"
+            );
+        }
+    }
+
+    /// Upper critical values of the printed F tables (α = 0.05: F(3, 20) = 3.10, F(2, 20) =
+    /// 3.49; α = 0.01: F(4, 60) = 3.65), printed to two decimals: half a unit is 5e-3.
+    #[test]
+    fn f_critical_values_match_the_printed_table() {
+        for (alpha, d1, d2, table) in [
+            (0.05, 3.0, 20.0, 3.10),
+            (0.05, 2.0, 20.0, 3.49),
+            (0.01, 4.0, 60.0, 3.65),
+        ] {
+            let q = critical_value(|f| f_sf(f, d1, d2), alpha, 100.0);
+            assert!(
+                (q - table).abs() <= 5e-3,
+                "F({alpha}; {d1}, {d2}) = {q}, table {table}"
+            );
+        }
+    }
+
+    /// Closed forms: χ²_2 has sf e^{−x/2}; F(2, 2) has sf 1/(1 + f). Both are evaluated by
+    /// continued fractions, converged to ~1e-15 relative, so 1e-12 leaves room for rounding.
+    #[test]
+    fn tails_match_closed_forms() {
+        for x in [0.01_f64, 0.5, 1.0, 3.0, 10.0, 40.0] {
+            let exact = (-0.5 * x).exp();
+            assert!(
+                (chi2_sf(x, 2.0) - exact).abs() <= 1e-12 * exact,
+                "chi2_2({x})"
+            );
+            let exact = 1.0 / (1.0 + x);
+            assert!(
+                (f_sf(x, 2.0, 2.0) - exact).abs() <= 1e-12 * exact,
+                "F_22({x})"
+            );
+        }
+    }
+
+    /// What the diagnosis relies on at the edges: no evidence at a zero statistic, full evidence
+    /// at an infinite one, NaN (never a number that looks like a verdict) for NaN or a dof that
+    /// defines no distribution, and a finite tail for a tiny dof.
+    #[test]
+    fn edges() {
+        assert_eq!(chi2_sf(0.0, 3.0), 1.0);
+        assert_eq!(chi2_sf(-1.0, 3.0), 1.0);
+        assert_eq!(chi2_sf(f64::INFINITY, 3.0), 0.0);
+        assert!(chi2_sf(f64::NAN, 3.0).is_nan());
+        assert!(chi2_sf(1.0, f64::NAN).is_nan());
+        assert!(chi2_sf(1.0, 0.0).is_nan());
+        assert!(chi2_sf(1.0, f64::INFINITY).is_nan());
+        assert_eq!(f_sf(0.0, 2.0, 5.0), 1.0);
+        assert_eq!(f_sf(-3.0, 2.0, 5.0), 1.0);
+        assert_eq!(f_sf(f64::INFINITY, 2.0, 5.0), 0.0);
+        assert!(f_sf(f64::NAN, 2.0, 5.0).is_nan());
+        assert!(f_sf(1.0, 0.0, 5.0).is_nan());
+        assert!(f_sf(1.0, 2.0, f64::NAN).is_nan());
+        // χ² with k → 0 puts its mass at 0: the tail beyond a fixed x vanishes like k.
+        let tiny = chi2_sf(3.841, 1e-12);
+        assert!(tiny > 0.0 && tiny < 1e-12, "{tiny}");
+        // Subnormal statistics stay in the domain (x/2 would underflow to 0).
+        assert_eq!(chi2_sf(f64::MIN_POSITIVE * f64::EPSILON, 1.0), 1.0);
+        let p = f_sf(1e-300, 1.0, 1.0);
+        assert!(p > 0.999 && p <= 1.0, "{p}");
     }
 }
 
