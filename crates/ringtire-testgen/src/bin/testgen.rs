@@ -6,63 +6,68 @@
 //! sidewall_pretension> --seed <u64> --out <dir> [--frf]`, or `testgen --tires <dir>` to write
 //! the generator's tyres as core parameter files (`<dir>/<file stem>.toml`).
 
+use clap::Parser;
 use ringtire_testgen::frf::{hammer_test, to_uff58};
 use ringtire_testgen::{CaseOptions, Cause, generate};
+use std::path::{Path, PathBuf};
+
+#[derive(Parser)]
+#[command(
+    name = "testgen",
+    about = "Writes one generated case (modal table, nominal parameters, hidden truth, optional FRFs), or the generator's tyres"
+)]
+struct Cli {
+    /// The hidden effect: none, cavity, hub_compliance, nonuniformity, pressure_nonlinearity,
+    /// sidewall_pretension.
+    #[arg(long, value_parser = parse_cause, required_unless_present = "tires")]
+    cause: Option<Cause>,
+    /// Seed of the case's tyre, effect sizes and noise.
+    #[arg(long, required_unless_present = "tires")]
+    seed: Option<u64>,
+    /// Directory the case is written to.
+    #[arg(long, required_unless_present = "tires")]
+    out: Option<PathBuf>,
+    /// Also write `hammer.uff`.
+    #[arg(long)]
+    frf: bool,
+    /// Write the generator's tyres as core parameter files into this directory instead.
+    #[arg(long)]
+    tires: Option<PathBuf>,
+}
+
+fn parse_cause(name: &str) -> Result<Cause, String> {
+    std::iter::once(Cause::Null)
+        .chain(Cause::EFFECTS)
+        .find(|c| c.name() == name)
+        .ok_or(format!("unknown cause '{name}'"))
+}
 
 fn main() {
-    if let Err(e) = run() {
+    if let Err(e) = run(&Cli::parse()) {
         eprintln!("error: {e}");
         std::process::exit(1);
     }
 }
 
-fn run() -> Result<(), String> {
-    let mut cause = None;
-    let mut seed = None;
-    let mut out = None;
-    let mut frf = false;
-    let mut tires = None;
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value"));
-        match a.as_str() {
-            "--cause" => {
-                let v = value("--cause")?;
-                cause = Some(
-                    std::iter::once(Cause::Null)
-                        .chain(Cause::EFFECTS)
-                        .find(|c| c.name() == v)
-                        .ok_or(format!("--cause: unknown cause '{v}'"))?,
-                );
-            }
-            "--seed" => {
-                let v = value("--seed")?;
-                seed = Some(
-                    v.parse::<u64>()
-                        .map_err(|_| format!("--seed: '{v}' is not an integer"))?,
-                );
-            }
-            "--out" => out = Some(std::path::PathBuf::from(value("--out")?)),
-            "--frf" => frf = true,
-            "--tires" => tires = Some(std::path::PathBuf::from(value("--tires")?)),
-            other => return Err(format!("unknown option '{other}'")),
-        }
+fn write_tires(dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for t in ringtire_testgen::TireSpec::all() {
+        let p = dir.join(format!("{}.toml", t.file_stem()));
+        std::fs::write(&p, t.to_core_toml()).map_err(|e| format!("{}: {e}", p.display()))?;
     }
-    if let Some(dir) = tires {
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        for t in ringtire_testgen::TireSpec::all() {
-            let p = dir.join(format!("{}.toml", t.file_stem()));
-            std::fs::write(&p, t.to_core_toml()).map_err(|e| format!("{}: {e}", p.display()))?;
-        }
-        return Ok(());
+    Ok(())
+}
+
+fn run(cli: &Cli) -> Result<(), String> {
+    if let Some(dir) = &cli.tires {
+        return write_tires(dir);
     }
-    let (cause, seed, out) = (
-        cause.ok_or("--cause is required")?,
-        seed.ok_or("--seed is required")?,
-        out.ok_or("--out is required")?,
-    );
+    let (Some(cause), Some(seed), Some(out)) = (cli.cause, cli.seed, &cli.out) else {
+        return Err("--cause, --seed and --out are required without --tires".into());
+    };
+    let frf = cli.frf;
     let case = generate(seed, cause, &CaseOptions::default());
-    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let write = |name: &str, text: &str| {
         let p = out.join(name);
         std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))
