@@ -87,6 +87,41 @@ fn yes() -> bool {
     true
 }
 
+impl OrderPoles {
+    /// The failed order n: its least squares or root finding broke down.
+    pub(crate) fn failed(order: usize) -> Self {
+        Self {
+            order,
+            poles: vec![],
+            converged: false,
+        }
+    }
+
+    /// Order n from the discrete-time roots z of its denominator (None: failed), mapped to
+    /// continuous poles by `to_s` and kept by [`filter_poles`] within the band up to `f_upper`.
+    pub(crate) fn from_roots(
+        order: usize,
+        roots: Option<Vec<Complex64>>,
+        to_s: impl Fn(Complex64) -> Complex64,
+        opts: &LsceOptions,
+        f_upper: f64,
+    ) -> Self {
+        let Some(z) = roots else {
+            return Self::failed(order);
+        };
+        Self {
+            order,
+            poles: filter_poles(
+                z.into_iter().map(to_s),
+                opts.f_lower,
+                f_upper,
+                opts.max_damping,
+            ),
+            converged: true,
+        }
+    }
+}
+
 /// Options of [`lsce_poles`] and [`crate::lscf::lscf_poles`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LsceOptions {
@@ -358,20 +393,7 @@ pub fn lsce_poles(irf: &Irf, opts: &LsceOptions) -> Result<Vec<OrderPoles>, Iden
             let g = DMatrix::from_fn(nq, nq, |i, j| lags.gram(i, j, rows));
             let b = DVector::from_fn(nq, |i, _| -lags.gram(i, nq, rows));
             let roots = solve_spd(g, &b).and_then(|beta| monic_roots(beta.as_slice()));
-            let converged = roots.is_some();
-            let poles = roots.map_or_else(Vec::new, |z| {
-                filter_poles(
-                    z.into_iter().map(|z| z.ln() / irf.dt),
-                    opts.f_lower,
-                    f_upper,
-                    opts.max_damping,
-                )
-            });
-            OrderPoles {
-                order: n,
-                poles,
-                converged,
-            }
+            OrderPoles::from_roots(n, roots, |z| z.ln() / irf.dt, opts, f_upper)
         })
         .collect();
     Ok(res)

@@ -11,9 +11,7 @@
 
 use crate::error::IdentError;
 use crate::frf::FrfSet;
-use crate::lsce::{
-    LsceOptions, OrderPoles, bounded_eigenvalues, filter_poles, monic_roots, solve_spd,
-};
+use crate::lsce::{LsceOptions, OrderPoles, bounded_eigenvalues, monic_roots, solve_spd};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -127,11 +125,7 @@ pub fn lscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, I
             let m = 2 * n + 1;
             let rm = DMatrix::from_fn(m, m, |i, j| r[i.abs_diff(j)]);
             let Some(ch) = rm.cholesky() else {
-                return OrderPoles {
-                    order: n,
-                    poles: vec![],
-                    converged: false,
-                };
+                return OrderPoles::failed(n);
             };
             let mut mm = DMatrix::from_fn(m, m, |i, j| tsum[i.abs_diff(j)]);
             for (s, _) in &per_channel {
@@ -150,20 +144,7 @@ pub fn lscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, I
             let a = mm.view((0, 0), (m - 1, m - 1)).into_owned();
             let b = DVector::from_fn(m - 1, |i, _| -mm[(i, m - 1)]);
             let roots = solve_spd(a, &b).and_then(|alpha| monic_roots(alpha.as_slice()));
-            let converged = roots.is_some();
-            let poles = roots.map_or_else(Vec::new, |z| {
-                filter_poles(
-                    z.into_iter().map(|z| -z.ln() / dt),
-                    opts.f_lower,
-                    f_upper,
-                    opts.max_damping,
-                )
-            });
-            OrderPoles {
-                order: n,
-                poles,
-                converged,
-            }
+            OrderPoles::from_roots(n, roots, |z| -z.ln() / dt, opts, f_upper)
         })
         .collect();
     Ok(out)
@@ -177,8 +158,29 @@ pub fn lscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, I
 /// matrix, so a double mode (two references) appears as two poles. Channels are grouped by
 /// response point; every response point needs an FRF for every reference.
 pub fn plscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, IdentError> {
-    use crate::frf::Point;
     set.validate().map_err(IdentError::Input)?;
+    let (ni, groups) = reference_groups(set)?;
+    let grid = LagGrid::new(set, opts)?;
+    let sums: Vec<OutSums> = groups
+        .par_iter()
+        .map(|g| output_lag_sums(set, &grid, g))
+        .collect();
+    let f_upper = opts.f_upper.unwrap_or(grid.fmax);
+    let orders: Vec<usize> = (opts.min_order.max(1)..=grid.nmax).collect();
+    Ok(orders
+        .par_iter()
+        .map(|&n| {
+            let roots = plscf_denominator(&grid, &sums, ni, n)
+                .and_then(|alpha| bounded_eigenvalues(&block_companion(&alpha, ni, n)));
+            OrderPoles::from_roots(n, roots, |z| -z.ln() / grid.dt, opts, f_upper)
+        })
+        .collect())
+}
+
+/// The number of references N_i and, per response point o, the channel index of each
+/// reference a (`groups[o][a]`); an error when a response point lacks a reference.
+fn reference_groups(set: &FrfSet) -> Result<(usize, Vec<Vec<usize>>), IdentError> {
+    use crate::frf::Point;
     let same = |a: &Point, b: &Point| {
         a.ring == b.ring && a.direction == b.direction && (a.angle_deg - b.angle_deg).abs() < 1e-9
     };
@@ -193,7 +195,6 @@ pub fn plscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, 
         }
     }
     let ni = refs.len();
-    // groups[o][a] = channel index of response o, reference a
     let mut groups = vec![vec![usize::MAX; ni]; outs.len()];
     for (ci, c) in set.channels.iter().enumerate() {
         let o = outs.iter().position(|r| same(r, &c.response)).unwrap_or(0);
@@ -206,121 +207,97 @@ pub fn plscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, 
             outs[o]
         )));
     }
-    let LagGrid {
-        fmax,
-        dt,
-        lines,
-        nmax,
-        dmax,
-        omega,
-        r,
-    } = LagGrid::new(set, opts)?;
-    // Per output: s[a][d+dmax] = −Re Σ H_a Ω^d; t[a][b][d+dmax] = Re Σ conj(H_a) H_b Ω^d.
-    type OutSums = (Vec<Vec<f64>>, Vec<Vec<Vec<f64>>>);
-    let sums: Vec<OutSums> = groups
-        .par_iter()
-        .map(|g| {
-            let mut s = vec![vec![0.0; 2 * dmax + 1]; ni];
-            let mut t = vec![vec![vec![0.0; 2 * dmax + 1]; ni]; ni];
-            for (li, &k) in lines.iter().enumerate() {
-                let om = omega[li];
-                let h: Vec<Complex64> = g.iter().map(|&c| set.data[c][k]).collect();
-                let mut pw = Complex64::new(1.0, 0.0);
-                for d in 0..=dmax {
-                    let pc = pw.conj();
-                    for a in 0..ni {
-                        s[a][dmax + d] -= (h[a] * pw).re;
-                        if d > 0 {
-                            s[a][dmax - d] -= (h[a] * pc).re;
-                        }
-                        for b in 0..ni {
-                            let x = h[a].conj() * h[b];
-                            t[a][b][dmax + d] += (x * pw).re;
-                            if d > 0 {
-                                t[a][b][dmax - d] += (x * pc).re;
-                            }
-                        }
-                    }
-                    pw *= om;
+    Ok((ni, groups))
+}
+
+/// Lag sums of one response point: s[a][d+dmax] = −Re Σ H_a Ω^d;
+/// t[a][b][d+dmax] = Re Σ conj(H_a) H_b Ω^d, d in −dmax..=dmax.
+type OutSums = (Vec<Vec<f64>>, Vec<Vec<Vec<f64>>>);
+
+/// [`OutSums`] of the response point whose channels per reference are `group`.
+fn output_lag_sums(set: &FrfSet, grid: &LagGrid, group: &[usize]) -> OutSums {
+    let (ni, dmax) = (group.len(), grid.dmax);
+    let mut s = vec![vec![0.0; 2 * dmax + 1]; ni];
+    let mut t = vec![vec![vec![0.0; 2 * dmax + 1]; ni]; ni];
+    for (li, &k) in grid.lines.iter().enumerate() {
+        let om = grid.omega[li];
+        let h: Vec<Complex64> = group.iter().map(|&c| set.data[c][k]).collect();
+        let mut pw = Complex64::new(1.0, 0.0);
+        for d in 0..=dmax {
+            let pc = pw.conj();
+            for a in 0..ni {
+                s[a][dmax + d] -= (h[a] * pw).re;
+                if d > 0 {
+                    s[a][dmax - d] -= (h[a] * pc).re;
                 }
-            }
-            (s, t)
-        })
-        .collect();
-    let f_upper = opts.f_upper.unwrap_or(fmax);
-    let orders: Vec<usize> = (opts.min_order.max(1)..=nmax).collect();
-    let out: Vec<OrderPoles> = orders
-        .par_iter()
-        .map(|&n| {
-            let m = n + 1; // polynomial degree n in the matrix case (n·N_i poles)
-            let rm = DMatrix::from_fn(m, m, |i, j| r[i.abs_diff(j)]);
-            let Some(ch) = rm.cholesky() else {
-                return OrderPoles {
-                    order: n,
-                    poles: vec![],
-                    converged: false,
-                };
-            };
-            let sz = m * ni;
-            let idx = |i: usize, j: usize| -> usize {
-                if j >= i {
-                    dmax + (j - i)
-                } else {
-                    dmax - (i - j)
-                }
-            };
-            let mut mm = DMatrix::<f64>::zeros(sz, sz);
-            for (s, t) in &sums {
-                // column (j, b) ordering: j * ni + b
-                let sc = DMatrix::from_fn(m, sz, |i, col| s[col % ni][idx(i, col / ni)]);
-                let tc = DMatrix::from_fn(sz, sz, |row, col| {
-                    t[row % ni][col % ni][idx(row / ni, col / ni)]
-                });
-                let mut x = sc;
-                ch.l().solve_lower_triangular_mut(&mut x);
-                mm += tc - x.transpose() * x;
-            }
-            // Unknown α = [α_0; …; α_{n−1}] (N_i-row blocks), α_n = I.
-            let k = n * ni;
-            let a = mm.view((0, 0), (k, k)).into_owned();
-            let b = -mm.view((0, k), (k, ni)).into_owned();
-            let Some(chm) = a.clone().cholesky() else {
-                return OrderPoles {
-                    order: n,
-                    poles: vec![],
-                    converged: false,
-                };
-            };
-            let alpha = chm.solve(&b);
-            // Block companion: top block row [−α_{n−1}ᵀ … −α_0ᵀ], identity sub-diagonal.
-            let mut comp = DMatrix::<f64>::zeros(k, k);
-            for jb in 0..n {
-                let src = n - 1 - jb; // α_src
-                for p in 0..ni {
-                    for q in 0..ni {
-                        comp[(p, jb * ni + q)] = -alpha[(src * ni + q, p)];
+                for b in 0..ni {
+                    let x = h[a].conj() * h[b];
+                    t[a][b][dmax + d] += (x * pw).re;
+                    if d > 0 {
+                        t[a][b][dmax - d] += (x * pc).re;
                     }
                 }
             }
-            for i in ni..k {
-                comp[(i, i - ni)] = 1.0;
+            pw *= om;
+        }
+    }
+    (s, t)
+}
+
+/// The denominator coefficients α = [α_0; …; α_{n−1}] (N_i-row blocks, α_n = I) of order n
+/// from the reduced normal equations M = Σ_o (T_o − S_oᵀ R⁻¹ S_o); None when R or the
+/// leading block of M is not positive definite.
+fn plscf_denominator(
+    grid: &LagGrid,
+    sums: &[OutSums],
+    ni: usize,
+    n: usize,
+) -> Option<DMatrix<f64>> {
+    let (dmax, r) = (grid.dmax, &grid.r);
+    let m = n + 1; // polynomial degree n in the matrix case (n·N_i poles)
+    let rm = DMatrix::from_fn(m, m, |i, j| r[i.abs_diff(j)]);
+    let ch = rm.cholesky()?;
+    let sz = m * ni;
+    let idx = |i: usize, j: usize| -> usize {
+        if j >= i {
+            dmax + (j - i)
+        } else {
+            dmax - (i - j)
+        }
+    };
+    let mut mm = DMatrix::<f64>::zeros(sz, sz);
+    for (s, t) in sums {
+        // column (j, b) ordering: j * ni + b
+        let sc = DMatrix::from_fn(m, sz, |i, col| s[col % ni][idx(i, col / ni)]);
+        let tc = DMatrix::from_fn(sz, sz, |row, col| {
+            t[row % ni][col % ni][idx(row / ni, col / ni)]
+        });
+        let mut x = sc;
+        ch.l().solve_lower_triangular_mut(&mut x);
+        mm += tc - x.transpose() * x;
+    }
+    let k = n * ni;
+    let a = mm.view((0, 0), (k, k)).into_owned();
+    let b = -mm.view((0, k), (k, ni)).into_owned();
+    let chm = a.cholesky()?;
+    Some(chm.solve(&b))
+}
+
+/// Block companion matrix of the monic matrix polynomial with coefficients `alpha`: top block
+/// row [−α_{n−1}ᵀ … −α_0ᵀ], identity sub-diagonal.
+fn block_companion(alpha: &DMatrix<f64>, ni: usize, n: usize) -> DMatrix<f64> {
+    let k = n * ni;
+    let mut comp = DMatrix::<f64>::zeros(k, k);
+    for jb in 0..n {
+        let src = n - 1 - jb; // α_src
+        for p in 0..ni {
+            for q in 0..ni {
+                comp[(p, jb * ni + q)] = -alpha[(src * ni + q, p)];
             }
-            let roots = bounded_eigenvalues(&comp);
-            let converged = roots.is_some();
-            let poles = roots.map_or_else(Vec::new, |z| {
-                filter_poles(
-                    z.into_iter().map(|z| -z.ln() / dt),
-                    opts.f_lower,
-                    f_upper,
-                    opts.max_damping,
-                )
-            });
-            OrderPoles {
-                order: n,
-                poles,
-                converged,
-            }
-        })
-        .collect();
-    Ok(out)
+        }
+    }
+    for i in ni..k {
+        comp[(i, i - ni)] = 1.0;
+    }
+    comp
 }
