@@ -315,3 +315,65 @@ fn timeseries_csv_and_mag_phase_csv_parse() {
         "a_mag",
     );
 }
+
+/// The same data in the other spellings CSV allows (a byte-order mark, CRLF line ends, spaces
+/// after commas, quoted fields, blank and indented comment lines) reads to the same FRF set and
+/// the same time series, and a bad value still names its physical line and its column.
+#[test]
+fn csv_dialects_read_alike_and_keep_line_numbers() {
+    let set = sample_set();
+    let (csv, sc) = write_frf_csv(&set);
+    let side = Sidecar::from_str(&sc, "x.csv.toml").unwrap();
+    let dressed: String = std::iter::once("\u{feff}\r\n  # dressed\r\n".to_string())
+        .chain(csv.lines().map(|l| {
+            if l.starts_with('#') {
+                return format!("{l}\r\n");
+            }
+            // Every other field quoted (a quote opens a field only right after the comma),
+            // the others after a space.
+            let f: Vec<String> = l
+                .split(',')
+                .enumerate()
+                .map(|(i, v)| {
+                    if i % 2 == 0 {
+                        format!("\"{v}\"")
+                    } else {
+                        format!(" {v}")
+                    }
+                })
+                .collect();
+            format!("{}\r\n", f.join(","))
+        }))
+        .collect();
+    assert_eq!(parse_frf_csv(&dressed, "x.csv", &side).unwrap(), set);
+    // Line 5 of the dressed text (BOM line, two comments, header) is the first data row; its
+    // first response value (field 1, unquoted) made bad.
+    let mut lines: Vec<String> = dressed.split("\r\n").map(str::to_string).collect();
+    let mut row: Vec<String> = lines[4].split(',').map(str::to_string).collect();
+    row[1] = " x".into();
+    lines[4] = row.join(",");
+    let bad = lines.join("\r\n");
+    let name = &set.channels[0].name;
+    expect_err(
+        parse_frf_csv(&bad, "f.csv", &side),
+        5,
+        &format!("{name}_re"),
+    );
+
+    let sc = sidecar();
+    let plain = "time_s,force_N,a\n0,1,0\n0.001,0,1\n0.002,0,2\n0.003,0,3\n0.004,0,4\n0.005,0,5\n0.006,0,6\n0.007,0,7\n";
+    let dressed = format!(
+        "\u{feff}# impact\r\n\r\n{}",
+        plain.replace(',', " , ").replace('\n', "\r\n")
+    );
+    assert_eq!(
+        parse_timeseries_csv(&dressed, "t.csv", &sc).unwrap(),
+        parse_timeseries_csv(plain, "t.csv", &sc).unwrap()
+    );
+    match parse_timeseries_csv(&dressed.replace("0.005 ,", "0.0051 ,"), "t.csv", &sc) {
+        Err(ReadError::Parse { line, field, .. }) => {
+            assert_eq!((line, field.as_str()), (9, "time_s"))
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -1,6 +1,8 @@
 //! FRF CSV: `freq_Hz` then per channel `<name>_re,<name>_im` or `<name>_mag,<name>_phase_deg`,
-//! `#` comment lines, plus the sidecar TOML (FORMATS.md).
+//! `#` comment lines, plus the sidecar TOML (FORMATS.md). Any CSV: quoted fields, CRLF, a
+//! byte-order mark, spaces around fields.
 
+use super::records::{Record, records};
 use super::sidecar::Sidecar;
 use crate::error::ReadError;
 use crate::frf::{ChannelMeta, FrfSet};
@@ -55,24 +57,38 @@ pub(crate) fn check_axis(
             format!("negative frequency {f}"),
         ));
     }
+    check_uniform_step(file, line, field, f, prev, "Hz", 1e-9 * f.abs())
+}
+
+/// Checks that `v` continues the increasing uniform step of `prev` (unit `unit`) to 1e-6 of
+/// the step plus `slack`: the readers' shared test of an abscissa (frequency, time).
+pub(crate) fn check_uniform_step(
+    file: &str,
+    line: usize,
+    field: &str,
+    v: f64,
+    prev: &[f64],
+    unit: &str,
+    slack: f64,
+) -> Result<(), ReadError> {
     if let [.., a, b] = prev {
-        let df = b - a;
-        if ((f - b) - df).abs() > 1e-6 * df.abs() + 1e-9 * f.abs() {
+        let step = b - a;
+        if ((v - b) - step).abs() > 1e-6 * step.abs() + slack {
             return Err(ReadError::parse(
                 file,
                 line,
                 field,
-                format!("{f} breaks the uniform step {df} Hz"),
+                format!("{v} breaks the uniform step {step} {unit}"),
             ));
         }
     } else if let [b] = prev
-        && f <= *b
+        && v <= *b
     {
         return Err(ReadError::parse(
             file,
             line,
             field,
-            format!("{f} does not increase"),
+            format!("{v} does not increase"),
         ));
     }
     Ok(())
@@ -82,71 +98,17 @@ pub(crate) fn check_axis(
 /// (`[channels.<name>]` ring, direction, angle_deg), an excitation, a quantity and a pressure
 /// (speed defaults to 0).
 pub fn parse_frf_csv(text: &str, file: &str, sidecar: &Sidecar) -> Result<FrfSet, ReadError> {
-    let mut header: Option<(usize, Vec<(String, Form)>)> = None;
-    let mut freq = Vec::new();
-    let mut data: Vec<Vec<Complex64>> = Vec::new();
-    for (idx, raw) in text.lines().enumerate() {
-        let ln = idx + 1;
-        let line = raw.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let cols: Vec<&str> = line.split(',').map(|c| c.trim()).collect();
-        let Some((_, chans)) = &header else {
-            if cols[0] != "freq_Hz" {
-                return Err(ReadError::parse(
-                    file,
-                    ln,
-                    "header",
-                    format!("first column must be `freq_Hz`, found `{}`", cols[0]),
-                ));
-            }
-            if cols.len() < 3 || !(cols.len() - 1).is_multiple_of(2) {
-                return Err(ReadError::parse(
-                    file,
-                    ln,
-                    "header",
-                    "channel columns must come in pairs",
-                ));
-            }
-            let mut ch = Vec::new();
-            for pair in cols[1..].chunks(2) {
-                let (a, b) = (pair[0], pair[1]);
-                let (name, form) = if let (Some(n1), Some(n2)) = (a.strip_suffix("_re"), b.strip_suffix("_im")) {
-                    (n1, n2, Form::ReIm)
-                } else if let (Some(n1), Some(n2)) = (a.strip_suffix("_mag"), b.strip_suffix("_phase_deg")) {
-                    (n1, n2, Form::MagPhase)
-                } else {
-                    return Err(ReadError::parse(
-                        file,
-                        ln,
-                        a,
-                        format!("columns `{a},{b}`: expected `<name>_re,<name>_im` or `<name>_mag,<name>_phase_deg`"),
-                    ));
-                }
-                .then_check(file, ln)?;
-                if ch.iter().any(|(n, _): &(String, Form)| n == name) {
-                    return Err(ReadError::parse(file, ln, name, "duplicate channel name"));
-                }
-                ch.push((name.to_string(), form));
-            }
-            data = vec![Vec::new(); ch.len()];
-            header = Some((ln, ch));
-            continue;
-        };
-        if cols.len() != 1 + 2 * chans.len() {
-            return Err(ReadError::parse(
-                file,
-                ln,
-                "row",
-                format!(
-                    "{} fields, the header has {}",
-                    cols.len(),
-                    1 + 2 * chans.len()
-                ),
-            ));
-        }
-        let f = num(file, ln, "freq_Hz", cols[0])?;
+    let recs = records(text, file)?;
+    let Some((head, rows)) = recs.split_first() else {
+        return Err(ReadError::parse(file, 0, "header", "no header line"));
+    };
+    let chans = frf_header(head, file)?;
+    let mut freq = Vec::with_capacity(rows.len());
+    let mut data: Vec<Vec<Complex64>> = vec![Vec::with_capacity(rows.len()); chans.len()];
+    for row in rows {
+        let ln = row.line;
+        check_width(row, file, 1 + 2 * chans.len())?;
+        let f = num(file, ln, "freq_Hz", row.get(0))?;
         check_axis(file, ln, "freq_Hz", f, &freq)?;
         freq.push(f);
         for (c, (name, form)) in chans.iter().enumerate() {
@@ -154,8 +116,8 @@ pub fn parse_frf_csv(text: &str, file: &str, sidecar: &Sidecar) -> Result<FrfSet
                 Form::ReIm => (format!("{name}_re"), format!("{name}_im")),
                 Form::MagPhase => (format!("{name}_mag"), format!("{name}_phase_deg")),
             };
-            let a = num(file, ln, &fa, cols[1 + 2 * c])?;
-            let b = num(file, ln, &fb, cols[2 + 2 * c])?;
+            let a = num(file, ln, &fa, row.get(1 + 2 * c))?;
+            let b = num(file, ln, &fb, row.get(2 + 2 * c))?;
             data[c].push(match form {
                 Form::ReIm => Complex64::new(a, b),
                 Form::MagPhase => {
@@ -172,9 +134,7 @@ pub fn parse_frf_csv(text: &str, file: &str, sidecar: &Sidecar) -> Result<FrfSet
             });
         }
     }
-    let Some((hl, chans)) = header else {
-        return Err(ReadError::parse(file, 0, "header", "no header line"));
-    };
+    let hl = head.line;
     if freq.len() < 4 {
         return Err(ReadError::parse(
             file,
@@ -192,6 +152,63 @@ pub fn parse_frf_csv(text: &str, file: &str, sidecar: &Sidecar) -> Result<FrfSet
         channels,
         data,
     })
+}
+
+/// A data row has as many fields as the header.
+pub(crate) fn check_width(row: &Record, file: &str, header_width: usize) -> Result<(), ReadError> {
+    if row.len() != header_width {
+        return Err(ReadError::parse(
+            file,
+            row.line,
+            "row",
+            format!("{} fields, the header has {header_width}", row.len()),
+        ));
+    }
+    Ok(())
+}
+
+/// The channels of the header `freq_Hz,<name>_re,<name>_im,...` (or `_mag,_phase_deg` pairs).
+fn frf_header(head: &Record, file: &str) -> Result<Vec<(String, Form)>, ReadError> {
+    let ln = head.line;
+    let cols: Vec<&str> = head.fields.iter().collect();
+    if cols[0] != "freq_Hz" {
+        return Err(ReadError::parse(
+            file,
+            ln,
+            "header",
+            format!("first column must be `freq_Hz`, found `{}`", cols[0]),
+        ));
+    }
+    if cols.len() < 3 || !(cols.len() - 1).is_multiple_of(2) {
+        return Err(ReadError::parse(
+            file,
+            ln,
+            "header",
+            "channel columns must come in pairs",
+        ));
+    }
+    let mut ch: Vec<(String, Form)> = Vec::new();
+    for pair in cols[1..].chunks(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let (name, form) = if let (Some(n1), Some(n2)) = (a.strip_suffix("_re"), b.strip_suffix("_im")) {
+            (n1, n2, Form::ReIm)
+        } else if let (Some(n1), Some(n2)) = (a.strip_suffix("_mag"), b.strip_suffix("_phase_deg")) {
+            (n1, n2, Form::MagPhase)
+        } else {
+            return Err(ReadError::parse(
+                file,
+                ln,
+                a,
+                format!("columns `{a},{b}`: expected `<name>_re,<name>_im` or `<name>_mag,<name>_phase_deg`"),
+            ));
+        }
+        .then_check(file, ln)?;
+        if ch.iter().any(|(n, _)| n == name) {
+            return Err(ReadError::parse(file, ln, name, "duplicate channel name"));
+        }
+        ch.push((name.to_string(), form));
+    }
+    Ok(ch)
 }
 
 trait ThenCheck<'a> {

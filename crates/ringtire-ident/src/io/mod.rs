@@ -2,6 +2,7 @@
 //! TOML. The modal table is the core's `ringtire::modal_table` format.
 
 pub mod csv;
+mod records;
 pub mod sidecar;
 pub mod timeseries;
 pub mod uff;

@@ -6,7 +6,8 @@
 //! The response columns carry displacement (receptance), velocity (mobility) or acceleration
 //! (accelerance) as the sidecar's `quantity` says.
 
-use super::csv::{channel_meta, num};
+use super::csv::{channel_meta, check_uniform_step, check_width, num};
+use super::records::records;
 use super::sidecar::Sidecar;
 use crate::error::ReadError;
 use crate::frf::FrfSet;
@@ -55,68 +56,36 @@ impl Default for H1Options {
 
 /// Parses a time-series CSV with its sidecar.
 pub fn parse_timeseries_csv(text: &str, file: &str, sc: &Sidecar) -> Result<TimeSeries, ReadError> {
-    let mut names: Option<(usize, Vec<String>)> = None;
-    let (mut t, mut force, mut resp): (Vec<f64>, Vec<f64>, Vec<Vec<f64>>) =
-        (vec![], vec![], vec![]);
-    for (idx, raw) in text.lines().enumerate() {
-        let ln = idx + 1;
-        let line = raw.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let cols: Vec<&str> = line.split(',').map(|c| c.trim()).collect();
-        let Some((_, nm)) = &names else {
-            if cols.len() < 3 || cols[0] != "time_s" || cols[1] != "force_N" {
-                return Err(ReadError::parse(
-                    file,
-                    ln,
-                    "header",
-                    "expected `time_s,force_N,<channel>...`",
-                ));
-            }
-            let nm: Vec<String> = cols[2..].iter().map(|s| s.to_string()).collect();
-            resp = vec![vec![]; nm.len()];
-            names = Some((ln, nm));
-            continue;
-        };
-        if cols.len() != 2 + nm.len() {
-            return Err(ReadError::parse(
-                file,
-                ln,
-                "row",
-                format!("{} fields, the header has {}", cols.len(), 2 + nm.len()),
-            ));
-        }
-        let tv = num(file, ln, "time_s", cols[0])?;
-        if let [.., a, b] = t.as_slice() {
-            let d = b - a;
-            if ((tv - b) - d).abs() > 1e-6 * d.abs() {
-                return Err(ReadError::parse(
-                    file,
-                    ln,
-                    "time_s",
-                    format!("{tv} breaks the uniform step {d} s"),
-                ));
-            }
-        } else if let [b] = t.as_slice()
-            && tv <= *b
-        {
-            return Err(ReadError::parse(
-                file,
-                ln,
-                "time_s",
-                format!("{tv} does not increase"),
-            ));
-        }
-        t.push(tv);
-        force.push(num(file, ln, "force_N", cols[1])?);
-        for (c, name) in nm.iter().enumerate() {
-            resp[c].push(num(file, ln, name, cols[2 + c])?);
-        }
-    }
-    let Some((hl, nm)) = names else {
+    let recs = records(text, file)?;
+    let Some((head, rows)) = recs.split_first() else {
         return Err(ReadError::parse(file, 0, "header", "no header line"));
     };
+    if head.len() < 3 || head.get(0) != "time_s" || head.get(1) != "force_N" {
+        return Err(ReadError::parse(
+            file,
+            head.line,
+            "header",
+            "expected `time_s,force_N,<channel>...`",
+        ));
+    }
+    let nm: Vec<String> = head.fields.iter().skip(2).map(str::to_string).collect();
+    let (mut t, mut force) = (
+        Vec::with_capacity(rows.len()),
+        Vec::with_capacity(rows.len()),
+    );
+    let mut resp: Vec<Vec<f64>> = vec![Vec::with_capacity(rows.len()); nm.len()];
+    for row in rows {
+        let ln = row.line;
+        check_width(row, file, 2 + nm.len())?;
+        let tv = num(file, ln, "time_s", row.get(0))?;
+        check_uniform_step(file, ln, "time_s", tv, &t, "s", 0.0)?;
+        t.push(tv);
+        force.push(num(file, ln, "force_N", row.get(1))?);
+        for (c, name) in nm.iter().enumerate() {
+            resp[c].push(num(file, ln, name, row.get(2 + c))?);
+        }
+    }
+    let hl = head.line;
     if t.len() < 8 {
         return Err(ReadError::parse(
             file,

@@ -82,6 +82,75 @@ fn int(file: &str, ln: usize, name: &str, s: &str) -> Result<i64, ReadError> {
         .map_err(|_| ReadError::parse(file, ln, name, format!("`{t}` is not an integer")))
 }
 
+/// The next line of dataset `ds`, None at its closing `-1`; an error if the file ends first.
+fn dataset_line(c: &mut Cursor, file: &str, ds: i64) -> Result<Option<String>, ReadError> {
+    let Some(a) = c.next_line() else {
+        return Err(ReadError::parse(
+            file,
+            c.line,
+            "dataset",
+            format!("dataset {ds} not closed by -1"),
+        ));
+    };
+    Ok((a.trim() != "-1").then_some(a))
+}
+
+/// One node of dataset 15 (label and x, y, z on the line `a`) or 2411 (label on `a`, the
+/// coordinates, possibly in Fortran `D` exponents, on the next line).
+fn read_node(c: &mut Cursor, file: &str, ds: i64, a: &str) -> Result<(i64, [f64; 3]), ReadError> {
+    let al = c.line;
+    let label = int(file, al, "node label", field(a, 0, 10))?;
+    if ds == 15 {
+        let xs = a.get(40..).unwrap_or("");
+        let v: Vec<&str> = xs.split_whitespace().collect();
+        if v.len() < 3 {
+            return Err(ReadError::parse(
+                file,
+                al,
+                "node coordinates",
+                "need x, y, z",
+            ));
+        }
+        return Ok((
+            label,
+            [
+                num(file, al, "x", v[0])?,
+                num(file, al, "y", v[1])?,
+                num(file, al, "z", v[2])?,
+            ],
+        ));
+    }
+    let Some(b) = c.next_line() else {
+        return Err(ReadError::parse(
+            file,
+            c.line,
+            "node coordinates",
+            "missing record 2",
+        ));
+    };
+    let bl = c.line;
+    let v: Vec<String> = b
+        .split_whitespace()
+        .map(|s| s.replace(['D', 'd'], "e"))
+        .collect();
+    if v.len() < 3 {
+        return Err(ReadError::parse(
+            file,
+            bl,
+            "node coordinates",
+            "need x, y, z",
+        ));
+    }
+    Ok((
+        label,
+        [
+            num(file, bl, "x", &v[0])?,
+            num(file, bl, "y", &v[1])?,
+            num(file, bl, "z", &v[2])?,
+        ],
+    ))
+}
+
 /// Parses all datasets 58 and the node coordinates of datasets 15/2411.
 pub fn parse_uff_records(bytes: &[u8], file: &str) -> Result<(Vec<Uff58>, NodeMap), ReadError> {
     let mut c = Cursor {
@@ -122,87 +191,14 @@ pub fn parse_uff_records(bytes: &[u8], file: &str) -> Result<(Vec<Uff58>, NodeMa
         let ds = int(file, hl, "dataset number", num_s)?;
         match ds {
             58 => recs.push(read58(&mut c, file, hl, &h, binary)?),
-            15 | 2411 => loop {
-                let Some(a) = c.next_line() else {
-                    return Err(ReadError::parse(
-                        file,
-                        c.line,
-                        "dataset",
-                        format!("dataset {ds} not closed by -1"),
-                    ));
-                };
-                if a.trim() == "-1" {
-                    break;
+            15 | 2411 => {
+                while let Some(a) = dataset_line(&mut c, file, ds)? {
+                    let (label, coords) = read_node(&mut c, file, ds, &a)?;
+                    nodes.insert(label, coords);
                 }
-                let al = c.line;
-                let (label, coords) = if ds == 15 {
-                    let label = int(file, al, "node label", field(&a, 0, 10))?;
-                    let xs = a.get(40..).unwrap_or("");
-                    let v: Vec<&str> = xs.split_whitespace().collect();
-                    if v.len() < 3 {
-                        return Err(ReadError::parse(
-                            file,
-                            al,
-                            "node coordinates",
-                            "need x, y, z",
-                        ));
-                    }
-                    (
-                        label,
-                        [
-                            num(file, al, "x", v[0])?,
-                            num(file, al, "y", v[1])?,
-                            num(file, al, "z", v[2])?,
-                        ],
-                    )
-                } else {
-                    let label = int(file, al, "node label", field(&a, 0, 10))?;
-                    let Some(b) = c.next_line() else {
-                        return Err(ReadError::parse(
-                            file,
-                            c.line,
-                            "node coordinates",
-                            "missing record 2",
-                        ));
-                    };
-                    let bl = c.line;
-                    let v: Vec<String> = b
-                        .split_whitespace()
-                        .map(|s| s.replace(['D', 'd'], "e"))
-                        .collect();
-                    if v.len() < 3 {
-                        return Err(ReadError::parse(
-                            file,
-                            bl,
-                            "node coordinates",
-                            "need x, y, z",
-                        ));
-                    }
-                    (
-                        label,
-                        [
-                            num(file, bl, "x", &v[0])?,
-                            num(file, bl, "y", &v[1])?,
-                            num(file, bl, "z", &v[2])?,
-                        ],
-                    )
-                };
-                nodes.insert(label, coords);
-            },
-            _ => loop {
-                // Unknown dataset: skip to its closing delimiter.
-                let Some(a) = c.next_line() else {
-                    return Err(ReadError::parse(
-                        file,
-                        c.line,
-                        "dataset",
-                        format!("dataset {ds} not closed by -1"),
-                    ));
-                };
-                if a.trim() == "-1" {
-                    break;
-                }
-            },
+            }
+            // Unknown dataset: skip to its closing delimiter.
+            _ => while dataset_line(&mut c, file, ds)?.is_some() {},
         }
     }
     Ok((recs, nodes))
