@@ -138,6 +138,17 @@ impl ContactParams {
     }
 }
 
+/// The trimmed fields of one CSV line, by the `csv` crate (quotes, spaces around fields).
+fn csv_fields(line: &str) -> Result<Vec<String>, csv::Error> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .trim(csv::Trim::All)
+        .from_reader(line.as_bytes());
+    let mut rec = csv::StringRecord::new();
+    reader.read_record(&mut rec)?;
+    Ok(rec.iter().map(str::to_string).collect())
+}
+
 /// Road height vs travelled distance, linear between the samples, constant beyond the ends.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RoadProfile {
@@ -185,56 +196,46 @@ impl RoadProfile {
     }
 
     /// Parse CSV text with header `distance_m,height_m`; `#` lines and blank lines are skipped.
-    /// Errors name the line number.
+    /// Any CSV line is accepted (quoted fields, CRLF, a byte-order mark, spaces around fields);
+    /// a record spans one line. Errors name the line number.
     pub fn from_csv_str(text: &str) -> Result<Self, SimError> {
         let mut d = Vec::new();
         let mut h = Vec::new();
         let mut header = false;
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         for (i, raw) in text.lines().enumerate() {
             let line = raw.trim();
             if line.is_empty() || line.starts_with('#') {
                 continue;
             }
+            let err = |message: String| SimError::Road {
+                line: i + 1,
+                message,
+            };
+            let cols = csv_fields(line).map_err(|e| err(format!("not CSV: {e}")))?;
             if !header {
-                let cols: Vec<&str> = line.split(',').map(|c| c.trim()).collect();
                 if cols != ["distance_m", "height_m"] {
-                    return Err(SimError::Road {
-                        line: i + 1,
-                        message: format!("expected header `distance_m,height_m`, found `{line}`"),
-                    });
+                    return Err(err(format!(
+                        "expected header `distance_m,height_m`, found `{line}`"
+                    )));
                 }
                 header = true;
                 continue;
             }
-            let mut it = line.split(',');
-            let (a, b) = match (it.next(), it.next(), it.next()) {
-                (Some(a), Some(b), None) => (a.trim(), b.trim()),
-                _ => {
-                    return Err(SimError::Road {
-                        line: i + 1,
-                        message: "expected two columns".into(),
-                    });
-                }
+            let [a, b] = cols.as_slice() else {
+                return Err(err("expected two columns".into()));
             };
-            let pa = a.parse::<f64>().map_err(|e| SimError::Road {
-                line: i + 1,
-                message: format!("distance_m `{a}`: {e}"),
-            })?;
-            let pb = b.parse::<f64>().map_err(|e| SimError::Road {
-                line: i + 1,
-                message: format!("height_m `{b}`: {e}"),
-            })?;
+            let pa = a
+                .parse::<f64>()
+                .map_err(|e| err(format!("distance_m `{a}`: {e}")))?;
+            let pb = b
+                .parse::<f64>()
+                .map_err(|e| err(format!("height_m `{b}`: {e}")))?;
             if !pa.is_finite() || !pb.is_finite() {
-                return Err(SimError::Road {
-                    line: i + 1,
-                    message: "non-finite value".into(),
-                });
+                return Err(err("non-finite value".into()));
             }
             if d.last().is_some_and(|&last| pa <= last) {
-                return Err(SimError::Road {
-                    line: i + 1,
-                    message: "distance_m must increase strictly".into(),
-                });
+                return Err(err("distance_m must increase strictly".into()));
             }
             d.push(pa);
             h.push(pb);
@@ -471,6 +472,21 @@ mod tests {
         let e = RoadProfile::from_csv_str("distance_m,height_m\n0,0\n0,1\n").unwrap_err();
         assert!(e.to_string().contains("line 3"), "{e}");
         assert!(RoadProfile::from_csv_str("a,b\n0,0\n").is_err());
+    }
+
+    /// What CSV allows parses to the same profile as the plain file; line numbers still count
+    /// comment and blank lines.
+    #[test]
+    fn csv_dialects_parse_alike() {
+        let plain = RoadProfile::from_csv_str("distance_m,height_m\n0,0\n1,0.01\n").unwrap();
+        let dressed = "\u{feff}# cleat\r\n\r\n distance_m ,\"height_m\"\r\n0, 0\r\n\"1\",0.01\r\n";
+        assert_eq!(RoadProfile::from_csv_str(dressed).unwrap(), plain);
+        let e = RoadProfile::from_csv_str("# c\r\n\r\ndistance_m,height_m\r\n0,0\r\n1,x\r\n")
+            .unwrap_err();
+        assert!(
+            e.to_string().contains("line 5") && e.to_string().contains("height_m"),
+            "{e}"
+        );
     }
 
     #[test]
