@@ -73,15 +73,8 @@ impl LagGrid {
 /// LSCF poles for model orders `min_order..=max_order` (2n denominator coefficients).
 pub fn lscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, IdentError> {
     set.validate().map_err(IdentError::Input)?;
-    let LagGrid {
-        fmax,
-        dt,
-        lines,
-        nmax,
-        dmax,
-        omega,
-        r,
-    } = LagGrid::new(set, opts)?;
+    let grid = LagGrid::new(set, opts)?;
+    let (dt, dmax, r) = (grid.dt, grid.dmax, &grid.r);
     // Lag sums: t(d) = Σ_c Σ |H|² cos(ω dt d), s_c(d) = −Re Σ H Ω^d (r(d) in LagGrid).
     // s_c indexed by d + dmax, d in −dmax..=dmax.
     let per_channel: Vec<(Vec<f64>, Vec<f64>)> = set
@@ -90,10 +83,10 @@ pub fn lscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, I
         .map(|row| {
             let mut s = vec![0.0; 2 * dmax + 1];
             let mut t = vec![0.0; dmax + 1];
-            for (li, &k) in lines.iter().enumerate() {
+            for (li, &k) in grid.lines.iter().enumerate() {
                 let h = row[k];
                 let h2 = h.norm_sqr();
-                let om = omega[li];
+                let om = grid.omega[li];
                 let mut p = h;
                 let mut q = h;
                 let mut c = Complex64::new(1.0, 0.0);
@@ -117,8 +110,8 @@ pub fn lscf_poles(set: &FrfSet, opts: &LsceOptions) -> Result<Vec<OrderPoles>, I
             *a += b;
         }
     }
-    let f_upper = opts.f_upper.unwrap_or(fmax);
-    let orders: Vec<usize> = (opts.min_order.max(1)..=nmax).collect();
+    let f_upper = opts.f_upper.unwrap_or(grid.fmax);
+    let orders: Vec<usize> = (opts.min_order.max(1)..=grid.nmax).collect();
     let out: Vec<OrderPoles> = orders
         .par_iter()
         .map(|&n| {

@@ -279,6 +279,12 @@ pub(crate) fn channel_meta(
 
 /// Reads an FRF CSV and its sidecar (located with [`Sidecar::locate`]).
 pub fn read_frf_csv(path: &Path) -> Result<FrfSet, ReadError> {
+    let (file, text, sc) = read_with_sidecar(path)?;
+    parse_frf_csv(&text, &file, &sc)
+}
+
+/// The display name and text of the CSV file `path` and its sidecar ([`Sidecar::locate`]).
+pub(crate) fn read_with_sidecar(path: &Path) -> Result<(String, String, Sidecar), ReadError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| ReadError::Io {
         file: file.clone(),
@@ -287,7 +293,7 @@ pub fn read_frf_csv(path: &Path) -> Result<FrfSet, ReadError> {
     let sc_path = Sidecar::locate(path)
         .ok_or_else(|| ReadError::parse(&file, 0, "sidecar", format!("no sidecar {file}.toml")))?;
     let sc = Sidecar::from_file(&sc_path)?;
-    parse_frf_csv(&text, &file, &sc)
+    Ok((file, text, sc))
 }
 
 /// Writes CSV text (re/im columns, shortest round-trip number format) and the sidecar text.

@@ -6,7 +6,7 @@
 //! The response columns carry displacement (receptance), velocity (mobility) or acceleration
 //! (accelerance) as the sidecar's `quantity` says.
 
-use super::csv::{channel_meta, check_uniform_step, check_width, num};
+use super::csv::{channel_meta, check_uniform_step, check_width, num, read_with_sidecar};
 use super::records::records;
 use super::sidecar::Sidecar;
 use crate::error::ReadError;
@@ -109,14 +109,8 @@ pub fn parse_timeseries_csv(text: &str, file: &str, sc: &Sidecar) -> Result<Time
 
 /// Reads a time-series CSV and its sidecar.
 pub fn read_timeseries_csv(path: &Path) -> Result<TimeSeries, ReadError> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ReadError::Io {
-        file: file.clone(),
-        source: e,
-    })?;
-    let scp = Sidecar::locate(path)
-        .ok_or_else(|| ReadError::parse(&file, 0, "sidecar", format!("no sidecar {file}.toml")))?;
-    parse_timeseries_csv(&text, &file, &Sidecar::from_file(&scp)?)
+    let (file, text, sc) = read_with_sidecar(path)?;
+    parse_timeseries_csv(&text, &file, &sc)
 }
 
 /// H1 FRFs (lines 0..=seg/2, Δf = 1/(seg·dt)) and the coherence of every channel.
