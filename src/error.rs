@@ -78,6 +78,16 @@ pub enum TableError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// The CSV syntax is broken (e.g. a quoted field that never ends).
+    #[error("{file}:{line}: {message}")]
+    Syntax {
+        /// File name.
+        file: String,
+        /// 1-based line number where the record starts.
+        line: usize,
+        /// What the CSV reader found.
+        message: String,
+    },
     /// The file has no header line.
     #[error("{file}: empty table (no header line)")]
     Empty {

@@ -33,7 +33,8 @@
 //! [`params`] (TOML, symbols, pressure law) · [`extensions`] (cavity, quadratic pressure law,
 //! sidewall pre-tension, nonuniformity, hub compliance) · [`damping`] (Rayleigh, modal) ·
 //! [`harmonic`] · [`modal`] (eigen-analysis, fast path) · [`closed_form`] · [`beam`] (Eq. 1
-//! baseline, E21) · [`frf`] · [`modal_table`] (CSV exchange format) · [`error`].
+//! baseline, E21) · [`frf`] · [`modal_table`] (CSV exchange format) · [`mode_class`] (family and direction of a
+//! mode) · [`error`].
 //!
 //! ## Validity limits
 //! Planar (in-plane) motion only; linear, small deformation about the inflated, spinning
@@ -55,6 +56,7 @@ pub mod frf;
 pub mod harmonic;
 pub mod modal;
 pub mod modal_table;
+pub mod mode_class;
 pub mod params;
 
 pub use error::{ModelError, ParamError, TableError};
@@ -63,4 +65,5 @@ pub use harmonic::{
 };
 pub use modal::{Mode, modes};
 pub use modal_table::{ModalRow, ModalTable};
+pub use mode_class::{Direction, Family};
 pub use params::{OperatingPoint, TireParams};

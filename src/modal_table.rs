@@ -16,6 +16,7 @@
 use crate::error::TableError;
 use crate::harmonic::Frame;
 use crate::modal::Mode;
+pub use crate::mode_class::{Direction, Family};
 use crate::params::OperatingPoint;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -32,10 +33,10 @@ pub struct ModalRow {
     pub speed_mps: f64,
     /// Harmonic number, if known.
     pub n: Option<u32>,
-    /// Family (1 in phase, 2 anti-phase, 0 other), if known.
-    pub family: Option<u8>,
-    /// 0 standing, +1 forward, −1 backward.
-    pub direction: i8,
+    /// Family, if known (empty field: not assigned).
+    pub family: Option<Family>,
+    /// Travelling direction in the table's frame.
+    pub direction: Direction,
     /// Frequency [Hz], finite and ≥ 0.
     pub freq_hz: f64,
     /// Damping ratio [-], if known.
@@ -130,8 +131,9 @@ impl ModalTable {
                     pressure_pa: op.pressure_pa,
                     speed_mps: op.speed_mps,
                     n: Some(m.n as u32),
-                    family: Some(m.family),
-                    direction: m.direction,
+                    // `Mode` carries the codes 0, 1, 2 and -1, 0, 1.
+                    family: Family::from_code(m.family),
+                    direction: Direction::from_sign(m.direction),
                     freq_hz: m.freq_hz,
                     damping_ratio: Some(m.damping_ratio),
                 })
@@ -213,110 +215,41 @@ pub struct TableFile {
 
 impl TableFile {
     /// Parse CSV text; `file` is used in error messages and to resolve a relative `# tire:`.
+    ///
+    /// Accepts what the format allows: a UTF-8 byte-order mark, CRLF or LF line ends, spaces
+    /// around fields, quoted fields, blank lines and `#` comment lines anywhere.
     pub fn from_csv_str(text: &str, file: &str) -> Result<Self, TableError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let (data, meta) = split_comments(text, file)?;
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .from_reader(data.text.as_bytes());
         let mut rows = Vec::new();
         let mut lines = Vec::new();
-        let mut meta = TableMeta::default();
         let mut header_seen = false;
-        for (idx, raw) in text.lines().enumerate() {
-            let line_no = idx + 1;
-            let line = raw.trim();
-            if line.is_empty() {
-                continue;
-            }
-            if let Some(comment) = line.strip_prefix('#') {
-                meta.read_marker(comment.trim(), file, line_no)?;
-                continue;
-            }
-            if !header_seen {
-                if line != HEADER {
-                    return Err(TableError::Header {
+        let mut record = csv::StringRecord::new();
+        loop {
+            match reader.read_record(&mut record) {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(e) => {
+                    return Err(TableError::Syntax {
                         file: file.to_string(),
-                        line: line_no,
-                        found: line.chars().take(200).collect(),
-                        expected: HEADER,
+                        line: e.position().map_or(0, |p| data.line_at(p.byte())),
+                        message: e.to_string(),
                     });
                 }
+            }
+            let line_no = record.position().map_or(0, |p| data.line_at(p.byte()));
+            if !header_seen {
+                check_header(&record, text, file, line_no)?;
                 header_seen = true;
                 continue;
             }
-            let cols: Vec<&str> = line.split(',').map(str::trim).collect();
-            if cols.len() != 7 {
-                return Err(TableError::Columns {
-                    file: file.to_string(),
-                    line: line_no,
-                    expected: 7,
-                    found: cols.len(),
-                });
-            }
-            let err = |field: &'static str, text: &str, reason: &'static str| TableError::Field {
-                file: file.to_string(),
-                line: line_no,
-                field,
-                text: text.chars().take(100).collect(),
-                reason,
-            };
-            let num = |field: &'static str, t: &str| -> Result<f64, TableError> {
-                let v: f64 = t.parse().map_err(|_| err(field, t, "not a number"))?;
-                if !v.is_finite() {
-                    return Err(err(field, t, "must be finite"));
-                }
-                Ok(v)
-            };
-            let pressure_pa = num("pressure_Pa", cols[0])?;
-            if pressure_pa < 0.0 {
-                return Err(err("pressure_Pa", cols[0], "must be >= 0"));
-            }
-            let speed_mps = num("speed_mps", cols[1])?;
-            let n = if cols[2].is_empty() {
-                None
-            } else {
-                Some(
-                    cols[2]
-                        .parse::<u32>()
-                        .map_err(|_| err("n", cols[2], "not a non-negative integer"))?,
-                )
-            };
-            let family = if cols[3].is_empty() {
-                None
-            } else {
-                let f = cols[3]
-                    .parse::<u8>()
-                    .map_err(|_| err("family", cols[3], "not 0, 1 or 2"))?;
-                if f > 2 {
-                    return Err(err("family", cols[3], "not 0, 1 or 2"));
-                }
-                Some(f)
-            };
-            let direction = match cols[4] {
-                "0" => 0,
-                "1" | "+1" => 1,
-                "-1" => -1,
-                t => return Err(err("direction", t, "not -1, 0 or 1")),
-            };
-            let freq_hz = num("freq_Hz", cols[5])?;
-            if freq_hz < 0.0 {
-                return Err(err("freq_Hz", cols[5], "must be >= 0"));
-            }
-            let damping_ratio = if cols[6].is_empty() {
-                None
-            } else {
-                let z = num("damping_ratio", cols[6])?;
-                if z < 0.0 {
-                    return Err(err("damping_ratio", cols[6], "must be >= 0"));
-                }
-                Some(z)
-            };
+            rows.push(parse_row(&record, file, line_no)?);
             lines.push(line_no);
-            rows.push(ModalRow {
-                pressure_pa,
-                speed_mps,
-                n,
-                family,
-                direction,
-                freq_hz,
-                damping_ratio,
-            });
         }
         if !header_seen {
             return Err(TableError::Empty {
@@ -391,6 +324,140 @@ impl TableFile {
             None => Ok(Frame::Fixed),
         }
     }
+}
+
+/// The CSV lines of a table (blank and `#` comment lines taken out), where each starts in the
+/// file, and the markers the comments hold.
+struct DataLines {
+    /// The data lines, trimmed, each ended by `\n`.
+    text: String,
+    /// (byte offset in `text`, 1-based line in the file) of each data line, ascending.
+    starts: Vec<(usize, usize)>,
+}
+
+impl DataLines {
+    /// The file line of the data line holding byte `offset` of `text`.
+    fn line_at(&self, offset: u64) -> usize {
+        let k = self.starts.partition_point(|&(b, _)| b as u64 <= offset);
+        k.checked_sub(1).map_or(0, |k| self.starts[k].1)
+    }
+}
+
+fn split_comments(text: &str, file: &str) -> Result<(DataLines, TableMeta), TableError> {
+    let mut meta = TableMeta::default();
+    let mut data = DataLines {
+        text: String::with_capacity(text.len()),
+        starts: Vec::new(),
+    };
+    for (idx, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if let Some(comment) = line.strip_prefix('#') {
+            meta.read_marker(comment.trim(), file, idx + 1)?;
+        } else if !line.is_empty() {
+            data.starts.push((data.text.len(), idx + 1));
+            data.text.push_str(line);
+            data.text.push('\n');
+        }
+    }
+    Ok((data, meta))
+}
+
+/// The first record must be [`HEADER`]'s seven names (spaces around them allowed).
+fn check_header(
+    record: &csv::StringRecord,
+    text: &str,
+    file: &str,
+    line_no: usize,
+) -> Result<(), TableError> {
+    if record.iter().eq(HEADER.split(',')) {
+        return Ok(());
+    }
+    let found = text
+        .lines()
+        .nth(line_no.saturating_sub(1))
+        .unwrap_or_default()
+        .trim();
+    Err(TableError::Header {
+        file: file.to_string(),
+        line: line_no,
+        found: found.chars().take(200).collect(),
+        expected: HEADER,
+    })
+}
+
+/// An empty field is an unknown value.
+fn optional(t: &str) -> Option<&str> {
+    (!t.is_empty()).then_some(t)
+}
+
+/// One data record as a row; errors name `file:line` and the column.
+fn parse_row(
+    record: &csv::StringRecord,
+    file: &str,
+    line_no: usize,
+) -> Result<ModalRow, TableError> {
+    if record.len() != 7 {
+        return Err(TableError::Columns {
+            file: file.to_string(),
+            line: line_no,
+            expected: 7,
+            found: record.len(),
+        });
+    }
+    let cols: [&str; 7] = std::array::from_fn(|i| &record[i]);
+    let err = |field: &'static str, text: &str, reason: &'static str| TableError::Field {
+        file: file.to_string(),
+        line: line_no,
+        field,
+        text: text.chars().take(100).collect(),
+        reason,
+    };
+    let num = |field: &'static str, t: &str| -> Result<f64, TableError> {
+        let v: f64 = t.parse().map_err(|_| err(field, t, "not a number"))?;
+        if !v.is_finite() {
+            return Err(err(field, t, "must be finite"));
+        }
+        Ok(v)
+    };
+    let non_negative = |field: &'static str, t: &str| -> Result<f64, TableError> {
+        let v = num(field, t)?;
+        if v < 0.0 {
+            return Err(err(field, t, "must be >= 0"));
+        }
+        Ok(v)
+    };
+    // Columns in file order, so the first bad field is the one named.
+    let pressure_pa = non_negative("pressure_Pa", cols[0])?;
+    let speed_mps = num("speed_mps", cols[1])?;
+    let n = optional(cols[2])
+        .map(|t| {
+            t.parse::<u32>()
+                .map_err(|_| err("n", t, "not a non-negative integer"))
+        })
+        .transpose()?;
+    let family = optional(cols[3])
+        .map(|t| {
+            t.parse::<u8>()
+                .ok()
+                .and_then(Family::from_code)
+                .ok_or_else(|| err("family", t, "not 0, 1 or 2"))
+        })
+        .transpose()?;
+    let direction = Direction::from_table_text(cols[4])
+        .ok_or_else(|| err("direction", cols[4], "not -1, 0 or 1"))?;
+    let freq_hz = non_negative("freq_Hz", cols[5])?;
+    let damping_ratio = optional(cols[6])
+        .map(|t| non_negative("damping_ratio", t))
+        .transpose()?;
+    Ok(ModalRow {
+        pressure_pa,
+        speed_mps,
+        n,
+        family,
+        direction,
+        freq_hz,
+        damping_ratio,
+    })
 }
 
 /// Highest circumferential harmonic the tools accept (`--harmonics`, `n` in a table), the cap
@@ -477,98 +544,145 @@ fn short_number(v: f64) -> String {
     }
 }
 
+/// A refused value: the column, the value as text, and why.
+type Refusal = (&'static str, String, String);
+
+/// Every check of [`ModalTable::check_plausible`], row by row in file order, then across rows.
 fn check_rows(
     rows: &[ModalRow],
     lim: &Limits,
     at: &dyn Fn(usize) -> String,
 ) -> Result<Vec<Warning>, TableError> {
-    let bad = |i: usize, field: &'static str, value: String, reason: String| {
-        Err(TableError::Implausible {
-            at: at(i),
-            field,
-            value,
-            reason,
-        })
+    let refuse = |i: usize, (field, value, reason): Refusal| TableError::Implausible {
+        at: at(i),
+        field,
+        value,
+        reason,
     };
     let mut warnings = Vec::new();
     for (i, r) in rows.iter().enumerate() {
-        for (field, v) in [
-            ("pressure_Pa", r.pressure_pa),
-            ("speed_mps", r.speed_mps),
-            ("freq_Hz", r.freq_hz),
-            ("damping_ratio", r.damping_ratio.unwrap_or(0.0)),
-        ] {
-            if !v.is_finite() {
-                return bad(i, field, short_number(v), "must be finite".into());
-            }
-        }
-        let (plo, phi) = lim.pressure_pa;
-        if !(r.pressure_pa >= plo && r.pressure_pa <= phi) {
-            return bad(
-                i,
-                "pressure_Pa",
-                short_number(r.pressure_pa),
-                pressure_reason(r.pressure_pa, lim.pressure_pa),
-            );
-        }
-        if r.speed_mps.abs() > lim.max_speed_mps {
-            return bad(
-                i,
-                "speed_mps",
-                short_number(r.speed_mps),
-                format!(
-                    "beyond the tire's speed rating {:.1} m/s ({:.0} km/h); km/h instead of m/s? \
-(the rating is an option, e.g. --max-speed-mps)",
-                    lim.max_speed_mps,
-                    lim.max_speed_mps * 3.6
-                ),
-            );
-        }
-        let (flo, fhi) = lim.freq_hz;
-        if !(r.freq_hz >= flo && r.freq_hz <= fhi) {
-            return bad(
-                i,
-                "freq_Hz",
-                short_number(r.freq_hz),
-                format!("outside {flo}..{fhi} Hz, the band of a tire's structural modes"),
-            );
-        }
-        if let Some(n) = r.n {
-            if n > lim.max_n {
-                return bad(
-                    i,
-                    "n",
-                    n.to_string(),
-                    if (lim.max_n as usize) < MAX_HARMONICS {
-                        format!(
-                            "above the model's highest harmonic {} (raise --harmonics, at most {MAX_HARMONICS})",
-                            lim.max_n
-                        )
-                    } else {
-                        format!("above {}, the highest harmonic ringtire handles", lim.max_n)
-                    },
-                );
-            }
-        }
-        if let Some(z) = r.damping_ratio {
-            if z > HIGH_DAMPING_RATIO {
-                warnings.push(Warning {
-                    at: at(i),
-                    message: format!(
-                        "damping_ratio = {z} is unusually high for a tire mode (> {HIGH_DAMPING_RATIO})"
-                    ),
-                });
-            }
+        check_finite(r)
+            .and_then(|()| check_pressure(r, lim))
+            .and_then(|()| check_speed(r, lim))
+            .and_then(|()| check_freq(r, lim))
+            .and_then(|()| check_harmonic(r, lim))
+            .map_err(|e| refuse(i, e))?;
+        if let Some(message) = damping_warning(r) {
+            warnings.push(Warning { at: at(i), message });
         }
     }
-    // Family 2 (anti-phase) lies above family 1 (in phase) at the same n, operating point and
-    // direction (Eq. 39: the anti-phase branch adds the belt-sidewall springs). One pass keeps,
-    // per key, the highest family-1 and the lowest family-2 row.
-    type Key = (u64, u64, u32, i8);
+    if let Some((i2, i1)) = first_swapped_family(rows) {
+        return Err(refuse(
+            i2,
+            (
+                "freq_Hz",
+                short_number(rows[i2].freq_hz),
+                format!(
+                    "family 2 (anti-phase) below family 1 at {} Hz ({}) for n = {}: family labels 1 and 2 swapped?",
+                    rows[i1].freq_hz,
+                    at(i1),
+                    rows[i2].n.unwrap_or(0)
+                ),
+            ),
+        ));
+    }
+    Ok(warnings)
+}
+
+/// Every number of the row is finite.
+fn check_finite(r: &ModalRow) -> Result<(), Refusal> {
+    for (field, v) in [
+        ("pressure_Pa", r.pressure_pa),
+        ("speed_mps", r.speed_mps),
+        ("freq_Hz", r.freq_hz),
+        ("damping_ratio", r.damping_ratio.unwrap_or(0.0)),
+    ] {
+        if !v.is_finite() {
+            return Err((field, short_number(v), "must be finite".into()));
+        }
+    }
+    Ok(())
+}
+
+/// The pressure is a tire's gauge inflation pressure in Pa.
+fn check_pressure(r: &ModalRow, lim: &Limits) -> Result<(), Refusal> {
+    let (plo, phi) = lim.pressure_pa;
+    if r.pressure_pa >= plo && r.pressure_pa <= phi {
+        return Ok(());
+    }
+    Err((
+        "pressure_Pa",
+        short_number(r.pressure_pa),
+        pressure_reason(r.pressure_pa, lim.pressure_pa),
+    ))
+}
+
+/// The speed is within the tire's speed rating.
+fn check_speed(r: &ModalRow, lim: &Limits) -> Result<(), Refusal> {
+    if r.speed_mps.abs() <= lim.max_speed_mps {
+        return Ok(());
+    }
+    Err((
+        "speed_mps",
+        short_number(r.speed_mps),
+        format!(
+            "beyond the tire's speed rating {:.1} m/s ({:.0} km/h); km/h instead of m/s? \
+(the rating is an option, e.g. --max-speed-mps)",
+            lim.max_speed_mps,
+            lim.max_speed_mps * 3.6
+        ),
+    ))
+}
+
+/// The frequency lies in the band of a tire's structural modes.
+fn check_freq(r: &ModalRow, lim: &Limits) -> Result<(), Refusal> {
+    let (flo, fhi) = lim.freq_hz;
+    if r.freq_hz >= flo && r.freq_hz <= fhi {
+        return Ok(());
+    }
+    Err((
+        "freq_Hz",
+        short_number(r.freq_hz),
+        format!("outside {flo}..{fhi} Hz, the band of a tire's structural modes"),
+    ))
+}
+
+/// The harmonic number, if given, is one the model evaluates.
+fn check_harmonic(r: &ModalRow, lim: &Limits) -> Result<(), Refusal> {
+    let Some(n) = r.n.filter(|&n| n > lim.max_n) else {
+        return Ok(());
+    };
+    let reason = if (lim.max_n as usize) < MAX_HARMONICS {
+        format!(
+            "above the model's highest harmonic {} (raise --harmonics, at most {MAX_HARMONICS})",
+            lim.max_n
+        )
+    } else {
+        format!("above {}, the highest harmonic ringtire handles", lim.max_n)
+    };
+    Err(("n", n.to_string(), reason))
+}
+
+/// A damping ratio above [`HIGH_DAMPING_RATIO`] is possible but unusual.
+fn damping_warning(r: &ModalRow) -> Option<String> {
+    let z = r.damping_ratio.filter(|&z| z > HIGH_DAMPING_RATIO)?;
+    Some(format!(
+        "damping_ratio = {z} is unusually high for a tire mode (> {HIGH_DAMPING_RATIO})"
+    ))
+}
+
+/// The first (in file order) family-2 row below the highest family-1 row of its key, with that
+/// family-1 row: `(family-2 row, family-1 row)`.
+///
+/// Family 2 (anti-phase) lies above family 1 (in phase) at the same n, operating point and
+/// direction (Eq. 39: the anti-phase branch adds the belt-sidewall springs). One pass keeps,
+/// per key, the highest family-1 and the lowest family-2 row.
+fn first_swapped_family(rows: &[ModalRow]) -> Option<(usize, usize)> {
+    type Key = (u64, u64, u32, Direction);
     let mut extremes: std::collections::HashMap<Key, (Option<usize>, Option<usize>)> =
         std::collections::HashMap::new();
     for (i, r) in rows.iter().enumerate() {
-        let (Some(n), Some(fam @ (1 | 2))) = (r.n, r.family) else {
+        let (Some(n), Some(fam)) = (r.n, r.family) else {
             continue;
         };
         let key = (
@@ -577,35 +691,27 @@ fn check_rows(
             n,
             r.direction,
         );
-        let e = extremes.entry(key).or_default();
-        if fam == 1 {
-            if e.0.is_none_or(|j| rows[j].freq_hz < r.freq_hz) {
-                e.0 = Some(i);
+        match fam {
+            Family::InPhase => {
+                let e = extremes.entry(key).or_default();
+                if e.0.is_none_or(|j| rows[j].freq_hz < r.freq_hz) {
+                    e.0 = Some(i);
+                }
             }
-        } else if e.1.is_none_or(|j| rows[j].freq_hz > r.freq_hz) {
-            e.1 = Some(i);
+            Family::AntiPhase => {
+                let e = extremes.entry(key).or_default();
+                if e.1.is_none_or(|j| rows[j].freq_hz > r.freq_hz) {
+                    e.1 = Some(i);
+                }
+            }
+            Family::Other => {}
         }
     }
-    let mut swapped: Vec<(usize, usize)> = extremes
+    extremes
         .values()
         .filter_map(|e| match *e {
             (Some(i1), Some(i2)) if rows[i2].freq_hz < rows[i1].freq_hz => Some((i2, i1)),
             _ => None,
         })
-        .collect();
-    swapped.sort_unstable();
-    if let Some(&(i2, i1)) = swapped.first() {
-        return bad(
-            i2,
-            "freq_Hz",
-            short_number(rows[i2].freq_hz),
-            format!(
-                "family 2 (anti-phase) below family 1 at {} Hz ({}) for n = {}: family labels 1 and 2 swapped?",
-                rows[i1].freq_hz,
-                at(i1),
-                rows[i2].n.unwrap_or(0)
-            ),
-        );
-    }
-    Ok(warnings)
+        .min()
 }

@@ -635,57 +635,63 @@ pub const SYMBOL_INFO: &[SymbolInfo] = &[
     },
 ];
 
-macro_rules! symbol_names {
-    ($($s:literal),* $(,)?) => { &[$($s),*] };
+impl SymbolInfo {
+    /// The entry of [`SYMBOL_INFO`] named `name`, at compile time: a name that is not a symbol
+    /// fails the build (or panics when called at run time; use [`symbol_info`] there).
+    pub const fn named(name: &str) -> &'static SymbolInfo {
+        let mut i = 0;
+        while i < SYMBOL_INFO.len() {
+            if const_str_eq(SYMBOL_INFO[i].name, name) {
+                return &SYMBOL_INFO[i];
+            }
+            i += 1;
+        }
+        panic!("not a symbol of SYMBOL_INFO")
+    }
+
+    /// The symbol's value in [`TireParams::gl073a`], the default of every parameter set (for an
+    /// extension symbol: the neutral value the extension starts from, see
+    /// [`TireParams::get_symbol`]). SI unit [`SymbolInfo::unit`].
+    pub fn default_value(&self) -> Result<f64, ParamError> {
+        TireParams::gl073a().get_symbol(self.name)
+    }
 }
 
+/// The entry of [`SYMBOL_INFO`] named `name`, if there is one.
+pub fn symbol_info(name: &str) -> Option<&'static SymbolInfo> {
+    SYMBOL_INFO.iter().find(|s| s.name == name)
+}
+
+const fn const_str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// The names of [`SYMBOL_INFO`], in its order.
+const SYMBOL_NAMES: [&str; SYMBOL_INFO.len()] = {
+    let mut names = [""; SYMBOL_INFO.len()];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = SYMBOL_INFO[i].name;
+        i += 1;
+    }
+    names
+};
+
 impl TireParams {
-    /// All symbols accepted by `set_symbol`/`get_symbol` (same order as [`SYMBOL_INFO`]).
-    pub const SYMBOLS: &'static [&'static str] = symbol_names![
-        "R",
-        "R_s",
-        "b",
-        "rhoA",
-        "m_s",
-        "EI",
-        "EsIs",
-        "EA",
-        "EsAs",
-        "k_sr1",
-        "k_sr2",
-        "k_st1",
-        "k_st2",
-        "p0",
-        "AA",
-        "BB",
-        "CC",
-        "DD",
-        "m_w",
-        "I_w",
-        "r_w",
-        "chi",
-        "L1",
-        "L2",
-        "alpha_R",
-        "beta_R",
-        "zeta",
-        "AA2",
-        "BB2",
-        "CC2",
-        "DD2",
-        "cav_c",
-        "cav_R",
-        "cav_m",
-        "cav_k",
-        "eta_s",
-        "nu_m",
-        "nu_angle",
-        "nu_k",
-        "k_hub",
-        "k_hub_rot",
-        "h_sec",
-        "v_rated",
-    ];
+    /// All symbols accepted by `set_symbol`/`get_symbol`: the names of [`SYMBOL_INFO`], in its
+    /// order.
+    pub const SYMBOLS: &'static [&'static str] = &SYMBOL_NAMES;
 
     /// The paper's GL073A 16.00R20 tire (Tables 1-3) with the documented choices for the values
     /// the paper lacks: R_s = R, EA = E_sA_s = 1e10 N, m_w = 100 kg, I_w = 10 kg·m², r_w = R_s,

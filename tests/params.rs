@@ -2,7 +2,7 @@
 
 use proptest::prelude::*;
 use ringtire::ParamError;
-use ringtire::params::{SYMBOL_INFO, TireParams};
+use ringtire::params::{SYMBOL_INFO, SymbolInfo, TireParams, symbol_info};
 
 fn err_text(toml: &str) -> String {
     TireParams::from_toml_str(toml)
@@ -89,6 +89,36 @@ fn symbols_table_is_complete_and_round_trips() {
         "k_st2", "p0", "AA", "BB", "CC", "DD", "m_w", "I_w",
     ] {
         assert!(TireParams::SYMBOLS.contains(&s), "{s}");
+    }
+}
+
+/// Lookups by name find the table's own entry, and the defaults are the paper's GL073A values
+/// (Tables 1-3, exact decimal constants, so compared exactly).
+#[test]
+fn symbol_lookup_and_defaults_are_the_tables() {
+    for info in SYMBOL_INFO {
+        assert_eq!(symbol_info(info.name), Some(info));
+        assert_eq!(SymbolInfo::named(info.name), info);
+        assert!(info.default_value().is_ok(), "{}", info.name);
+    }
+    assert_eq!(symbol_info("not_a_symbol"), None);
+    const EI: &SymbolInfo = SymbolInfo::named("EI");
+    assert_eq!(EI.unit, "N m^2");
+    for (s, paper) in [
+        ("R", 0.65),
+        ("b", 0.35),
+        ("rhoA", 19.64),
+        ("EI", 48.670),
+        ("EsIs", 38.479),
+        ("k_sr1", 7.111e6),
+        ("k_sr2", 3.957e6),
+        ("k_st1", 1.087e6),
+        ("k_st2", 9.003e6),
+        ("p0", 0.8e6),
+        ("AA", -6.371),
+        ("BB", -1.451),
+    ] {
+        assert_eq!(symbol_info(s).unwrap().default_value().unwrap(), paper, "{s}");
     }
 }
 

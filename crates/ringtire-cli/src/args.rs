@@ -130,8 +130,10 @@ fn parse_speed_rating(s: &str) -> Result<f64, String> {
     }
 }
 
+/// How `modes --model` computes the modes (values `full`, `closed-form`, `beam`): a method of
+/// solution, not the fitted model kind of `fit` and `diagnose` (`ringtire_ident::fit::ModelKind`).
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ModelKind {
+pub enum ModesMethod {
     /// Full extensible ring model, per-harmonic eigen-analysis (MODEL.md §5-6).
     Full,
     /// In-extensible closed form, Eq. 39 (with the MODEL.md §4 rotating form when speed > 0).
@@ -177,7 +179,7 @@ pub struct ModesArgs {
     )]
     pub speed: Vec<f64>,
     #[arg(long, value_enum, default_value = "full")]
-    pub model: ModelKind,
+    pub model: ModesMethod,
     #[arg(long, value_enum, default_value = "fixed")]
     pub wheel: WheelArg,
     /// Highest circumferential harmonic n (modes for n = 0..=N).

@@ -22,8 +22,6 @@
 //! gets the residual [`EXTRA_WINDOW`] (the model does not have that mode): the squared residual
 //! is continuous at the window's edge, and a model that predicts the mode lowers it.
 
-use serde::{Deserialize, Serialize};
-
 use crate::model::{PredMode, TireModel};
 use crate::optim;
 use crate::table::{ModalRow, UnassignedRow, same};
@@ -36,50 +34,8 @@ pub const MISSING_PENALTY: f64 = 1.0;
 /// orders of one family (5-15 % at n ≥ 2), so an extra cannot borrow a far-away mode.
 pub const EXTRA_WINDOW: f64 = 0.08;
 
-/// A free parameter addressed by its symbol, with bounds. `log_scale` bounds must be > 0.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FreeParam {
-    pub symbol: String,
-    pub lower: f64,
-    pub upper: f64,
-    pub log_scale: bool,
-}
-
-impl FreeParam {
-    pub fn linear(symbol: &str, lower: f64, upper: f64) -> Self {
-        Self {
-            symbol: symbol.into(),
-            lower,
-            upper,
-            log_scale: false,
-        }
-    }
-    pub fn log(symbol: &str, lower: f64, upper: f64) -> Self {
-        Self {
-            symbol: symbol.into(),
-            lower,
-            upper,
-            log_scale: true,
-        }
-    }
-    /// Physical value → unit box coordinate.
-    pub fn to_unit(&self, x: f64) -> f64 {
-        let z = if self.log_scale {
-            (x.max(self.lower) / self.lower).ln() / (self.upper / self.lower).ln()
-        } else {
-            (x - self.lower) / (self.upper - self.lower)
-        };
-        z.clamp(0.0, 1.0)
-    }
-    /// Unit box coordinate → physical value.
-    pub fn from_unit(&self, z: f64) -> f64 {
-        if self.log_scale {
-            self.lower * (self.upper / self.lower).powf(z)
-        } else {
-            self.lower + z * (self.upper - self.lower)
-        }
-    }
-}
+/// A free parameter addressed by its symbol, with bounds: the identification's type.
+pub use ringtire_ident::fit::FreeParam;
 
 /// The rows of one fit (or one held-out set), pre-grouped by operating point and key.
 #[derive(Clone, Debug)]

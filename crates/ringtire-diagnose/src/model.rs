@@ -20,21 +20,14 @@ use nalgebra::{DMatrix, DVector};
 use ringtire::beam::BeamParams;
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
 use ringtire::modal::structural_modes;
-use ringtire::params::DampingModel;
+use ringtire::params::{DampingModel, SymbolInfo};
 use ringtire::{OperatingPoint, TireParams};
 use serde::{Deserialize, Serialize};
 
 use crate::error::DiagnoseError;
 
-/// Which structural model is evaluated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ModelKind {
-    /// Flexible ring on an elastic continuous sidewall ring (Eq. 39, in-extensible).
-    Ring,
-    /// Flexible beam on an elastic continuous sidewall beam (Eq. 1, radial only, no tangential springs).
-    Beam,
-}
+/// Which structural model is evaluated: the identification's type.
+pub use ringtire_ident::fit::ModelKind;
 
 /// Air-cavity extension: one acoustic mode per harmonic n ≥ 1 at ω = n·c/R_cav, coupled to the
 /// belt radial displacement by the spring energy ½k(a − u_r)² (N/m², per unit belt length), as
@@ -140,39 +133,40 @@ pub struct PredMode {
     pub structural_fraction: f64,
 }
 
-/// Every symbol [`TireModel::set_symbol`] accepts, with its unit.
-pub const SYMBOLS: &[(&str, &str)] = &[
-    ("b", "m"),
-    ("R", "m"),
-    ("rhoA", "kg/m"),
-    ("m_s", "kg/m"),
-    ("EI", "N m^2"),
-    ("EsIs", "N m^2"),
-    ("k_sr1", "N/m^2"),
-    ("k_sr2", "N/m^2"),
-    ("k_st1", "N/m^2"),
-    ("k_st2", "N/m^2"),
-    ("p0", "Pa"),
-    ("AA", "-"),
-    ("BB", "-"),
-    ("CC", "-"),
-    ("DD", "-"),
-    ("m_w", "kg"),
-    ("I_w", "kg m^2"),
-    ("cav_c", "m/s"),
-    ("cav_R", "m"),
-    ("cav_m", "kg/m"),
-    ("cav_k", "N/m^2"),
-    ("AA2", "1/Pa"),
-    ("BB2", "1/Pa"),
-    ("CC2", "1/Pa"),
-    ("DD2", "1/Pa"),
-    ("eta_s", "-"),
-    ("nu_m", "kg"),
-    ("nu_angle", "rad"),
-    ("nu_k", "N/m"),
-    ("k_hub", "N/m"),
-    ("k_hub_rot", "N m/rad"),
+/// Every symbol [`TireModel::set_symbol`] accepts, in the order [`TireModel::symbol_map`] lists
+/// them: the core's entries (name, unit, meaning, default of `ringtire::params::SYMBOL_INFO`).
+pub const SYMBOLS: &[&SymbolInfo] = &[
+    SymbolInfo::named("b"),
+    SymbolInfo::named("R"),
+    SymbolInfo::named("rhoA"),
+    SymbolInfo::named("m_s"),
+    SymbolInfo::named("EI"),
+    SymbolInfo::named("EsIs"),
+    SymbolInfo::named("k_sr1"),
+    SymbolInfo::named("k_sr2"),
+    SymbolInfo::named("k_st1"),
+    SymbolInfo::named("k_st2"),
+    SymbolInfo::named("p0"),
+    SymbolInfo::named("AA"),
+    SymbolInfo::named("BB"),
+    SymbolInfo::named("CC"),
+    SymbolInfo::named("DD"),
+    SymbolInfo::named("m_w"),
+    SymbolInfo::named("I_w"),
+    SymbolInfo::named("cav_c"),
+    SymbolInfo::named("cav_R"),
+    SymbolInfo::named("cav_m"),
+    SymbolInfo::named("cav_k"),
+    SymbolInfo::named("AA2"),
+    SymbolInfo::named("BB2"),
+    SymbolInfo::named("CC2"),
+    SymbolInfo::named("DD2"),
+    SymbolInfo::named("eta_s"),
+    SymbolInfo::named("nu_m"),
+    SymbolInfo::named("nu_angle"),
+    SymbolInfo::named("nu_k"),
+    SymbolInfo::named("k_hub"),
+    SymbolInfo::named("k_hub_rot"),
 ];
 
 const DEFAULT_CAVITY: Cavity = Cavity {
@@ -354,7 +348,11 @@ impl TireModel {
     pub fn symbol_map(&self) -> Vec<(String, f64)> {
         SYMBOLS
             .iter()
-            .filter_map(|(s, _)| self.get_symbol(s).ok().map(|v| (s.to_string(), v)))
+            .filter_map(|s| {
+                self.get_symbol(s.name)
+                    .ok()
+                    .map(|v| (s.name.to_string(), v))
+            })
             .collect()
     }
 
@@ -387,7 +385,7 @@ impl TireModel {
             set(&mut p, s, self.r)?;
         }
         // SYMBOLS in use (what `symbol_map` lists), without allocating names.
-        for (s, _) in SYMBOLS.iter().filter(|(s, _)| *s != "R") {
+        for s in SYMBOLS.iter().map(|s| s.name).filter(|s| *s != "R") {
             if let Ok(v) = self.get_symbol(s) {
                 set(&mut p, s, v)?;
             }
@@ -425,7 +423,7 @@ impl TireModel {
         };
         let mut m = TireModel::gl073a();
         m.name = name.into();
-        for (s, _) in SYMBOLS.iter().filter(|(s, _)| enabled(s)) {
+        for s in SYMBOLS.iter().map(|s| s.name).filter(|s| enabled(s)) {
             let v = params.get_symbol(s).map_err(|e| DiagnoseError::Param {
                 symbol: (*s).into(),
                 reason: e.to_string(),
@@ -782,7 +780,7 @@ mod tests {
         for s in ["R_s", "L1", "L2", "r_w"] {
             assert_eq!(p.get_symbol(s).unwrap(), t.r, "{s}");
         }
-        for (s, _) in SYMBOLS {
+        for s in SYMBOLS.iter().map(|s| s.name) {
             assert_eq!(p.get_symbol(s).unwrap(), t.get_symbol(s).unwrap(), "{s}");
         }
         let back = TireModel::from_params(&p, &t.name).unwrap();

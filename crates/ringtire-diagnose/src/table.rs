@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use ringtire::modal_table::{ModalRow as CoreRow, ModalTable};
+use ringtire::modal_table::{Direction, Family, ModalRow as CoreRow, ModalTable, TableFile};
 
 use crate::error::DiagnoseError;
 
@@ -88,25 +88,30 @@ impl Measured {
     /// identification module's output format). `file` is used in error messages only. Rows
     /// with an empty `n` or `family` go to [`Measured::unassigned`].
     pub fn from_csv_str(text: &str, file: &str) -> Result<Self, DiagnoseError> {
-        let table = ModalTable::from_csv_str(text, file).map_err(|e| table_error(e, file))?;
-        Self::from_table(&table, file, text)
+        let t = TableFile::from_csv_str(text, file).map_err(|e| table_error(e, file))?;
+        Self::from_rows_at(&t.table, file, &t.lines)
     }
 
     /// Converts a core modal table (unknown damping ↦ NaN); rows with an empty `n` or `family`
     /// become [`UnassignedRow`]s. `file` and `text` locate a row whose `n` exceeds
     /// [`MAX_HARMONIC`] in the error message (pass "" when there is no text).
     pub fn from_table(table: &ModalTable, file: &str, text: &str) -> Result<Self, DiagnoseError> {
-        // Line numbers of the data rows (the core skips blank, comment and header lines).
-        let data_lines: Vec<usize> = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| {
-                let l = l.trim();
-                !l.is_empty() && !l.starts_with('#')
-            })
-            .skip(1)
-            .map(|(i, _)| i + 1)
-            .collect();
+        let lines = if text.is_empty() {
+            Vec::new()
+        } else {
+            TableFile::from_csv_str(text, file)
+                .map(|t| t.lines)
+                .unwrap_or_default()
+        };
+        Self::from_rows_at(table, file, &lines)
+    }
+
+    /// [`Measured::from_table`] with the 1-based file line of each row (empty: not known).
+    fn from_rows_at(
+        table: &ModalTable,
+        file: &str,
+        data_lines: &[usize],
+    ) -> Result<Self, DiagnoseError> {
         let mut out = Self::default();
         for (k, r) in table.rows.iter().enumerate() {
             if let Some(n) = r.n
@@ -126,8 +131,8 @@ impl Measured {
                     pressure_pa: r.pressure_pa,
                     speed_mps: r.speed_mps,
                     n: n as usize,
-                    family,
-                    direction: r.direction,
+                    family: family.code(),
+                    direction: r.direction.code(),
                     freq_hz: r.freq_hz,
                     damping_ratio,
                 }),
@@ -135,8 +140,8 @@ impl Measured {
                     pressure_pa: r.pressure_pa,
                     speed_mps: r.speed_mps,
                     n: n.map(|n| n as usize),
-                    family,
-                    direction: r.direction,
+                    family: family.map(Family::code),
+                    direction: r.direction.code(),
                     freq_hz: r.freq_hz,
                     damping_ratio,
                 }),
@@ -156,8 +161,8 @@ impl Measured {
                 pressure_pa: r.pressure_pa,
                 speed_mps: r.speed_mps,
                 n: Some(r.n as u32),
-                family: Some(r.family),
-                direction: r.direction,
+                family: Family::from_code(r.family),
+                direction: Direction::from_sign(r.direction),
                 freq_hz: r.freq_hz,
                 damping_ratio: damp(r.damping_ratio),
             })
@@ -166,8 +171,8 @@ impl Measured {
             pressure_pa: r.pressure_pa,
             speed_mps: r.speed_mps,
             n: r.n.map(|n| n as u32),
-            family: r.family,
-            direction: r.direction,
+            family: r.family.and_then(Family::from_code),
+            direction: Direction::from_sign(r.direction),
             freq_hz: r.freq_hz,
             damping_ratio: damp(r.damping_ratio),
         }));

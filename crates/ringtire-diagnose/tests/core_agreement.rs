@@ -129,7 +129,7 @@ fn model_and_core_params_round_trip_every_symbol() {
             .collect();
         let m = with(&base, &all);
         let p = m.to_params().unwrap();
-        for (s, _) in SYMBOLS {
+        for s in SYMBOLS.iter().map(|s| s.name) {
             assert_eq!(
                 p.get_symbol(s).unwrap(),
                 m.get_symbol(s).unwrap(),

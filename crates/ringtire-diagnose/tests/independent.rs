@@ -344,9 +344,9 @@ fn generated_tables_follow_the_modal_table_format() {
         for (t, g) in table.rows.iter().zip(&case.rows) {
             assert_eq!(t.pressure_pa, g.pressure_pa);
             assert_eq!(t.speed_mps, 0.0);
-            assert_eq!(t.direction, 0);
+            assert_eq!(t.direction, ringtire::Direction::Standing);
             assert_eq!(t.n.map(|n| n as usize), g.n);
-            assert_eq!(t.family, g.family);
+            assert_eq!(t.family.map(|f| f.code()), g.family);
             assert!((t.freq_hz - g.freq_hz).abs() <= 5e-7);
             match (t.damping_ratio, g.damping_ratio) {
                 (Some(a), Some(b)) => assert!((a - b).abs() <= 5e-6),

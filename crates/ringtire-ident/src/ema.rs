@@ -25,7 +25,7 @@ use crate::stabilization::{
 };
 use num_complex::Complex64;
 use rayon::prelude::*;
-use ringtire::modal_table::{ModalRow, ModalTable};
+use ringtire::modal_table::{Direction, Family, ModalRow, ModalTable};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -473,10 +473,10 @@ const MONOTONE_SLACK: f64 = 0.01;
 pub fn assign_families_by_frequency(rows: &mut [ModalRow], rotating: bool) {
     let open = |r: &ModalRow| r.n.is_some() && r.family.is_none();
     let idx: Vec<usize> = (0..rows.len()).filter(|&i| open(&rows[i])).collect();
-    let mut fixed: Vec<(usize, u8)> = Vec::new();
+    let mut fixed: Vec<(usize, Family)> = Vec::new();
     for &i in &idx {
         let (n, d) = (rows[i].n, rows[i].direction);
-        if rotating && d == 0 && n != Some(1) {
+        if rotating && d == Direction::Standing && n != Some(1) {
             continue; // direction unresolved: up to four modes share (n, 0)
         }
         let group: Vec<usize> = idx
@@ -491,7 +491,14 @@ pub fn assign_families_by_frequency(rows: &mut [ModalRow], rotating: bool) {
             } else {
                 b
             };
-            fixed.push((i, if i == lower { 1 } else { 2 }));
+            fixed.push((
+                i,
+                if i == lower {
+                    Family::InPhase
+                } else {
+                    Family::AntiPhase
+                },
+            ));
         }
     }
     for (i, f) in &fixed {
@@ -502,17 +509,17 @@ pub fn assign_families_by_frequency(rows: &mut [ModalRow], rotating: bool) {
             .filter(|&i| rows[i].n == Some(nmin))
             .min_by(|&a, &b| rows[a].freq_hz.total_cmp(&rows[b].freq_hz));
         if let Some(i) = lowest.filter(|&i| rows[i].family.is_none()) {
-            rows[i].family = Some(1);
+            rows[i].family = Some(Family::InPhase);
         }
     }
     for _ in 0..rows.len() {
-        let known: Vec<(u32, i8, u8, f64)> = rows
+        let known: Vec<(u32, Direction, Family, f64)> = rows
             .iter()
             .filter_map(|r| Some((r.n?, r.direction, r.family?, r.freq_hz)))
             .collect();
         // Known rows in the sequence of direction `dd`.
-        let seq = |kd: i8, dd: i8| !rotating || kd == dd || kd == 0;
-        let fits = |n: u32, dd: i8, f: f64, fam: u8| -> bool {
+        let seq = |kd: Direction, dd: Direction| !rotating || kd == dd || kd == Direction::Standing;
+        let fits = |n: u32, dd: Direction, f: f64, fam: Family| -> bool {
             let mut support = false;
             for &(kn, kd, kf, kfreq) in &known {
                 if !seq(kd, dd) {
@@ -532,16 +539,19 @@ pub fn assign_families_by_frequency(rows: &mut [ModalRow], rotating: bool) {
                     }
                 } else if kn == n
                     && kd == dd
-                    && ((fam == 1 && kfreq < f) || (fam == 2 && kfreq > f))
+                    && ((fam == Family::InPhase && kfreq < f)
+                        || (fam == Family::AntiPhase && kfreq > f))
                 {
                     return false;
                 }
             }
             support
         };
-        let consistent = |n: u32, d: i8, f: f64, fam: u8| -> bool {
-            if rotating && d == 0 {
-                [-1, 1].iter().any(|&dd| fits(n, dd, f, fam))
+        let consistent = |n: u32, d: Direction, f: f64, fam: Family| -> bool {
+            if rotating && d == Direction::Standing {
+                [Direction::Backward, Direction::Forward]
+                    .iter()
+                    .any(|&dd| fits(n, dd, f, fam))
             } else {
                 fits(n, d, f, fam)
             }
@@ -549,12 +559,15 @@ pub fn assign_families_by_frequency(rows: &mut [ModalRow], rotating: bool) {
         let mut assign = Vec::new();
         for i in (0..rows.len()).filter(|&i| open(&rows[i])) {
             let (n, d, f) = (rows[i].n.unwrap_or(0), rows[i].direction, rows[i].freq_hz);
-            if rotating && d == 0 && n > 1 {
+            if rotating && d == Direction::Standing && n > 1 {
                 continue; // unresolved direction: the sequence it continues is unknown
             }
-            match (consistent(n, d, f, 1), consistent(n, d, f, 2)) {
-                (true, false) => assign.push((i, 1)),
-                (false, true) => assign.push((i, 2)),
+            match (
+                consistent(n, d, f, Family::InPhase),
+                consistent(n, d, f, Family::AntiPhase),
+            ) {
+                (true, false) => assign.push((i, Family::InPhase)),
+                (false, true) => assign.push((i, Family::AntiPhase)),
                 _ => {}
             }
         }

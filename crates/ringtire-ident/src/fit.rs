@@ -37,6 +37,7 @@ use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
 use ringtire::modal::{ModeKey, modes, structural_frequencies};
 use ringtire::modal_table::{Limits, MAX_HARMONICS, ModalRow, ModalTable};
 use ringtire::params::{OperatingPoint, TireParams};
+use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use thiserror::Error;
 
@@ -49,8 +50,9 @@ const SVD_MAX_ITERATIONS: usize = 10_000;
 /// Table 1's unknowns (the default free parameters).
 pub const TABLE1_UNKNOWNS: [&str; 6] = ["k_sr1", "k_sr2", "k_st1", "k_st2", "EI", "EsIs"];
 
-/// One free parameter.
-#[derive(Debug, Clone, PartialEq)]
+/// One free parameter of a fit, addressed by its symbol, with bounds: the type of this crate's
+/// fit and of the diagnosis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FreeParam {
     /// `TireParams` symbol, e.g. `"k_sr1"`.
     pub symbol: String,
@@ -91,6 +93,34 @@ impl FreeParam {
             log_scale: false,
         }
     }
+    /// Log-scale bounds (both must be > 0).
+    pub fn log(symbol: &str, lower: f64, upper: f64) -> Self {
+        Self {
+            symbol: symbol.into(),
+            lower,
+            upper,
+            log_scale: true,
+        }
+    }
+    /// Physical value → coordinate in the unit box [0, 1] (linear or logarithmic in the value,
+    /// as `log_scale` says), clamped to the bounds.
+    pub fn to_unit(&self, x: f64) -> f64 {
+        let z = if self.log_scale {
+            (x.max(self.lower) / self.lower).ln() / (self.upper / self.lower).ln()
+        } else {
+            (x - self.lower) / (self.upper - self.lower)
+        };
+        z.clamp(0.0, 1.0)
+    }
+    /// Unit-box coordinate → physical value (the inverse of [`FreeParam::to_unit`] inside the
+    /// bounds).
+    pub fn from_unit(&self, z: f64) -> f64 {
+        if self.log_scale {
+            self.lower * (self.upper / self.lower).powf(z)
+        } else {
+            self.lower + z * (self.upper - self.lower)
+        }
+    }
     fn x_of(&self, v: f64) -> f64 {
         if self.log_scale { v.log10() } else { v }
     }
@@ -107,13 +137,17 @@ impl FreeParam {
     }
 }
 
-/// Which model predicts the frequencies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// Which structural model predicts the frequencies: of this crate's fit and of the diagnosis.
+/// Serialised as `ring` / `beam`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum ModelKind {
-    /// Flexible ring on the elastic continuous sidewall ring (this paper).
+    /// Flexible ring on the elastic continuous sidewall ring (the paper's model; in-extensible
+    /// in the diagnosis, Eq. 39).
     #[default]
     Ring,
-    /// The earlier flexible-beam model (Eq. 1, `ringtire::beam`): radial only, no k_st's.
+    /// The earlier flexible-beam model (Eq. 1, `ringtire::beam`): radial only, no k_st's, no
+    /// rotation.
     Beam,
 }
 

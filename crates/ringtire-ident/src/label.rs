@@ -18,6 +18,7 @@ use crate::frf::{Direction, Ring};
 use crate::lsfd::Shape;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
+use ringtire::mode_class::{self, Family};
 use serde::{Deserialize, Serialize};
 
 /// Result of the wave-number fit of one shape on one ring and direction.
@@ -145,10 +146,10 @@ impl Default for LabelOptions {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModeLabel {
     pub n: Option<usize>,
-    /// 1 in phase, 2 anti-phase, None when only one ring is measured or n is unknown.
-    pub family: Option<u8>,
-    /// 0 standing, +1 forward, −1 backward.
-    pub direction: i8,
+    /// In phase or anti-phase; None when only one ring is measured or n is unknown.
+    pub family: Option<Family>,
+    /// Travelling direction (standing at rest or when not resolved).
+    pub direction: mode_class::Direction,
     /// Explained fraction of the wave-number fit (belt if measured, else sidewall).
     pub n_quality: f64,
     /// |Re⟨c_belt,c_side⟩|/|⟨c_belt,c_side⟩|, 0 when not assessed.
@@ -186,7 +187,7 @@ pub fn label_shape(shape: &Shape, speed_mps: f64, opts: &LabelOptions) -> ModeLa
         return ModeLabel {
             n: None,
             family: None,
-            direction: 0,
+            direction: mode_class::Direction::Standing,
             n_quality: 0.0,
             family_quality: 0.0,
             forward_fraction: 0.5,
@@ -195,13 +196,13 @@ pub fn label_shape(shape: &Shape, speed_mps: f64, opts: &LabelOptions) -> ModeLa
     let n = (main.quality >= opts.min_quality).then_some(main.n);
     let ff = main.forward_fraction();
     let direction = if speed_mps == 0.0 || main.n == 0 || n.is_none() {
-        0
+        mode_class::Direction::Standing
     } else if ff > 1.0 - opts.direction_threshold {
-        1
+        mode_class::Direction::Forward
     } else if ff < opts.direction_threshold {
-        -1
+        mode_class::Direction::Backward
     } else {
-        0
+        mode_class::Direction::Standing
     };
     let (mut family, mut fq) = (None, 0.0);
     if let (Some(bf), Some(n), true) = (belt_fit, n, sa.len() >= 2) {
@@ -212,7 +213,11 @@ pub fn label_shape(shape: &Shape, speed_mps: f64, opts: &LabelOptions) -> ModeLa
             let ip = bp.conj() * sp + bm.conj() * sm;
             if ip.norm() > 0.0 {
                 fq = ip.re.abs() / ip.norm();
-                family = Some(if ip.re > 0.0 { 1 } else { 2 });
+                family = Some(if ip.re > 0.0 {
+                    Family::InPhase
+                } else {
+                    Family::AntiPhase
+                });
             }
         }
     }

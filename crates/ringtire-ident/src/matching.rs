@@ -11,7 +11,7 @@
 //! that pressure and speed (the fit does this per operating point).
 
 use ringtire::modal::{Mode, ModeKey};
-use ringtire::modal_table::ModalRow;
+use ringtire::modal_table::{Direction, ModalRow};
 
 /// One measured row paired with one predicted mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,8 +75,8 @@ impl PredictedMode for ModeKey {
 
 fn compatible<P: PredictedMode>(row: &ModalRow, p: &P) -> bool {
     row.n.is_none_or(|n| n as usize == p.n())
-        && row.family.is_none_or(|f| f == p.family())
-        && (row.direction == 0 || row.direction == p.direction())
+        && row.family.is_none_or(|f| f.code() == p.family())
+        && (row.direction == Direction::Standing || row.direction.code() == p.direction())
 }
 
 /// Pairs measured rows with predicted modes (see the module docs).
@@ -129,14 +129,15 @@ pub fn match_generic<P: PredictedMode>(measured: &[ModalRow], predicted: &[P]) -
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ringtire::modal_table::Family;
 
     fn row(n: Option<u32>, family: Option<u8>, f: f64) -> ModalRow {
         ModalRow {
             pressure_pa: 8e5,
             speed_mps: 0.0,
             n,
-            family,
-            direction: 0,
+            family: family.and_then(Family::from_code),
+            direction: Direction::Standing,
             freq_hz: f,
             damping_ratio: None,
         }

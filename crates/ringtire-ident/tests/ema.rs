@@ -37,8 +37,8 @@ fn check(r: &ringtire_ident::ema::EmaResult, want: &[ModeKey], ftol: f64, ztol: 
             .iter()
             .filter(|row| {
                 row.n == Some(k.n as u32)
-                    && row.family == Some(k.family)
-                    && row.direction == k.direction
+                    && row.family.map(|f| f.code()) == Some(k.family)
+                    && row.direction.code() == k.direction
             })
             .min_by(|a, b| {
                 (a.freq_hz - k.freq_hz)

@@ -3,7 +3,7 @@
 use anyhow::{Result, bail};
 use ringtire::beam::BeamParams;
 use ringtire::closed_form::{eq39, rotating};
-use ringtire::modal_table::ModalRow;
+use ringtire::modal_table::{Direction, Family, ModalRow};
 use ringtire::{Frame, OperatingPoint, TireParams, WheelBc};
 
 use super::modes::ModesRequest;
@@ -14,8 +14,8 @@ fn row(op: &OperatingPoint, n: usize, family: u8, direction: i8, f: f64) -> Moda
         pressure_pa: op.pressure_pa,
         speed_mps: op.speed_mps,
         n: Some(n as u32),
-        family: Some(family),
-        direction,
+        family: Family::from_code(family),
+        direction: Direction::from_sign(direction),
         freq_hz: f,
         damping_ratio: None,
     }
@@ -147,7 +147,7 @@ pub fn beam_rows(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::args::ModelKind;
+    use crate::args::ModesMethod;
     use ringtire::ModelOptions;
 
     fn truck() -> TireParams {
@@ -177,7 +177,7 @@ mod tests {
                     speed_mps: speed,
                 };
                 let req = ModesRequest {
-                    model: ModelKind::ClosedForm,
+                    model: ModesMethod::ClosedForm,
                     wheel: WheelBc::Fixed,
                     frame,
                     harmonics: 6,
@@ -193,14 +193,16 @@ mod tests {
                 for r in &rows {
                     assert!(r.freq_hz > 0.0, "{frame:?} {speed}: {r:?}");
                     let (n, fam) = (r.n.unwrap() as usize, r.family.unwrap());
-                    let f0 = if fam == 1 {
+                    let f0 = if fam == Family::InPhase {
                         eq39(&p, 0.85e6, n).f1_hz
                     } else {
                         eq39(&p, 0.85e6, n).f2_hz
                     };
                     let best = full
                         .iter()
-                        .filter(|m| m.n == n && m.family == fam && m.direction == r.direction)
+                        .filter(|m| {
+                            m.n == n && m.family == fam.code() && m.direction == r.direction.code()
+                        })
                         .map(|m| (m.freq_hz - r.freq_hz).abs())
                         .fold(f64::INFINITY, f64::min);
                     assert!(
@@ -212,10 +214,13 @@ mod tests {
                     // both n = 1, family 1 waves travel backward relative to the ring
                     let n1: Vec<_> = rows
                         .iter()
-                        .filter(|r| r.n == Some(1) && r.family == Some(1))
+                        .filter(|r| r.n == Some(1) && r.family == Some(Family::InPhase))
                         .collect();
                     assert_eq!(n1.len(), 2);
-                    assert!(n1.iter().all(|r| r.direction == -1), "{n1:?}");
+                    assert!(
+                        n1.iter().all(|r| r.direction == Direction::Backward),
+                        "{n1:?}"
+                    );
                     let omega = speed / p.geometry.belt_radius_m / (2.0 * std::f64::consts::PI);
                     // n = 1 exactly: ω = Ω ∓ ω0
                     assert!((n1[0].freq_hz - (omega - f11)).abs() < 1e-9 * omega);

@@ -6,11 +6,11 @@
 use std::fmt::Write as _;
 
 use anyhow::{Result, bail};
-use ringtire::modal_table::{ModalRow, ModalTable};
+use ringtire::modal_table::{Direction, Family, ModalRow, ModalTable};
 use ringtire::{Frame, OperatingPoint, TireParams, WheelBc};
 use ringtire_plot::{Chart, Series, Style};
 
-use crate::args::{DemoArgs, ModelKind, Scenario};
+use crate::args::{DemoArgs, ModesMethod, Scenario};
 use crate::cmd::{closed, frf, modes, pack, simulate};
 use crate::common;
 
@@ -29,7 +29,11 @@ const REFERENCE_EQ39: [(f64, f64); 9] = [
 
 fn family_freqs(rows: &[ModalRow], n: u32, family: u8) -> Option<f64> {
     rows.iter()
-        .filter(|r| r.n == Some(n) && r.family == Some(family) && r.direction == 0)
+        .filter(|r| {
+            r.n == Some(n)
+                && r.family == Family::from_code(family)
+                && r.direction == Direction::Standing
+        })
         .map(|r| r.freq_hz)
         .next()
 }
@@ -98,8 +102,8 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         harmonics: 8,
         beam_table2: true,
     };
-    let full = modes::compute(&params, &op, &req(ModelKind::Full))?;
-    let cf = modes::compute(&params, &op, &req(ModelKind::ClosedForm))?;
+    let full = modes::compute(&params, &op, &req(ModesMethod::Full))?;
+    let cf = modes::compute(&params, &op, &req(ModesMethod::ClosedForm))?;
     let beam = closed::beam_rows_with(&closed::beam_params(&params, p0, true), &op, 8);
     let full_table = ModalTable { rows: full.clone() };
     common::write_file(&out.join("modes.csv"), &full_table.to_csv_string())?;
@@ -226,7 +230,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         };
         sweep
             .rows
-            .extend(modes::compute(&params, &o, &req(ModelKind::ClosedForm))?);
+            .extend(modes::compute(&params, &o, &req(ModesMethod::ClosedForm))?);
     }
     let pchart = modes::frequency_vs_n_chart(
         &sweep,

@@ -2,16 +2,16 @@
 //! `ringtire::modal_table` (`pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio`).
 
 use anyhow::{Context, Result, bail};
-use ringtire::modal_table::{ModalRow, ModalTable};
+use ringtire::modal_table::{Direction, Family, ModalRow, ModalTable};
 use ringtire::{Frame, ModelOptions, OperatingPoint, TireParams, WheelBc};
 use ringtire_plot::{Chart, Series, Style};
 
-use crate::args::{FrameArg, ModelKind, ModesArgs, WheelArg};
+use crate::args::{FrameArg, ModesArgs, ModesMethod, WheelArg};
 use crate::common;
 
 /// What the three model choices compute, shared with `demo`.
 pub struct ModesRequest {
-    pub model: ModelKind,
+    pub model: ModesMethod,
     pub wheel: WheelBc,
     pub frame: Frame,
     pub harmonics: usize,
@@ -114,7 +114,7 @@ pub fn compute(
     req: &ModesRequest,
 ) -> Result<Vec<ModalRow>> {
     match req.model {
-        ModelKind::Full => {
+        ModesMethod::Full => {
             let opts = ModelOptions {
                 harmonics: req.harmonics,
                 frame: req.frame,
@@ -129,8 +129,8 @@ pub fn compute(
             })?;
             Ok(ModalTable::from_modes(op, &modes).rows)
         }
-        ModelKind::ClosedForm => crate::cmd::closed::closed_form_rows(params, op, req),
-        ModelKind::Beam => crate::cmd::closed::beam_rows(params, op, req),
+        ModesMethod::ClosedForm => crate::cmd::closed::closed_form_rows(params, op, req),
+        ModesMethod::Beam => crate::cmd::closed::beam_rows(params, op, req),
     }
 }
 
@@ -149,10 +149,10 @@ pub fn rows_json(rows: &[ModalRow]) -> serde_json::Value {
 
 /// Frequency vs n, one series per (pressure, speed, family, direction).
 pub fn frequency_vs_n_chart(table: &ModalTable, title: &str) -> Chart {
-    let mut keys: Vec<(u64, u64, u8, i8)> = Vec::new();
+    let mut keys: Vec<(u64, u64, Family, Direction)> = Vec::new();
     for r in &table.rows {
         if let (Some(_), Some(f)) = (r.n, r.family) {
-            if f == 0 {
+            if f == Family::Other {
                 continue;
             }
             let k = (
@@ -185,9 +185,9 @@ pub fn frequency_vs_n_chart(table: &ModalTable, title: &str) -> Chart {
             .filter_map(|r| r.n.map(|n| (n as f64, r.freq_hz)))
             .collect();
         let d = match dir {
-            1 => " fwd",
-            -1 => " bwd",
-            _ => "",
+            Direction::Forward => " fwd",
+            Direction::Backward => " bwd",
+            Direction::Standing => "",
         };
         let label = format!("family {fam}{d}, {:.2} MPa, {} m/s", p / 1e6, v);
         chart

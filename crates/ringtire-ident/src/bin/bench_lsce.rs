@@ -85,8 +85,8 @@ fn main() {
                 pressure_pa: 8e5,
                 speed_mps: 0.0,
                 n: Some(k.n as u32),
-                family: Some(k.family),
-                direction: 0,
+                family: ringtire::Family::from_code(k.family),
+                direction: ringtire::Direction::Standing,
                 freq_hz: k.freq_hz,
                 damping_ratio: None,
             })

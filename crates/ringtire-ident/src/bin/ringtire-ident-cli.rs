@@ -214,8 +214,8 @@ fn synth(prefix: &str, args: &[String]) -> Result<Value, String> {
             pressure_pa: op.pressure_pa,
             speed_mps: op.speed_mps,
             n: Some(m.n as u32),
-            family: Some(m.family),
-            direction: m.direction,
+            family: ringtire::Family::from_code(m.family),
+            direction: ringtire::Direction::from_sign(m.direction),
             freq_hz: m.freq_hz,
             damping_ratio: p.get_symbol("zeta").ok(),
         })

@@ -53,8 +53,8 @@ pub fn model_table(p: &TireParams, ops: &[OperatingPoint]) -> ModalTable {
                 pressure_pa: op.pressure_pa,
                 speed_mps: op.speed_mps,
                 n: Some(k.n as u32),
-                family: Some(k.family),
-                direction: k.direction,
+                family: ringtire::Family::from_code(k.family),
+                direction: ringtire::Direction::from_sign(k.direction),
                 freq_hz: k.freq_hz,
                 damping_ratio: None,
             });
