@@ -604,17 +604,24 @@ fn check_finite(r: &ModalRow) -> Result<(), Refusal> {
     Ok(())
 }
 
-/// The pressure is a tire's gauge inflation pressure in Pa.
-fn check_pressure(r: &ModalRow, lim: &Limits) -> Result<(), Refusal> {
-    let (plo, phi) = lim.pressure_pa;
-    if r.pressure_pa >= plo && r.pressure_pa <= phi {
+/// `value` of column `field` lies in `lo..=hi`; otherwise refused for `reason`.
+fn check_in(
+    field: &'static str,
+    value: f64,
+    (lo, hi): (f64, f64),
+    reason: impl FnOnce() -> String,
+) -> Result<(), Refusal> {
+    if value >= lo && value <= hi {
         return Ok(());
     }
-    Err((
-        "pressure_Pa",
-        short_number(r.pressure_pa),
-        pressure_reason(r.pressure_pa, lim.pressure_pa),
-    ))
+    Err((field, short_number(value), reason()))
+}
+
+/// The pressure is a tire's gauge inflation pressure in Pa.
+fn check_pressure(r: &ModalRow, lim: &Limits) -> Result<(), Refusal> {
+    check_in("pressure_Pa", r.pressure_pa, lim.pressure_pa, || {
+        pressure_reason(r.pressure_pa, lim.pressure_pa)
+    })
 }
 
 /// The speed is within the tire's speed rating.
@@ -637,14 +644,9 @@ fn check_speed(r: &ModalRow, lim: &Limits) -> Result<(), Refusal> {
 /// The frequency lies in the band of a tire's structural modes.
 fn check_freq(r: &ModalRow, lim: &Limits) -> Result<(), Refusal> {
     let (flo, fhi) = lim.freq_hz;
-    if r.freq_hz >= flo && r.freq_hz <= fhi {
-        return Ok(());
-    }
-    Err((
-        "freq_Hz",
-        short_number(r.freq_hz),
-        format!("outside {flo}..{fhi} Hz, the band of a tire's structural modes"),
-    ))
+    check_in("freq_Hz", r.freq_hz, lim.freq_hz, || {
+        format!("outside {flo}..{fhi} Hz, the band of a tire's structural modes")
+    })
 }
 
 /// The harmonic number, if given, is one the model evaluates.

@@ -118,7 +118,11 @@ fn symbol_lookup_and_defaults_are_the_tables() {
         ("AA", -6.371),
         ("BB", -1.451),
     ] {
-        assert_eq!(symbol_info(s).unwrap().default_value().unwrap(), paper, "{s}");
+        assert_eq!(
+            symbol_info(s).unwrap().default_value().unwrap(),
+            paper,
+            "{s}"
+        );
     }
 }
 
