@@ -57,13 +57,9 @@ impl ModalTable {
         TableFile::from_csv_str(text, file).map(|t| t.table)
     }
 
-    /// Read a CSV file.
+    /// Read a CSV file (markers dropped, as [`ModalTable::from_csv_str`]).
     pub fn from_csv_file(path: &Path) -> Result<Self, TableError> {
-        let text = std::fs::read_to_string(path).map_err(|e| TableError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        Self::from_csv_str(&text, &path.display().to_string())
+        TableFile::from_csv_file(path).map(|t| t.table)
     }
 
     /// CSV text with header (numbers in shortest round-trip form).
