@@ -6,17 +6,21 @@
 use std::fmt::Write as _;
 
 use anyhow::{Result, bail};
-use ringtire::modal_table::{ModalRow, ModalTable};
+use ringtire::modal_table::{Direction, Family, ModalRow, ModalTable};
 use ringtire::{Frame, OperatingPoint, TireParams, WheelBc};
 use ringtire_plot::{Chart, Series, Style};
 
-use crate::args::{DemoArgs, ModelKind, Scenario};
+use crate::args::{DemoArgs, ModesMethod, Scenario};
 use crate::cmd::{closed, frf, modes, pack, simulate};
 use crate::common;
 
 fn family_freqs(rows: &[ModalRow], n: u32, family: u8) -> Option<f64> {
     rows.iter()
-        .filter(|r| r.n == Some(n) && r.family == Some(family) && r.direction == 0)
+        .filter(|r| {
+            r.n == Some(n)
+                && r.family == Family::from_code(family)
+                && r.direction == Direction::Standing
+        })
         .map(|r| r.freq_hz)
         .next()
 }
@@ -40,7 +44,7 @@ struct Demo<'a> {
 
 /// The modes request of the modal-table step: wheel fixed, fixed frame, n = 0..=8, the paper's
 /// Table 2 beam values.
-fn standing_request(model: ModelKind) -> modes::ModesRequest {
+fn standing_request(model: ModesMethod) -> modes::ModesRequest {
     modes::ModesRequest {
         model,
         wheel: WheelBc::Fixed,
@@ -129,8 +133,8 @@ fn fmu_step(d: &mut Demo) {
 fn modal_table_step(d: &mut Demo) -> Result<()> {
     // 2. Modal table and the paper's comparison
     d.pb.set_message("modal table");
-    let full = modes::compute(&d.params, &d.op, &standing_request(ModelKind::Full))?;
-    let cf = modes::compute(&d.params, &d.op, &standing_request(ModelKind::ClosedForm))?;
+    let full = modes::compute(&d.params, &d.op, &standing_request(ModesMethod::Full))?;
+    let cf = modes::compute(&d.params, &d.op, &standing_request(ModesMethod::ClosedForm))?;
     let beam = closed::beam_rows_with(&closed::beam_params(&d.params, d.p0, true), &d.op, 8);
     let full_table = ModalTable { rows: full.clone() };
     common::write_file(&d.out.join("modes.csv"), &full_table.to_csv_string())?;
@@ -216,7 +220,7 @@ fn modal_table_step(d: &mut Demo) -> Result<()> {
         sweep.rows.extend(modes::compute(
             &d.params,
             &o,
-            &standing_request(ModelKind::ClosedForm),
+            &standing_request(ModesMethod::ClosedForm),
         )?);
     }
     let pchart = modes::frequency_vs_n_chart(

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use ringtire::modal_table::{Limits, ModalTable, TableFile};
+use ringtire::modal_table::{Direction, Family, Limits, ModalTable, TableFile};
 use ringtire::{Frame, TireParams};
 use ringtire_diagnose::frf::measured_from_frfs;
 use ringtire_diagnose::{DiagnoseOptions, Measured, TireModel, diagnose};
@@ -138,10 +138,12 @@ fn check_identified(
             .iter()
             .map(|r| {
                 let (p, v, n, f, d) = (r.pressure_pa, r.speed_mps, r.n, r.family, r.direction);
-                row(p, v, Some(n), Some(f), d, r.freq_hz, r.damping_ratio)
+                let (f, d) = (Family::from_code(f), Direction::from_sign(d));
+                row(p, v, Some(n), f, d, r.freq_hz, r.damping_ratio)
             })
             .chain(m.unassigned.iter().map(|r| {
                 let (p, v, n, f, d) = (r.pressure_pa, r.speed_mps, r.n, r.family, r.direction);
+                let (f, d) = (f.and_then(Family::from_code), Direction::from_sign(d));
                 row(p, v, n, f, d, r.freq_hz, r.damping_ratio)
             }))
             .collect(),
@@ -170,7 +172,7 @@ pub fn rotating_to_fixed(t: &TableFile, p: &TireParams) -> Result<ModalTable> {
         }
         let at = || format!("{}:{}", t.file, t.lines.get(i).copied().unwrap_or(0));
         let n = match (r.n, r.direction) {
-            (Some(n), d) if d != 0 => n as f64,
+            (Some(n), d) if d != Direction::Standing => n as f64,
             (None, _) => anyhow::bail!(
                 "{}: a rotating-frame row at speed {} m/s without n cannot be converted to the fixed frame (the shift is n·Ω/2π)",
                 at(),
@@ -187,9 +189,9 @@ pub fn rotating_to_fixed(t: &TableFile, p: &TireParams) -> Result<ModalTable> {
             speed_mps: r.speed_mps,
         };
         let shift_hz = n * op.omega(p) / (2.0 * std::f64::consts::PI);
-        let f = r.freq_hz + f64::from(r.direction) * shift_hz;
+        let f = r.freq_hz + f64::from(r.direction.code()) * shift_hz;
         if f < 0.0 {
-            r.direction = -r.direction;
+            r.direction = r.direction.reversed();
         }
         r.freq_hz = f.abs();
     }

@@ -318,7 +318,7 @@ fn synth(args: &SynthArgs) -> Result<Value, String> {
         speed_mps: op.speed_mps,
         n: None,
         family: None,
-        direction: 0,
+        direction: ringtire::Direction::Standing,
         freq_hz: f64::NAN,
         damping_ratio: p.get_symbol("zeta").ok(),
     };
@@ -327,8 +327,8 @@ fn synth(args: &SynthArgs) -> Result<Value, String> {
         .filter(|m| m.n >= 1 && m.family >= 1)
         .map(|m| ModalRow {
             n: Some(m.n as u32),
-            family: Some(m.family),
-            direction: m.direction,
+            family: ringtire::Family::from_code(m.family),
+            direction: ringtire::Direction::from_sign(m.direction),
             freq_hz: m.freq_hz,
             ..at_op.clone()
         })
