@@ -4,7 +4,8 @@
 #![allow(clippy::needless_range_loop)] // dense small-matrix kernels read best with indices
 
 use super::ModeKey;
-use crate::harmonic::{Frame, ModelOptions, coeffs};
+use crate::extensions::{Cavity, Nonuniformity};
+use crate::harmonic::{Coeffs, Frame, ModelOptions, coeffs};
 use crate::params::{OperatingPoint, TireParams};
 use nalgebra::{Matrix2, Matrix4, SMatrix};
 
@@ -98,7 +99,8 @@ fn lin_roots<const H: usize, const H2: usize>(
 
 /// Eigenvalues of a small real symmetric matrix (destroyed): Householder tridiagonalisation
 /// and implicit QL with Wilkinson-type shifts (tred2/tqli, eigenvalues only), no heap.
-/// `None` if QL does not converge (non-finite input).
+/// `None` if QL does not converge (non-finite input). Kept hand-written: nalgebra's fixed-size
+/// symmetric solver was measured slower on the fitters' fast path.
 pub(super) fn sym_eigenvalues<const N: usize>(a: &mut [[f64; N]; N]) -> Option<[f64; N]> {
     let n = N;
     let mut d = [0.0f64; N];
@@ -236,60 +238,102 @@ pub(super) fn inextensible_static(
         return false;
     }
     let c = coeffs(params, op.pressure_pa, omega, n, true);
-    let nf = n as f64;
-    let f = c.f;
-    // phase-changed 4×4 (ur, ut', usr, ust') as in `harmonic`, reduced by ur = −nV, usr = −nV_s
-    let k4 = [
-        [c.krr, nf * c.krt, -c.kr1, 0.0],
-        [nf * c.krt, c.ktt, 0.0, -c.kt1],
-        [-c.kr1, 0.0, c.srr, nf * c.srt],
-        [0.0, -c.kt1, nf * c.srt, c.stt],
-    ];
-    let t = [[-nf, 0.0], [1.0, 0.0], [0.0, -nf], [0.0, 1.0]];
-    let mut kk = [[0.0f64; 4]; 4];
-    for i in 0..2 {
-        for j in 0..2 {
-            let mut sum = 0.0;
-            for p in 0..4 {
-                for q in 0..4 {
-                    sum += t[p][i] * k4[p][q] * t[q][j];
-                }
-            }
-            kk[i][j] = f * sum;
-        }
+    let mut sys = Reduced::ring(&c, n, omega, spinning);
+    let e = &params.extensions;
+    if crate::harmonic::wheel_present(params, opts) && n <= 1 {
+        sys.add_wheel(params, &c, n, omega);
     }
-    // gyroscopic H = i·G' of the phase-changed form (as `harmonic`), reduced the same way
-    let mut hh = [[0.0f64; 4]; 4];
+    if let (Some(cav), true) = (e.cavity.as_ref(), n >= 1) {
+        sys.add_cavity(params.geometry.belt_radius_m, cav, c.f, n);
+    }
     if spinning {
-        let (hb, hs) = (2.0 * omega * c.rho_b * f, 2.0 * omega * c.rho_s * f);
-        let h4 = [
-            [0.0, hb, 0.0, 0.0],
-            [hb, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, hs],
-            [0.0, 0.0, hs, 0.0],
+        return spinning_modes(
+            &sys.kk, &sys.hh, &sys.mm, &sys.extra, sys.d, n, omega, opts.frame, push,
+        );
+    }
+    let (variants, count) = nonuniformity_members(e.nonuniformity.as_ref(), n);
+    static_modes(&sys, &variants[..count], n, push)
+}
+
+/// The real reduced system of one in-extensible harmonic on its leading `d` coordinates
+/// (V, V_s, then the wheel and cavity coordinates that are present): stiffness `kk`,
+/// gyroscopic `hh`, diagonal mass `mm`, and each coordinate's energy group `extra`
+/// (0 ring, 1 wheel, 2 cavity: the classifier's groups).
+struct Reduced {
+    kk: [[f64; 4]; 4],
+    hh: [[f64; 4]; 4],
+    mm: [f64; 4],
+    extra: [u8; 4],
+    d: usize,
+}
+
+impl Reduced {
+    /// Belt and sidewall: the phase-changed 4×4 (u_r, u_θ', u_sr, u_sθ') of [`harmonic`]
+    /// reduced by u_r = −nV, u_sr = −nV_s; the gyroscopic part only when `spinning`.
+    fn ring(c: &Coeffs, n: usize, omega: f64, spinning: bool) -> Self {
+        let nf = n as f64;
+        let f = c.f;
+        let k4 = [
+            [c.krr, nf * c.krt, -c.kr1, 0.0],
+            [nf * c.krt, c.ktt, 0.0, -c.kt1],
+            [-c.kr1, 0.0, c.srr, nf * c.srt],
+            [0.0, -c.kt1, nf * c.srt, c.stt],
         ];
+        let t = [[-nf, 0.0], [1.0, 0.0], [0.0, -nf], [0.0, 1.0]];
+        let mut kk = [[0.0f64; 4]; 4];
         for i in 0..2 {
             for j in 0..2 {
                 let mut sum = 0.0;
                 for p in 0..4 {
                     for q in 0..4 {
-                        sum += t[p][i] * h4[p][q] * t[q][j];
+                        sum += t[p][i] * k4[p][q] * t[q][j];
                     }
                 }
-                hh[i][j] = sum;
+                kk[i][j] = f * sum;
             }
         }
+        // gyroscopic H = i·G' of the phase-changed form (as `harmonic`), reduced the same way
+        let mut hh = [[0.0f64; 4]; 4];
+        if spinning {
+            let (hb, hs) = (2.0 * omega * c.rho_b * f, 2.0 * omega * c.rho_s * f);
+            let h4 = [
+                [0.0, hb, 0.0, 0.0],
+                [hb, 0.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, hs],
+                [0.0, 0.0, hs, 0.0],
+            ];
+            for i in 0..2 {
+                for j in 0..2 {
+                    let mut sum = 0.0;
+                    for p in 0..4 {
+                        for q in 0..4 {
+                            sum += t[p][i] * h4[p][q] * t[q][j];
+                        }
+                    }
+                    hh[i][j] = sum;
+                }
+            }
+        }
+        let mut mm = [0.0f64; 4];
+        mm[0] = f * c.rho_b * (1.0 + nf * nf);
+        mm[1] = f * c.rho_s * (1.0 + nf * nf);
+        Reduced {
+            kk,
+            hh,
+            mm,
+            extra: [0u8; 4],
+            d: 2,
+        }
     }
-    let mut mm = [0.0f64; 4];
-    mm[0] = f * c.rho_b * (1.0 + nf * nf);
-    mm[1] = f * c.rho_s * (1.0 + nf * nf);
-    let mut d = 2;
-    // 0 ring, 1 wheel, 2 cavity (the classifier's energy groups)
-    let mut extra = [0u8; 4];
-    let e = &params.extensions;
-    if crate::harmonic::wheel_present(params, opts) && n <= 1 {
+
+    /// The wheel coordinate (n ≤ 1): rotation γ at n = 0, translation x* at n = 1, on the
+    /// wheel springs k_sr2, k_sθ2 and the hub compliance if any.
+    fn add_wheel(&mut self, params: &TireParams, c: &Coeffs, n: usize, omega: f64) {
+        let nf = n as f64;
+        let d = self.d;
+        let (kk, hh, mm) = (&mut self.kk, &mut self.hh, &mut self.mm);
         let wp = &params.wheel;
-        let hub = e.hub_compliance.as_ref();
+        let hub = params.extensions.hub_compliance.as_ref();
         if n == 0 {
             let rw = params.spring_radius_m();
             mm[d] = wp.inertia_kg_m2;
@@ -305,29 +349,37 @@ pub(super) fn inextensible_static(
             kk[1][d] = PI * (nf * c.kr2 + c.kt2);
         }
         kk[d][1] = kk[1][d];
-        extra[d] = 1;
-        d += 1;
+        self.extra[d] = 1;
+        self.d += 1;
     }
-    if let (Some(cav), true) = (e.cavity.as_ref(), n >= 1) {
-        let r = params.geometry.belt_radius_m;
+
+    /// The cavity amplitude a (n ≥ 1): ½k(a − u_r)² + ½m(nc/R_cav)²a² per length, × the
+    /// factor `f` and the belt radius `belt_radius_m`.
+    fn add_cavity(&mut self, belt_radius_m: f64, cav: &Cavity, f: f64, n: usize) {
+        let nf = n as f64;
+        let d = self.d;
+        let r = belt_radius_m;
         let wc = nf * cav.speed_of_sound_mps / cav.radius_m;
         let mc = f * r * cav.modal_mass_kg_per_m;
         let kc = f * r * cav.coupling_n_per_m2;
-        mm[d] = mc;
-        kk[d][d] = mc * wc * wc + kc;
+        self.mm[d] = mc;
+        self.kk[d][d] = mc * wc * wc + kc;
         // −k·a·u_r with u_r = −nV
-        kk[0][d] = nf * kc;
-        kk[d][0] = nf * kc;
-        kk[0][0] += nf * nf * kc;
-        extra[d] = 2;
-        d += 1;
+        self.kk[0][d] = nf * kc;
+        self.kk[d][0] = nf * kc;
+        self.kk[0][0] += nf * nf * kc;
+        self.extra[d] = 2;
+        self.d += 1;
     }
-    if spinning {
-        return spinning_modes(&kk, &hh, &mm, &extra, d, n, omega, opts.frame, push);
-    }
-    // (Δm on V, Δk on V) per reported member
+}
+
+/// (Δm on V, Δk on V) of each cos/sin member a nonuniformity splits (shape A: Δm on u_θ;
+/// shape B: n²Δm, n²k), and how many are distinct: equal members (n = 1 without a spring,
+/// or Δm = k = 0) stay a degenerate doublet, which `modes` reports once.
+fn nonuniformity_members(nu: Option<&Nonuniformity>, n: usize) -> ([(f64, f64); 2], usize) {
+    let nf = n as f64;
     let mut variants = [(0.0f64, 0.0f64); 2];
-    let count = match (e.nonuniformity.as_ref(), n) {
+    let count = match (nu, n) {
         (Some(u), 0) => {
             variants[0] = (u.mass_kg, 0.0);
             1
@@ -339,13 +391,24 @@ pub(super) fn inextensible_static(
         }
         (None, _) => 1,
     };
-    // Equal members (n = 1 without a spring, or Δm = k = 0) stay a degenerate doublet,
-    // which `modes` reports once.
     let count = if count == 2 && variants[0] == variants[1] {
         1
     } else {
         count
     };
+    (variants, count)
+}
+
+/// Modes at rest of each member (Δm, Δk) of `sys`: Jacobi on M^-½KM^-½, labelled by the
+/// kinetic energy groups, pushed in ascending frequency. `false` (nothing pushed) on a
+/// non-positive mass or a failed solve.
+fn static_modes(
+    sys: &Reduced,
+    members: &[(f64, f64)],
+    n: usize,
+    push: &mut dyn FnMut(ModeKey, f64),
+) -> bool {
+    let (kk, mm, d) = (&sys.kk, &sys.mm, sys.d);
     let scale = {
         let kmax = kk.iter().flatten().fold(0.0f64, |s, v| s.max(v.abs()));
         let mmin = mm[..d].iter().fold(f64::INFINITY, |s, v| s.min(*v));
@@ -353,8 +416,8 @@ pub(super) fn inextensible_static(
     };
     let mut found = [(0.0f64, 0u8, 0.0f64); 8];
     let mut len = 0;
-    for &(dm, dk) in &variants[..count] {
-        let mut mv = mm;
+    for &(dm, dk) in members {
+        let mut mv = *mm;
         mv[0] += dm;
         let mut a = [[0.0f64; 4]; 4];
         for i in 0..d {
@@ -381,7 +444,7 @@ pub(super) fn inextensible_static(
             // x = M^-½ v; energies M_ii x_i² = v_i²
             let mut e = [0.0f64; 3];
             for i in 0..d {
-                e[extra[i] as usize] += v[i][col] * v[i][col];
+                e[sys.extra[i] as usize] += v[i][col] * v[i][col];
             }
             let (share, family) = label(e, v[0][col] * v[1][col]);
             found[len] = (lam.sqrt() / (2.0 * PI), family, share);
@@ -607,6 +670,26 @@ pub(super) fn harmonic(
     let omega = op.omega(params);
     let c = coeffs(params, op.pressure_pa, omega, n, opts.inextensible);
     let nf = n as f64;
+    let (k, hm, md) = phase_changed(&c, nf, omega);
+    let mut roots = [f64::NAN; 8];
+    let count = if opts.inextensible {
+        inextensible_roots(&k, &hm, &md, nf, omega, &mut roots)
+    } else if omega == 0.0 {
+        extensible_static_roots(&k, &md, &mut roots)
+    } else {
+        extensible_spinning_roots(&k, &hm, &md, &mut roots)
+    };
+    let Some(count) = count else {
+        return false;
+    };
+    let scale =
+        (k.iter().fold(0.0f64, |s, v| s.max(v.abs())) / md[0].min(md[2])).sqrt() + nf * omega.abs();
+    push_roots(&mut roots[..count], n, omega, opts.frame, scale, out)
+}
+
+/// Stiffness K, gyroscopic H = i·G' and diagonal mass of the phase-changed coordinates
+/// (u_r, u_θ', u_sr, u_sθ') of harmonic n, with the factor `c.f`.
+fn phase_changed(c: &Coeffs, nf: f64, omega: f64) -> (Matrix4<f64>, Matrix4<f64>, [f64; 4]) {
     let f = c.f;
     #[rustfmt::skip]
     let k = Matrix4::new(
@@ -621,83 +704,109 @@ pub(super) fn harmonic(
     hm[(2, 3)] = 2.0 * omega * c.rho_s * f;
     hm[(3, 2)] = hm[(2, 3)];
     let md = [c.rho_b * f, c.rho_b * f, c.rho_s * f, c.rho_s * f];
-    let mut roots = [f64::NAN; 8];
-    let count;
-    if opts.inextensible {
-        // u_r' = −n u_θ', u_sr' = −n u_sθ' in the phase-changed coordinates (MODEL.md §5.4)
-        #[rustfmt::skip]
-        let t = Matrix4x2::new(-nf, 0.0, 1.0, 0.0, 0.0, -nf, 0.0, 1.0);
-        let k2: Matrix2<f64> = t.transpose() * k * t;
-        let h2: Matrix2<f64> = t.transpose() * hm * t;
-        let m2 = [md[0] * (1.0 + nf * nf), md[2] * (1.0 + nf * nf)];
-        if omega == 0.0 {
-            let a = Matrix2::new(
-                k2[(0, 0)] / m2[0],
-                k2[(0, 1)] / (m2[0] * m2[1]).sqrt(),
-                k2[(1, 0)] / (m2[0] * m2[1]).sqrt(),
-                k2[(1, 1)] / m2[1],
-            );
-            let mut arr = [[a[(0, 0)], a[(0, 1)]], [a[(1, 0)], a[(1, 1)]]];
-            let Some(ev) = sym_eigenvalues(&mut arr) else {
-                return false;
-            };
-            roots[0] = ev[0].max(0.0).sqrt();
-            roots[1] = ev[1].max(0.0).sqrt();
-            count = 2;
-        } else {
-            let mut r = [0.0; 4];
-            let k2a = [[k2[(0, 0)], k2[(0, 1)]], [k2[(1, 0)], k2[(1, 1)]]];
-            let h2a = [[h2[(0, 0)], h2[(0, 1)]], [h2[(1, 0)], h2[(1, 1)]]];
-            if !lin_roots(&k2a, &h2a, &m2, &mut r) {
-                return false;
-            }
-            roots[..4].copy_from_slice(&r);
-            count = 4;
-        }
-    } else if omega == 0.0 {
-        let mut a = k;
-        for i in 0..4 {
-            for j in 0..4 {
-                a[(i, j)] /= (md[i] * md[j]).sqrt();
-            }
-        }
-        let mut arr = [[0.0f64; 4]; 4];
-        for i in 0..4 {
-            for j in 0..4 {
-                arr[i][j] = 0.5 * (a[(i, j)] + a[(j, i)]);
-            }
-        }
-        let Some(ev) = sym_eigenvalues(&mut arr) else {
-            return false;
-        };
-        for i in 0..4 {
-            roots[i] = ev[i].max(0.0).sqrt();
-        }
-        count = 4;
+    (k, hm, md)
+}
+
+/// Roots ω of the in-extensible reduction u_r' = −n u_θ', u_sr' = −n u_sθ' (MODEL.md §5.4):
+/// 2 at rest (ω ≥ 0), 4 spinning (signed). `None` if not solvable here.
+fn inextensible_roots(
+    k: &Matrix4<f64>,
+    hm: &Matrix4<f64>,
+    md: &[f64; 4],
+    nf: f64,
+    omega: f64,
+    roots: &mut [f64; 8],
+) -> Option<usize> {
+    #[rustfmt::skip]
+    let t = Matrix4x2::new(-nf, 0.0, 1.0, 0.0, 0.0, -nf, 0.0, 1.0);
+    let k2: Matrix2<f64> = t.transpose() * k * t;
+    let h2: Matrix2<f64> = t.transpose() * hm * t;
+    let m2 = [md[0] * (1.0 + nf * nf), md[2] * (1.0 + nf * nf)];
+    if omega == 0.0 {
+        let a = Matrix2::new(
+            k2[(0, 0)] / m2[0],
+            k2[(0, 1)] / (m2[0] * m2[1]).sqrt(),
+            k2[(1, 0)] / (m2[0] * m2[1]).sqrt(),
+            k2[(1, 1)] / m2[1],
+        );
+        let mut arr = [[a[(0, 0)], a[(0, 1)]], [a[(1, 0)], a[(1, 1)]]];
+        let ev = sym_eigenvalues(&mut arr)?;
+        roots[0] = ev[0].max(0.0).sqrt();
+        roots[1] = ev[1].max(0.0).sqrt();
+        Some(2)
     } else {
-        let mut ka = [[0.0f64; 4]; 4];
-        let mut ha = [[0.0f64; 4]; 4];
-        for i in 0..4 {
-            for j in 0..4 {
-                ka[i][j] = k[(i, j)];
-                ha[i][j] = hm[(i, j)];
-            }
+        let mut r = [0.0; 4];
+        let k2a = [[k2[(0, 0)], k2[(0, 1)]], [k2[(1, 0)], k2[(1, 1)]]];
+        let h2a = [[h2[(0, 0)], h2[(0, 1)]], [h2[(1, 0)], h2[(1, 1)]]];
+        if !lin_roots(&k2a, &h2a, &m2, &mut r) {
+            return None;
         }
-        if !lin_roots(&ka, &ha, &md, &mut roots) {
-            return false;
-        }
-        count = 8;
+        roots[..4].copy_from_slice(&r);
+        Some(4)
     }
-    let roots = &mut roots[..count];
+}
+
+/// The 4 roots ω ≥ 0 of the extensible block at rest: eigenvalues of M^-½KM^-½.
+fn extensible_static_roots(k: &Matrix4<f64>, md: &[f64; 4], roots: &mut [f64; 8]) -> Option<usize> {
+    let mut a = *k;
+    for i in 0..4 {
+        for j in 0..4 {
+            a[(i, j)] /= (md[i] * md[j]).sqrt();
+        }
+    }
+    let mut arr = [[0.0f64; 4]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            arr[i][j] = 0.5 * (a[(i, j)] + a[(j, i)]);
+        }
+    }
+    let ev = sym_eigenvalues(&mut arr)?;
+    for i in 0..4 {
+        roots[i] = ev[i].max(0.0).sqrt();
+    }
+    Some(4)
+}
+
+/// The 8 signed roots ω of the spinning extensible block through [`lin_roots`].
+fn extensible_spinning_roots(
+    k: &Matrix4<f64>,
+    hm: &Matrix4<f64>,
+    md: &[f64; 4],
+    roots: &mut [f64; 8],
+) -> Option<usize> {
+    let mut ka = [[0.0f64; 4]; 4];
+    let mut ha = [[0.0f64; 4]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            ka[i][j] = k[(i, j)];
+            ha[i][j] = hm[(i, j)];
+        }
+    }
+    if !lin_roots(&ka, &ha, md, roots) {
+        return None;
+    }
+    Some(8)
+}
+
+/// Pushes the modes of the roots ω (rad/s, signed when spinning) of harmonic n in ascending
+/// frequency: family by rank within each travel direction (1, 2, then 0), the fixed frame
+/// shifted by nΩ, roots below 1e-6·`scale` (rigid-body) dropped. `false` on a non-finite root.
+fn push_roots(
+    roots: &mut [f64],
+    n: usize,
+    omega: f64,
+    frame: Frame,
+    scale: f64,
+    out: &mut Vec<ModeKey>,
+) -> bool {
+    let nf = n as f64;
     roots.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
     let standing = omega == 0.0 || n == 0;
-    let shift = if opts.frame == Frame::Fixed && n > 0 {
+    let shift = if frame == Frame::Fixed && n > 0 {
         nf * omega
     } else {
         0.0
     };
-    let scale =
-        (k.iter().fold(0.0f64, |s, v| s.max(v.abs())) / md[0].min(md[2])).sqrt() + nf * omega.abs();
     let start = out.len();
     let (mut fwd_rank, mut bwd_rank) = (0u8, 0u8);
     for &w in roots.iter() {
