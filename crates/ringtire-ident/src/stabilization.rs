@@ -250,18 +250,47 @@ pub fn select_modes(
     band_hz: (f64, f64),
     opts: &StabilityOptions,
 ) -> Selection {
-    let shape = |i: usize, k: usize| -> Option<&Vec<Complex64>> {
-        shapes
-            .and_then(|s| s.get(i))
-            .and_then(|o| o.get(k))
-            .filter(|v| !v.is_empty())
-    };
-    let mac_ok = |a: (usize, usize), b: (usize, usize)| -> bool {
-        match (shape(a.0, a.1), shape(b.0, b.1)) {
-            (Some(x), Some(y)) => crate::lsfd::mac(x, y) >= opts.mac_min,
-            _ => true,
-        }
-    };
+    let chains = link_chains(orders, shapes, opts);
+    let mut out = Selection::default();
+    let accepted = judge_chains(&chains, orders, band_hz, opts, &mut out);
+    out.selected = drop_duplicates(accepted, shapes, opts, &mut out.dropped);
+    out.selected
+        .sort_by(|a, b| a.pole.freq_hz.total_cmp(&b.pole.freq_hz));
+    out.dropped
+        .sort_by(|a, b| a.pole.freq_hz.total_cmp(&b.pole.freq_hz));
+    out
+}
+
+/// The shape of pole k of `orders[i]`, if `shapes` holds a non-empty one.
+fn shape_of(shapes: Option<&OrderShapes>, i: usize, k: usize) -> Option<&Vec<Complex64>> {
+    shapes
+        .and_then(|s| s.get(i))
+        .and_then(|o| o.get(k))
+        .filter(|v| !v.is_empty())
+}
+
+/// Whether the shapes of two (order index, pole index) poles agree (MAC ≥ `mac_min`); true
+/// when either has no shape.
+fn shapes_agree(
+    shapes: Option<&OrderShapes>,
+    a: (usize, usize),
+    b: (usize, usize),
+    mac_min: f64,
+) -> bool {
+    match (shape_of(shapes, a.0, a.1), shape_of(shapes, b.0, b.1)) {
+        (Some(x), Some(y)) => crate::lsfd::mac(x, y) >= mac_min,
+        _ => true,
+    }
+}
+
+/// Links the poles of successive orders into chains: each order's poles continue the chains
+/// that ended at most three orders before (cheapest link first, one pole per chain), the
+/// others start chains of their own.
+fn link_chains(
+    orders: &[OrderPoles],
+    shapes: Option<&OrderShapes>,
+    opts: &StabilityOptions,
+) -> Vec<Chain> {
     let mut chains: Vec<Chain> = Vec::new();
     for (i, op) in orders.iter().enumerate() {
         // Candidate links (cost, chain, pole) to chains that ended at i−3..i−1.
@@ -281,7 +310,7 @@ pub fn select_modes(
                 let unmoved = df <= 0.1 * opts.freq_tol && dz <= 0.1 * opts.chain_damping_tol;
                 if df <= opts.freq_tol
                     && dz <= opts.chain_damping_tol
-                    && (unmoved || mac_ok((li, lk), (i, k)))
+                    && (unmoved || shapes_agree(shapes, (li, lk), (i, k), opts.mac_min))
                 {
                     // Frequency first; a skipped order costs a little more.
                     let gap = (i - li - 1) as f64 * opts.freq_tol;
@@ -307,17 +336,33 @@ pub fn select_modes(
             }
         }
     }
+    chains
+}
+
+/// A chain that passed [`judge_chains`], before the duplicate check.
+struct Accepted {
+    sel: SelectedPole,
+    /// Order index of its last member.
+    last_idx: usize,
+    /// (order index, pole index) of the member whose shape stands for the chain.
+    rep: (usize, usize),
+}
+
+/// Estimates each chain's pole from the upper half of its members and accepts it, or drops it
+/// into `out.dropped` (too few orders, absent from the top orders, out of band); chains
+/// shorter than [`MIN_ORDERS`] are only counted in `out.short_chains`.
+fn judge_chains(
+    chains: &[Chain],
+    orders: &[OrderPoles],
+    band_hz: (f64, f64),
+    opts: &StabilityOptions,
+    out: &mut Selection,
+) -> Vec<Accepted> {
     let m = orders.len();
     let top = ((opts.top_fraction * m as f64).ceil() as usize).clamp(2.min(m), m.max(1));
     let (f_lo, f_hi) = band_hz;
-    struct Cand {
-        sel: SelectedPole,
-        last_idx: usize,
-        rep: (usize, usize),
-    }
-    let mut out = Selection::default();
-    let mut accepted: Vec<Cand> = Vec::new();
-    for ch in &chains {
+    let mut accepted: Vec<Accepted> = Vec::new();
+    for ch in chains {
         let n = ch.members.len();
         if n < MIN_ORDERS {
             out.short_chains += 1;
@@ -370,7 +415,7 @@ pub fn select_modes(
                 last_order,
                 reason,
             }),
-            None => accepted.push(Cand {
+            None => accepted.push(Accepted {
                 sel: SelectedPole {
                     pole,
                     orders: n,
@@ -385,28 +430,35 @@ pub fn select_modes(
             }),
         }
     }
-    // Duplicates: same frequency and shape as a longer chain.
+    accepted
+}
+
+/// Keeps, longest chain first, the accepted chains that are not a duplicate of a kept one
+/// (unresolved in frequency, or within `cluster_tol` with agreeing shapes); the duplicates
+/// go to `dropped`.
+fn drop_duplicates(
+    mut accepted: Vec<Accepted>,
+    shapes: Option<&OrderShapes>,
+    opts: &StabilityOptions,
+    dropped: &mut Vec<DroppedPole>,
+) -> Vec<SelectedPole> {
     accepted.sort_by(|a, b| {
         b.sel
             .orders
             .cmp(&a.sel.orders)
             .then(b.last_idx.cmp(&a.last_idx))
     });
-    let mut kept: Vec<Cand> = Vec::new();
+    let mut kept: Vec<Accepted> = Vec::new();
     for c in accepted {
         let dup = kept.iter().any(|k| {
             let df = (k.sel.pole.freq_hz - c.sel.pole.freq_hz).abs();
             let f = c.sel.pole.freq_hz;
             let unresolved = df < 0.1 * c.sel.pole.damping_ratio.min(k.sel.pole.damping_ratio) * f;
             unresolved
-                || (df <= opts.cluster_tol * f
-                    && match (shape(k.rep.0, k.rep.1), shape(c.rep.0, c.rep.1)) {
-                        (Some(x), Some(y)) => crate::lsfd::mac(x, y) >= opts.mac_min,
-                        _ => true,
-                    })
+                || (df <= opts.cluster_tol * f && shapes_agree(shapes, k.rep, c.rep, opts.mac_min))
         });
         if dup {
-            out.dropped.push(DroppedPole {
+            dropped.push(DroppedPole {
                 pole: c.sel.pole,
                 orders: c.sel.orders,
                 orders_needed: 0,
@@ -418,12 +470,7 @@ pub fn select_modes(
             kept.push(c);
         }
     }
-    out.selected = kept.into_iter().map(|c| c.sel).collect();
-    out.selected
-        .sort_by(|a, b| a.pole.freq_hz.total_cmp(&b.pole.freq_hz));
-    out.dropped
-        .sort_by(|a, b| a.pole.freq_hz.total_cmp(&b.pole.freq_hz));
-    out
+    kept.into_iter().map(|c| c.sel).collect()
 }
 
 /// [`select_modes`] without shapes over the whole band: the selected poles, or an error when

@@ -211,194 +211,40 @@ fn read58(
     h: &str,
     binary: bool,
 ) -> Result<Uff58, ReadError> {
-    let mut n_bytes: Option<usize> = None;
-    let mut little = true;
-    if binary {
-        let bo = int(file, hl, "byte_ordering", field(h, 7, 6))?;
-        little = bo != 2;
-        let nb = int(file, hl, "n_bytes", field(h, 31, 12))?;
-        if nb < 0 {
-            return Err(ReadError::parse(
-                file,
-                hl,
-                "n_bytes",
-                format!("{nb} is negative"),
-            ));
-        }
-        n_bytes = Some(nb as usize);
-    }
-    let mut lines = Vec::with_capacity(11);
-    for _ in 0..11 {
-        lines.push(c.next_line().ok_or_else(|| {
-            ReadError::parse(
-                file,
-                c.line,
-                "header",
-                "dataset 58 header shorter than 11 records",
-            )
-        })?);
-    }
-    let ln = |k: usize| hl + 1 + k;
-    let id: [String; 5] = std::array::from_fn(|i| lines[i].trim().to_string());
-    let r6 = &lines[5];
-    let func_type = int(file, ln(5), "func_type", field(r6, 0, 5))?;
-    let load_case = int(file, ln(5), "load_case", field(r6, 20, 10))?;
-    let rsp_node = int(file, ln(5), "rsp_node", field(r6, 41, 10))?;
-    let rsp_dir = int(file, ln(5), "rsp_dir", field(r6, 51, 4))?;
-    let ref_node = int(file, ln(5), "ref_node", field(r6, 66, 10))?;
-    let ref_dir = int(file, ln(5), "ref_dir", field(r6, 76, 4))?;
-    let r7 = &lines[6];
-    let ord = int(file, ln(6), "ord_data_type", field(r7, 0, 10))?;
-    let npts = int(file, ln(6), "num_pts", field(r7, 10, 10))?;
-    let even = int(file, ln(6), "abscissa_spacing", field(r7, 20, 10))?;
-    let xmin = num(file, ln(6), "abscissa_min", field(r7, 30, 13))?;
-    let dx = num(file, ln(6), "abscissa_inc", field(r7, 43, 13))?;
-    if ![2, 4, 5, 6].contains(&ord) {
-        return Err(ReadError::parse(
-            file,
-            ln(6),
-            "ord_data_type",
-            format!("{ord} is not 2, 4, 5 or 6"),
-        ));
-    }
-    if !(0..=10_000_000).contains(&npts) {
-        return Err(ReadError::parse(
-            file,
-            ln(6),
-            "num_pts",
-            format!("{npts} out of range"),
-        ));
-    }
-    if even != 0 && even != 1 {
-        return Err(ReadError::parse(
-            file,
-            ln(6),
-            "abscissa_spacing",
-            format!("{even} is not 0 or 1"),
-        ));
-    }
-    let ord_spec = int(
-        file,
-        ln(8),
-        "ordinate_spec_data_type",
-        field(&lines[8], 0, 10),
-    )?;
-    let complex = ord == 5 || ord == 6;
-    let per = (if complex { 2 } else { 1 }) + usize::from(even == 0);
-    let nvals = npts as usize * per;
-    let values: Vec<f64> = if let Some(nb) = n_bytes {
-        let w = if ord == 2 || ord == 5 { 4 } else { 8 };
-        let need = nvals * w;
-        // n_bytes is advisory: pyuff writes num_pts·8 even for complex doubles (16 bytes per
-        // point), so the block length is taken from num_pts and the data type.
-        let _ = nb;
-        let nb = need;
-        if c.pos + nb > c.b.len() {
-            return Err(ReadError::parse(
-                file,
-                ln(10) + 1,
-                "data",
-                format!(
-                    "binary block of {nb} bytes, need {need} for {npts} points (file has {} left)",
-                    c.b.len() - c.pos
-                ),
-            ));
-        }
-        let raw = &c.b[c.pos..c.pos + need];
-        c.pos += nb;
-        let v = raw
-            .chunks_exact(w)
-            .map(|ch| {
-                if w == 4 {
-                    let a: [u8; 4] = ch.try_into().unwrap_or([0; 4]);
-                    (if little {
-                        f32::from_le_bytes(a)
-                    } else {
-                        f32::from_be_bytes(a)
-                    }) as f64
-                } else {
-                    let a: [u8; 8] = ch.try_into().unwrap_or([0; 8]);
-                    if little {
-                        f64::from_le_bytes(a)
-                    } else {
-                        f64::from_be_bytes(a)
-                    }
-                }
-            })
-            .collect();
-        // Binary data is followed by the closing delimiter (possibly after a newline).
-        let Some(mut tail) = c.next_line() else {
-            return Err(ReadError::parse(
-                file,
-                c.line,
-                "delimiter",
-                "binary dataset 58 not closed by -1",
-            ));
-        };
-        if tail.trim().is_empty() {
-            tail = c.next_line().unwrap_or_default();
-        }
-        if tail.trim() != "-1" {
-            return Err(ReadError::parse(
-                file,
-                c.line,
-                "delimiter",
-                "binary dataset 58 not closed by -1",
-            ));
-        }
-        v
+    let little_endian = if binary {
+        Some(binary_byte_order(file, hl, h)?)
     } else {
-        let mut v = Vec::with_capacity(nvals);
-        loop {
-            let Some(l) = c.next_line() else {
-                return Err(ReadError::parse(
-                    file,
-                    c.line,
-                    "delimiter",
-                    "dataset 58 not closed by -1",
-                ));
-            };
-            if l.trim() == "-1" {
-                break;
-            }
-            let dl = c.line;
-            let widths: &[usize] = match (ord, even) {
-                (2 | 5, _) => &[13; 6],
-                (4 | 6, 1) => &[20; 4],
-                (4, _) => &[13, 20, 13, 20],
-                _ => &[13, 20, 20],
-            };
-            let mut at = 0;
-            for w in widths {
-                let s = field(&l, at, *w);
-                at += w;
-                if s.trim().is_empty() {
-                    continue;
-                }
-                v.push(num(file, dl, "data", &s.replace(['D', 'd'], "e"))?);
-            }
-        }
-        v
+        None
+    };
+    let lines = header_records(c, file)?;
+    let hd = Header58::parse(file, hl, &lines)?;
+    let complex = hd.ord == 5 || hd.ord == 6;
+    let per = (if complex { 2 } else { 1 }) + usize::from(hd.even == 0);
+    let nvals = hd.npts as usize * per;
+    let values: Vec<f64> = match little_endian {
+        Some(little) => read_binary_values(c, file, hl, &hd, nvals, little)?,
+        None => read_ascii_values(c, file, &hd, nvals)?,
     };
     if values.len() < nvals {
         return Err(ReadError::parse(
             file,
-            ln(6),
+            hl + 7,
             "num_pts",
             format!(
-                "{npts} points declared, {} values found",
+                "{} points declared, {} values found",
+                hd.npts,
                 values.len() / per
             ),
         ));
     }
     let (mut x, mut data) = (
-        Vec::with_capacity(npts as usize),
-        Vec::with_capacity(npts as usize),
+        Vec::with_capacity(hd.npts as usize),
+        Vec::with_capacity(hd.npts as usize),
     );
-    for k in 0..npts as usize {
+    for k in 0..hd.npts as usize {
         let s = &values[k * per..(k + 1) * per];
-        let (xv, rest) = if even == 1 {
-            (xmin + k as f64 * dx, s)
+        let (xv, rest) = if hd.even == 1 {
+            (hd.xmin + k as f64 * hd.dx, s)
         } else {
             (s[0], &s[1..])
         };
@@ -410,19 +256,248 @@ fn read58(
         });
     }
     Ok(Uff58 {
-        id,
-        func_type,
-        rsp_node,
-        rsp_dir,
-        ref_node,
-        ref_dir,
-        load_case,
-        ord_data_type: ord,
-        ordinate_spec_data_type: ord_spec,
+        id: hd.id,
+        func_type: hd.func_type,
+        rsp_node: hd.rsp_node,
+        rsp_dir: hd.rsp_dir,
+        ref_node: hd.ref_node,
+        ref_dir: hd.ref_dir,
+        load_case: hd.load_case,
+        ord_data_type: hd.ord,
+        ordinate_spec_data_type: hd.ord_spec,
         x,
         data,
         line: hl,
     })
+}
+
+/// Byte order of a binary (58b) dataset from its header line `h` (true: little-endian);
+/// `n_bytes` is checked but advisory (see [`read_binary_values`]).
+fn binary_byte_order(file: &str, hl: usize, h: &str) -> Result<bool, ReadError> {
+    let bo = int(file, hl, "byte_ordering", field(h, 7, 6))?;
+    let nb = int(file, hl, "n_bytes", field(h, 31, 12))?;
+    if nb < 0 {
+        return Err(ReadError::parse(
+            file,
+            hl,
+            "n_bytes",
+            format!("{nb} is negative"),
+        ));
+    }
+    Ok(bo != 2)
+}
+
+/// The 11 header records of a dataset 58.
+fn header_records(c: &mut Cursor, file: &str) -> Result<Vec<String>, ReadError> {
+    let mut lines = Vec::with_capacity(11);
+    for _ in 0..11 {
+        lines.push(c.next_line().ok_or_else(|| {
+            ReadError::parse(
+                file,
+                c.line,
+                "header",
+                "dataset 58 header shorter than 11 records",
+            )
+        })?);
+    }
+    Ok(lines)
+}
+
+/// The fields of a dataset-58 header (records 1..11) that the reader uses.
+struct Header58 {
+    id: [String; 5],
+    func_type: i64,
+    load_case: i64,
+    rsp_node: i64,
+    rsp_dir: i64,
+    ref_node: i64,
+    ref_dir: i64,
+    /// Ordinate data type: 2/4 real single/double, 5/6 complex single/double.
+    ord: i64,
+    npts: i64,
+    /// Abscissa spacing: 1 even (from `xmin`, `dx`), 0 uneven (abscissa with each value).
+    even: i64,
+    xmin: f64,
+    dx: f64,
+    ord_spec: i64,
+}
+
+impl Header58 {
+    /// Parses and checks the header records; `hl` is the 1-based line of the dataset number.
+    fn parse(file: &str, hl: usize, lines: &[String]) -> Result<Self, ReadError> {
+        let ln = |k: usize| hl + 1 + k;
+        let id: [String; 5] = std::array::from_fn(|i| lines[i].trim().to_string());
+        let r6 = &lines[5];
+        let func_type = int(file, ln(5), "func_type", field(r6, 0, 5))?;
+        let load_case = int(file, ln(5), "load_case", field(r6, 20, 10))?;
+        let rsp_node = int(file, ln(5), "rsp_node", field(r6, 41, 10))?;
+        let rsp_dir = int(file, ln(5), "rsp_dir", field(r6, 51, 4))?;
+        let ref_node = int(file, ln(5), "ref_node", field(r6, 66, 10))?;
+        let ref_dir = int(file, ln(5), "ref_dir", field(r6, 76, 4))?;
+        let r7 = &lines[6];
+        let ord = int(file, ln(6), "ord_data_type", field(r7, 0, 10))?;
+        let npts = int(file, ln(6), "num_pts", field(r7, 10, 10))?;
+        let even = int(file, ln(6), "abscissa_spacing", field(r7, 20, 10))?;
+        let xmin = num(file, ln(6), "abscissa_min", field(r7, 30, 13))?;
+        let dx = num(file, ln(6), "abscissa_inc", field(r7, 43, 13))?;
+        if ![2, 4, 5, 6].contains(&ord) {
+            return Err(ReadError::parse(
+                file,
+                ln(6),
+                "ord_data_type",
+                format!("{ord} is not 2, 4, 5 or 6"),
+            ));
+        }
+        if !(0..=10_000_000).contains(&npts) {
+            return Err(ReadError::parse(
+                file,
+                ln(6),
+                "num_pts",
+                format!("{npts} out of range"),
+            ));
+        }
+        if even != 0 && even != 1 {
+            return Err(ReadError::parse(
+                file,
+                ln(6),
+                "abscissa_spacing",
+                format!("{even} is not 0 or 1"),
+            ));
+        }
+        let ord_spec = int(
+            file,
+            ln(8),
+            "ordinate_spec_data_type",
+            field(&lines[8], 0, 10),
+        )?;
+        Ok(Header58 {
+            id,
+            func_type,
+            load_case,
+            rsp_node,
+            rsp_dir,
+            ref_node,
+            ref_dir,
+            ord,
+            npts,
+            even,
+            xmin,
+            dx,
+            ord_spec,
+        })
+    }
+}
+
+/// The `nvals` values of a binary (58b) data block and its closing delimiter.
+fn read_binary_values(
+    c: &mut Cursor,
+    file: &str,
+    hl: usize,
+    hd: &Header58,
+    nvals: usize,
+    little: bool,
+) -> Result<Vec<f64>, ReadError> {
+    let w = if hd.ord == 2 || hd.ord == 5 { 4 } else { 8 };
+    let need = nvals * w;
+    // n_bytes is advisory: pyuff writes num_pts·8 even for complex doubles (16 bytes per
+    // point), so the block length is taken from num_pts and the data type.
+    let nb = need;
+    if c.pos + nb > c.b.len() {
+        return Err(ReadError::parse(
+            file,
+            hl + 12, // the line after the 11 header records
+            "data",
+            format!(
+                "binary block of {nb} bytes, need {need} for {} points (file has {} left)",
+                hd.npts,
+                c.b.len() - c.pos
+            ),
+        ));
+    }
+    let raw = &c.b[c.pos..c.pos + need];
+    c.pos += nb;
+    let v = raw
+        .chunks_exact(w)
+        .map(|ch| {
+            if w == 4 {
+                let a: [u8; 4] = ch.try_into().unwrap_or([0; 4]);
+                (if little {
+                    f32::from_le_bytes(a)
+                } else {
+                    f32::from_be_bytes(a)
+                }) as f64
+            } else {
+                let a: [u8; 8] = ch.try_into().unwrap_or([0; 8]);
+                if little {
+                    f64::from_le_bytes(a)
+                } else {
+                    f64::from_be_bytes(a)
+                }
+            }
+        })
+        .collect();
+    // Binary data is followed by the closing delimiter (possibly after a newline).
+    let Some(mut tail) = c.next_line() else {
+        return Err(ReadError::parse(
+            file,
+            c.line,
+            "delimiter",
+            "binary dataset 58 not closed by -1",
+        ));
+    };
+    if tail.trim().is_empty() {
+        tail = c.next_line().unwrap_or_default();
+    }
+    if tail.trim() != "-1" {
+        return Err(ReadError::parse(
+            file,
+            c.line,
+            "delimiter",
+            "binary dataset 58 not closed by -1",
+        ));
+    }
+    Ok(v)
+}
+
+/// The values of an ASCII data block up to its closing delimiter, in the fixed-width fields
+/// of the ordinate type (Fortran `D` exponents accepted).
+fn read_ascii_values(
+    c: &mut Cursor,
+    file: &str,
+    hd: &Header58,
+    nvals: usize,
+) -> Result<Vec<f64>, ReadError> {
+    let widths: &[usize] = match (hd.ord, hd.even) {
+        (2 | 5, _) => &[13; 6],
+        (4 | 6, 1) => &[20; 4],
+        (4, _) => &[13, 20, 13, 20],
+        _ => &[13, 20, 20],
+    };
+    let mut v = Vec::with_capacity(nvals);
+    loop {
+        let Some(l) = c.next_line() else {
+            return Err(ReadError::parse(
+                file,
+                c.line,
+                "delimiter",
+                "dataset 58 not closed by -1",
+            ));
+        };
+        if l.trim() == "-1" {
+            break;
+        }
+        let dl = c.line;
+        let mut at = 0;
+        for w in widths {
+            let s = field(&l, at, *w);
+            at += w;
+            if s.trim().is_empty() {
+                continue;
+            }
+            v.push(num(file, dl, "data", &s.replace(['D', 'd'], "e"))?);
+        }
+    }
+    Ok(v)
 }
 
 /// Tokens `key=value` of the ID lines (separated by blanks, commas, semicolons or tabs).
@@ -642,6 +717,32 @@ struct Decoded {
     data: Vec<Complex64>,
 }
 
+impl Decoded {
+    /// Channel name: response node, `dir` tag, reference node and direction code.
+    fn channel_name(&self, dir: &str) -> String {
+        format!(
+            "n{}{dir}_n{}d{}",
+            self.rsp_node, self.ref_key.0, self.ref_key.1
+        )
+    }
+
+    /// Channel description with the response along `direction` at this dataset's node.
+    fn channel(&self, direction: Direction, name: String) -> ChannelMeta {
+        ChannelMeta {
+            name,
+            response: Point {
+                ring: self.rsp_ring,
+                direction,
+                angle_deg: self.rsp_angle,
+            },
+            reference: self.ref_point,
+            quantity: self.quantity,
+            pressure_pa: self.pressure_pa,
+            speed_mps: self.speed_mps,
+        }
+    }
+}
+
 /// [`parse_uff`], plus notes on what was not used (datasets out of the tire plane).
 ///
 /// Operating point per dataset: ID-line tokens ([`id_operating_point`]), else the sidecar
@@ -665,7 +766,63 @@ pub fn parse_uff_with_notes(
             "no dataset 58 in the file",
         ));
     }
-    let cartesian = match sc.and_then(|s| s.uff_directions.as_deref()) {
+    let cartesian = cartesian_directions(&recs, file, sc)?;
+    let load_cases: std::collections::BTreeSet<i64> = recs.iter().map(|r| r.load_case).collect();
+    let mut notes = Vec::new();
+    let freq = recs[0].x.clone();
+    let mut prev = Vec::new();
+    for f in &freq {
+        check_axis(file, recs[0].line + 6, "abscissa", *f, &prev)?;
+        prev.push(*f);
+    }
+    let ctx = DecodeContext {
+        file,
+        sc,
+        nodes: &nodes,
+        cartesian,
+        load_cases: load_cases.len(),
+        freq: &freq,
+    };
+    let mut dec: Vec<Decoded> = Vec::new();
+    let mut skipped = 0usize;
+    for r in &recs {
+        match decode_record(r, &ctx)? {
+            Some(d) => dec.push(d),
+            None => skipped += 1,
+        }
+    }
+    if skipped > 0 {
+        notes.push(format!(
+            "{file}: {skipped} dataset(s) 58 out of the tire plane (global Y, rotations, or mapped to `ignore`) not used"
+        ));
+    }
+    let (channels, data) = cylindrical_channels(&dec, freq.len(), file)?;
+    if channels.is_empty() {
+        return Err(ReadError::parse(
+            file,
+            0,
+            "dataset 58",
+            "no dataset 58 in the tire plane",
+        ));
+    }
+    Ok((
+        FrfSet {
+            freq_hz: freq,
+            channels,
+            data,
+        },
+        notes,
+    ))
+}
+
+/// Whether the direction codes are global Cartesian: the sidecar's `uff_directions`, else
+/// true when any dataset uses direction ±3 (global Z).
+fn cartesian_directions(
+    recs: &[Uff58],
+    file: &str,
+    sc: Option<&Sidecar>,
+) -> Result<bool, ReadError> {
+    Ok(match sc.and_then(|s| s.uff_directions.as_deref()) {
         Some(m) => match m.trim().to_ascii_lowercase().as_str() {
             "cartesian" | "global" => true,
             "cylindrical" => false,
@@ -683,164 +840,185 @@ pub fn parse_uff_with_notes(
         None => recs
             .iter()
             .any(|r| r.rsp_dir.abs() == 3 || r.ref_dir.abs() == 3),
-    };
-    let load_cases: std::collections::BTreeSet<i64> = recs.iter().map(|r| r.load_case).collect();
-    let mut notes = Vec::new();
-    let freq = recs[0].x.clone();
-    let mut prev = Vec::new();
-    for f in &freq {
-        check_axis(file, recs[0].line + 6, "abscissa", *f, &prev)?;
-        prev.push(*f);
+    })
+}
+
+/// What decoding a dataset 58 needs from the file as a whole.
+struct DecodeContext<'a> {
+    file: &'a str,
+    sc: Option<&'a Sidecar>,
+    nodes: &'a NodeMap,
+    cartesian: bool,
+    /// Number of distinct record-6 load cases in the file.
+    load_cases: usize,
+    /// The frequency axis of the first dataset 58 (Hz).
+    freq: &'a [f64],
+}
+
+/// Decodes one dataset 58: nodes, directions and sign, quantity and operating point;
+/// `None` when it is out of the tire plane.
+fn decode_record(r: &Uff58, ctx: &DecodeContext) -> Result<Option<Decoded>, ReadError> {
+    let (file, sc, freq) = (ctx.file, ctx.sc, ctx.freq);
+    let l6 = r.line + 6;
+    if r.x.len() != freq.len()
+        || r.x
+            .iter()
+            .zip(freq)
+            .any(|(a, b)| (a - b).abs() > 1e-9 * b.abs().max(1.0))
+    {
+        return Err(ReadError::parse(
+            file,
+            r.line + 7,
+            "abscissa",
+            "frequency axis differs from the first dataset 58",
+        ));
     }
-    let mut dec: Vec<Decoded> = Vec::new();
-    let mut skipped = 0usize;
-    for r in &recs {
-        let l6 = r.line + 6;
-        if r.x.len() != freq.len()
-            || r.x
-                .iter()
-                .zip(&freq)
-                .any(|(a, b)| (a - b).abs() > 1e-9 * b.abs().max(1.0))
-        {
-            return Err(ReadError::parse(
-                file,
-                r.line + 7,
-                "abscissa",
-                "frequency axis differs from the first dataset 58",
-            ));
-        }
-        let (rsp_axis, s1) = direction_axis(r.rsp_dir, cartesian, sc, file, l6, "rsp_dir")?;
-        let (ref_axis, s2) = direction_axis(r.ref_dir, cartesian, sc, file, l6, "ref_dir")?;
-        if rsp_axis == Axis::Skip || ref_axis == Axis::Skip {
-            skipped += 1;
-            continue;
-        }
-        let (rsp_ring, rsp_angle) = node_geometry(r.rsp_node, &nodes, sc, file, l6, "rsp_node")?;
-        let (ref_ring, ref_angle) = node_geometry(r.ref_node, &nodes, sc, file, l6, "ref_node")?;
-        // The reference must be along e_r or e_θ at its node.
-        let (cr, ct) = cyl_components(ref_axis, ref_angle);
-        let (ref_dir, s3) = if ct.abs() < ALIGNED {
-            (Direction::Radial, cr.signum())
-        } else if cr.abs() < ALIGNED {
-            (Direction::Tangential, ct.signum())
-        } else {
+    let (rsp_axis, s1) = direction_axis(r.rsp_dir, ctx.cartesian, sc, file, l6, "rsp_dir")?;
+    let (ref_axis, s2) = direction_axis(r.ref_dir, ctx.cartesian, sc, file, l6, "ref_dir")?;
+    if rsp_axis == Axis::Skip || ref_axis == Axis::Skip {
+        return Ok(None);
+    }
+    let (rsp_ring, rsp_angle) = node_geometry(r.rsp_node, ctx.nodes, sc, file, l6, "rsp_node")?;
+    let (ref_ring, ref_angle) = node_geometry(r.ref_node, ctx.nodes, sc, file, l6, "ref_node")?;
+    // The reference must be along e_r or e_θ at its node.
+    let (cr, ct) = cyl_components(ref_axis, ref_angle);
+    let (ref_dir, s3) = if ct.abs() < ALIGNED {
+        (Direction::Radial, cr.signum())
+    } else if cr.abs() < ALIGNED {
+        (Direction::Tangential, ct.signum())
+    } else {
+        return Err(ReadError::parse(
+            file,
+            l6,
+            "ref_dir",
+            format!(
+                "reference node {} at {ref_angle:.3}° along a global axis that is neither radial nor tangential there",
+                r.ref_node
+            ),
+        ));
+    };
+    let ref_point = Point {
+        ring: ref_ring,
+        direction: ref_dir,
+        angle_deg: ref_angle,
+    };
+    let quantity = record_quantity(r, file, sc)?;
+    let (pressure_pa, speed_mps) = record_operating_point(r, ctx)?;
+    if let Some(k) = r
+        .data
+        .iter()
+        .position(|v| !v.re.is_finite() || !v.im.is_finite())
+    {
+        return Err(ReadError::parse(
+            file,
+            r.line + 12,
+            "data",
+            format!("value {k} is not finite"),
+        ));
+    }
+    let sign = s1 * s2 * s3;
+    Ok(Some(Decoded {
+        line: l6,
+        rsp_node: r.rsp_node,
+        rsp_ring,
+        rsp_angle,
+        rsp_axis,
+        ref_point,
+        ref_key: (r.ref_node, r.ref_dir),
+        rsp_dir: r.rsp_dir,
+        quantity,
+        pressure_pa,
+        speed_mps,
+        data: r.data.iter().map(|v| v * sign).collect(),
+    }))
+}
+
+/// The FRF quantity from the ordinate specific data type, else the sidecar `quantity`.
+fn record_quantity(r: &Uff58, file: &str, sc: Option<&Sidecar>) -> Result<Quantity, ReadError> {
+    Ok(match r.ordinate_spec_data_type {
+        8 => Quantity::Receptance,
+        11 => Quantity::Mobility,
+        12 => Quantity::Accelerance,
+        other => match sc.and_then(|s| s.quantity.as_deref()) {
+            Some(q) => Quantity::parse(q).ok_or_else(|| {
+                ReadError::parse(
+                    file,
+                    r.line + 9,
+                    "quantity",
+                    format!("unknown unit `{q}` in the sidecar"),
+                )
+            })?,
+            None => {
+                return Err(ReadError::parse(
+                    file,
+                    r.line + 9,
+                    "ordinate_spec_data_type",
+                    format!("unknown unit: {other} (need 8, 11, 12 or a sidecar quantity)"),
+                ));
+            }
+        },
+    })
+}
+
+/// (pressure in Pa, speed in m/s) of a dataset: ID-line tokens, else the sidecar's
+/// `[load_cases.<load case>]`, else the sidecar defaults (speed 0 when none).
+fn record_operating_point(r: &Uff58, ctx: &DecodeContext) -> Result<(f64, f64), ReadError> {
+    let (file, sc) = (ctx.file, ctx.sc);
+    let l6 = r.line + 6;
+    let (tok_p, tok_v) = id_operating_point(&r.id, file, r.line + 1)?;
+    let lc = sc.and_then(|s| s.load_cases.get(&r.load_case.to_string()));
+    let pressure_pa = match tok_p.or(lc.map(|l| l.pressure_pa)) {
+        Some(p) => p,
+        None if ctx.load_cases > 1 => {
             return Err(ReadError::parse(
                 file,
                 l6,
-                "ref_dir",
+                "load_case",
                 format!(
-                    "reference node {} at {ref_angle:.3}° along a global axis that is neither radial nor tangential there",
-                    r.ref_node
+                    "{} load cases in the file but no pressure for load case {}: give p=… on the ID lines or [load_cases.{}] in the sidecar",
+                    ctx.load_cases, r.load_case, r.load_case
                 ),
             ));
-        };
-        let ref_point = Point {
-            ring: ref_ring,
-            direction: ref_dir,
-            angle_deg: ref_angle,
-        };
-        let quantity = match r.ordinate_spec_data_type {
-            8 => Quantity::Receptance,
-            11 => Quantity::Mobility,
-            12 => Quantity::Accelerance,
-            other => match sc.and_then(|s| s.quantity.as_deref()) {
-                Some(q) => Quantity::parse(q).ok_or_else(|| {
-                    ReadError::parse(
-                        file,
-                        r.line + 9,
-                        "quantity",
-                        format!("unknown unit `{q}` in the sidecar"),
-                    )
-                })?,
-                None => {
-                    return Err(ReadError::parse(
-                        file,
-                        r.line + 9,
-                        "ordinate_spec_data_type",
-                        format!("unknown unit: {other} (need 8, 11, 12 or a sidecar quantity)"),
-                    ));
-                }
-            },
-        };
-        let (tok_p, tok_v) = id_operating_point(&r.id, file, r.line + 1)?;
-        let lc = sc.and_then(|s| s.load_cases.get(&r.load_case.to_string()));
-        let pressure_pa = match tok_p.or(lc.map(|l| l.pressure_pa)) {
-            Some(p) => p,
-            None if load_cases.len() > 1 => {
-                return Err(ReadError::parse(
-                    file,
-                    l6,
-                    "load_case",
-                    format!(
-                        "{} load cases in the file but no pressure for load case {}: give p=… on the ID lines or [load_cases.{}] in the sidecar",
-                        load_cases.len(),
-                        r.load_case,
-                        r.load_case
-                    ),
-                ));
-            }
-            None => sc.and_then(|s| s.pressure_pa).ok_or_else(|| {
-                ReadError::parse(
-                    file,
-                    r.line + 1,
-                    "pressure_Pa",
-                    "no pressure (pressure_Pa=… or p=…MPa) on the ID lines, nor in the sidecar",
-                )
-            })?,
-        };
-        if !(pressure_pa >= 0.0) || !pressure_pa.is_finite() {
-            return Err(ReadError::parse(
+        }
+        None => sc.and_then(|s| s.pressure_pa).ok_or_else(|| {
+            ReadError::parse(
                 file,
                 r.line + 1,
                 "pressure_Pa",
-                format!("{pressure_pa} is not a non-negative number"),
-            ));
-        }
-        let speed_mps = tok_v
-            .or(lc.map(|l| l.speed_mps))
-            .or(sc.and_then(|s| s.speed_mps))
-            .unwrap_or(0.0);
-        if !speed_mps.is_finite() {
-            return Err(ReadError::parse(
-                file,
-                r.line + 1,
-                "speed_mps",
-                "not finite",
-            ));
-        }
-        if let Some(k) = r
-            .data
-            .iter()
-            .position(|v| !v.re.is_finite() || !v.im.is_finite())
-        {
-            return Err(ReadError::parse(
-                file,
-                r.line + 12,
-                "data",
-                format!("value {k} is not finite"),
-            ));
-        }
-        let sign = s1 * s2 * s3;
-        dec.push(Decoded {
-            line: l6,
-            rsp_node: r.rsp_node,
-            rsp_ring,
-            rsp_angle,
-            rsp_axis,
-            ref_point,
-            ref_key: (r.ref_node, r.ref_dir),
-            rsp_dir: r.rsp_dir,
-            quantity,
-            pressure_pa,
-            speed_mps,
-            data: r.data.iter().map(|v| v * sign).collect(),
-        });
-    }
-    if skipped > 0 {
-        notes.push(format!(
-            "{file}: {skipped} dataset(s) 58 out of the tire plane (global Y, rotations, or mapped to `ignore`) not used"
+                "no pressure (pressure_Pa=… or p=…MPa) on the ID lines, nor in the sidecar",
+            )
+        })?,
+    };
+    if !(pressure_pa >= 0.0) || !pressure_pa.is_finite() {
+        return Err(ReadError::parse(
+            file,
+            r.line + 1,
+            "pressure_Pa",
+            format!("{pressure_pa} is not a non-negative number"),
         ));
     }
+    let speed_mps = tok_v
+        .or(lc.map(|l| l.speed_mps))
+        .or(sc.and_then(|s| s.speed_mps))
+        .unwrap_or(0.0);
+    if !speed_mps.is_finite() {
+        return Err(ReadError::parse(
+            file,
+            r.line + 1,
+            "speed_mps",
+            "not finite",
+        ));
+    }
+    Ok((pressure_pa, speed_mps))
+}
+
+/// Channels in the order of the datasets: radial/tangential responses as they are, global
+/// X/Z responses combined per node, reference and operating point ([`resolve_global`]).
+fn cylindrical_channels(
+    dec: &[Decoded],
+    n_freq: usize,
+    file: &str,
+) -> Result<(Vec<ChannelMeta>, Vec<Vec<Complex64>>), ReadError> {
     let mut channels = Vec::new();
     let mut data = Vec::new();
     let mut done = vec![false; dec.len()];
@@ -849,19 +1027,6 @@ pub fn parse_uff_with_notes(
             continue;
         }
         let d = &dec[i];
-        let name = |dir: &str| format!("n{}{dir}_n{}d{}", d.rsp_node, d.ref_key.0, d.ref_key.1);
-        let meta = |direction: Direction, name: String| ChannelMeta {
-            name,
-            response: Point {
-                ring: d.rsp_ring,
-                direction,
-                angle_deg: d.rsp_angle,
-            },
-            reference: d.ref_point,
-            quantity: d.quantity,
-            pressure_pa: d.pressure_pa,
-            speed_mps: d.speed_mps,
-        };
         match d.rsp_axis {
             Axis::Radial | Axis::Tangential => {
                 done[i] = true;
@@ -870,92 +1035,91 @@ pub fn parse_uff_with_notes(
                 } else {
                     Direction::Tangential
                 };
-                channels.push(meta(dir, name(&format!("d{}", d.rsp_dir))));
+                channels.push(d.channel(dir, d.channel_name(&format!("d{}", d.rsp_dir))));
                 data.push(d.data.clone());
             }
             Axis::X | Axis::Z => {
-                // The partner component of the same response, reference and operating point.
-                let group: Vec<usize> = (i..dec.len())
-                    .filter(|&j| {
-                        let e = &dec[j];
-                        !done[j]
-                            && matches!(e.rsp_axis, Axis::X | Axis::Z)
-                            && e.rsp_node == d.rsp_node
-                            && e.ref_key == d.ref_key
-                            && e.quantity == d.quantity
-                            && e.pressure_pa == d.pressure_pa
-                            && e.speed_mps == d.speed_mps
-                    })
-                    .collect();
-                let x = group.iter().copied().find(|&j| dec[j].rsp_axis == Axis::X);
-                let z = group.iter().copied().find(|&j| dec[j].rsp_axis == Axis::Z);
-                for j in [x, z].into_iter().flatten() {
-                    done[j] = true;
-                }
-                let (sn, cs) = d.rsp_angle.to_radians().sin_cos();
-                let mut made = false;
-                for (dir, cx, cz, tag) in [
-                    (Direction::Radial, cs, sn, "r"),
-                    (Direction::Tangential, -sn, cs, "t"),
-                ] {
-                    // H_dir = cx H_x + cz H_z; a component whose weight is below ALIGNED
-                    // is not needed.
-                    let hx = if cx.abs() < ALIGNED {
-                        Some(None)
-                    } else {
-                        x.map(Some)
-                    };
-                    let hz = if cz.abs() < ALIGNED {
-                        Some(None)
-                    } else {
-                        z.map(Some)
-                    };
-                    let (Some(hx), Some(hz)) = (hx, hz) else {
-                        continue;
-                    };
-                    let v: Vec<Complex64> = (0..freq.len())
-                        .map(|k| {
-                            hx.map_or(Complex64::default(), |j| dec[j].data[k] * cx)
-                                + hz.map_or(Complex64::default(), |j| dec[j].data[k] * cz)
-                        })
-                        .collect();
-                    channels.push(meta(dir, name(tag)));
+                for (meta, v) in resolve_global(dec, i, &mut done, n_freq, file)? {
+                    channels.push(meta);
                     data.push(v);
-                    made = true;
-                }
-                if !made {
-                    return Err(ReadError::parse(
-                        file,
-                        d.line,
-                        "rsp_dir",
-                        format!(
-                            "node {} at {:.3}° measured along global {} only: radial and tangential need both X and Z there",
-                            d.rsp_node,
-                            d.rsp_angle,
-                            if x.is_some() { "X" } else { "Z" }
-                        ),
-                    ));
                 }
             }
             Axis::Skip => unreachable!("skipped above"),
         }
     }
-    if channels.is_empty() {
+    Ok((channels, data))
+}
+
+/// The radial and tangential channels of the global X/Z response `dec[i]` and its partner
+/// component (same response node, reference, quantity and operating point), both marked
+/// `done`: H_dir = c_x H_x + c_z H_z with the node angle; a component whose weight is below
+/// [`ALIGNED`] is not needed. An error when neither direction can be formed.
+fn resolve_global(
+    dec: &[Decoded],
+    i: usize,
+    done: &mut [bool],
+    n_freq: usize,
+    file: &str,
+) -> Result<Vec<(ChannelMeta, Vec<Complex64>)>, ReadError> {
+    let d = &dec[i];
+    let group: Vec<usize> = (i..dec.len())
+        .filter(|&j| {
+            let e = &dec[j];
+            !done[j]
+                && matches!(e.rsp_axis, Axis::X | Axis::Z)
+                && e.rsp_node == d.rsp_node
+                && e.ref_key == d.ref_key
+                && e.quantity == d.quantity
+                && e.pressure_pa == d.pressure_pa
+                && e.speed_mps == d.speed_mps
+        })
+        .collect();
+    let x = group.iter().copied().find(|&j| dec[j].rsp_axis == Axis::X);
+    let z = group.iter().copied().find(|&j| dec[j].rsp_axis == Axis::Z);
+    for j in [x, z].into_iter().flatten() {
+        done[j] = true;
+    }
+    let (sn, cs) = d.rsp_angle.to_radians().sin_cos();
+    let mut made = Vec::new();
+    for (dir, cx, cz, tag) in [
+        (Direction::Radial, cs, sn, "r"),
+        (Direction::Tangential, -sn, cs, "t"),
+    ] {
+        let hx = if cx.abs() < ALIGNED {
+            Some(None)
+        } else {
+            x.map(Some)
+        };
+        let hz = if cz.abs() < ALIGNED {
+            Some(None)
+        } else {
+            z.map(Some)
+        };
+        let (Some(hx), Some(hz)) = (hx, hz) else {
+            continue;
+        };
+        let v: Vec<Complex64> = (0..n_freq)
+            .map(|k| {
+                hx.map_or(Complex64::default(), |j| dec[j].data[k] * cx)
+                    + hz.map_or(Complex64::default(), |j| dec[j].data[k] * cz)
+            })
+            .collect();
+        made.push((d.channel(dir, d.channel_name(tag)), v));
+    }
+    if made.is_empty() {
         return Err(ReadError::parse(
             file,
-            0,
-            "dataset 58",
-            "no dataset 58 in the tire plane",
+            d.line,
+            "rsp_dir",
+            format!(
+                "node {} at {:.3}° measured along global {} only: radial and tangential need both X and Z there",
+                d.rsp_node,
+                d.rsp_angle,
+                if x.is_some() { "X" } else { "Z" }
+            ),
         ));
     }
-    Ok((
-        FrfSet {
-            freq_hz: freq,
-            channels,
-            data,
-        },
-        notes,
-    ))
+    Ok(made)
 }
 
 /// Reads a UFF file, with its sidecar if one exists ([`Sidecar::locate`]).

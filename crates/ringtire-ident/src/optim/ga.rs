@@ -101,142 +101,30 @@ pub fn genetic_algorithm_encoded<F: Fn(&[f64]) -> f64 + Sync>(
         nsel -= 1;
     }
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
-    let nbits = d * BITS_PER_VAR;
-    // Chromosomes: real genes in [0,1], or bits.
-    let mut real: Vec<Vec<f64>> = Vec::new();
-    let mut bin: Vec<Vec<bool>> = Vec::new();
-    match encoding {
-        GaEncoding::Real => {
-            real = (0..np)
-                .map(|_| (0..d).map(|_| rng.r#gen::<f64>()).collect())
-                .collect()
-        }
-        GaEncoding::Binary => {
-            bin = (0..np)
-                .map(|_| (0..nbits).map(|_| rng.r#gen::<bool>()).collect())
-                .collect()
-        }
-    }
-    let genes_of = |i: usize, real: &Vec<Vec<f64>>, bin: &Vec<Vec<bool>>| -> Vec<f64> {
-        match encoding {
-            GaEncoding::Real => real[i].clone(),
-            GaEncoding::Binary => bits_to_genes(&bin[i], d),
-        }
-    };
-    let pts: Vec<Vec<f64>> = (0..np)
-        .map(|i| decode(&genes_of(i, &real, &bin), bounds))
+    let mut pop = Chromosomes::random(encoding, np, d, &mut rng);
+    let mut fit: Vec<f64> = pop
+        .points(d, bounds)
+        .par_iter()
+        .map(|x| sanitize(f(x)))
         .collect();
-    let mut fit: Vec<f64> = pts.par_iter().map(|x| sanitize(f(x))).collect();
     let mut evaluations = np;
-    let argbest = |fit: &[f64]| {
-        let mut b = 0;
-        for (i, v) in fit.iter().enumerate() {
-            if *v < fit[b] {
-                b = i;
-            }
-        }
-        b
-    };
     let mut history = vec![fit[argbest(&fit)]];
     if let Some(p) = progress {
         p(0, history[0]);
     }
     for g in 1..=opts.generations {
-        // Linear ranking, SP = 2: best gets 2, worst 0 (ties broken by index: deterministic).
-        let mut order: Vec<usize> = (0..np).collect();
-        order.sort_by(|&a, &b| fit[b].total_cmp(&fit[a]).then(a.cmp(&b))); // worst first
-        let mut fitv = vec![0.0; np];
-        for (pos, &i) in order.iter().enumerate() {
-            fitv[i] = 2.0 * pos as f64 / (np - 1).max(1) as f64;
-        }
-        // Stochastic universal sampling.
-        let total: f64 = fitv.iter().sum();
-        let step = total / nsel as f64;
-        let start = rng.r#gen::<f64>() * step;
-        let mut parents = Vec::with_capacity(nsel);
-        let (mut cum, mut i) = (fitv[0], 0usize);
-        for k in 0..nsel {
-            let ptr = start + k as f64 * step;
-            while cum < ptr && i + 1 < np {
-                i += 1;
-                cum += fitv[i];
-            }
-            parents.push(i);
-        }
-        // Shuffle parents (Fisher-Yates) so pairs are random.
-        for k in (1..parents.len()).rev() {
-            let j = rng.gen_range(0..=k);
-            parents.swap(k, j);
-        }
-        // Offspring.
-        let mut off_real: Vec<Vec<f64>> = Vec::new();
-        let mut off_bin: Vec<Vec<bool>> = Vec::new();
-        for pair in parents.chunks(2) {
-            let (a, b) = (pair[0], pair[1]);
-            match encoding {
-                GaEncoding::Real => {
-                    let (mut c1, mut c2) = (real[a].clone(), real[b].clone());
-                    if rng.r#gen::<f64>() < opts.crossover {
-                        for j in 0..d {
-                            let al1 = rng.gen_range(-0.25..1.25);
-                            let al2 = rng.gen_range(-0.25..1.25);
-                            c1[j] = (real[a][j] + al1 * (real[b][j] - real[a][j])).clamp(0.0, 1.0);
-                            c2[j] = (real[b][j] + al2 * (real[a][j] - real[b][j])).clamp(0.0, 1.0);
-                        }
-                    }
-                    for c in [&mut c1, &mut c2] {
-                        for gene in c.iter_mut() {
-                            if rng.r#gen::<f64>() < opts.mutation {
-                                // Breeder mutation: range 0.1, precision 2^-15.
-                                let mut delta = 0.0;
-                                for k in 0..16 {
-                                    if rng.gen_range(0..16) == 0 {
-                                        delta += 2f64.powi(-k);
-                                    }
-                                }
-                                let s = if rng.r#gen::<bool>() { 1.0 } else { -1.0 };
-                                *gene = (*gene + s * 0.1 * delta).clamp(0.0, 1.0);
-                            }
-                        }
-                    }
-                    off_real.push(c1);
-                    off_real.push(c2);
-                }
-                GaEncoding::Binary => {
-                    let (mut c1, mut c2) = (bin[a].clone(), bin[b].clone());
-                    if rng.r#gen::<f64>() < opts.crossover && nbits > 1 {
-                        let cut = rng.gen_range(1..nbits);
-                        c1[cut..].copy_from_slice(&bin[b][cut..]);
-                        c2[cut..].copy_from_slice(&bin[a][cut..]);
-                    }
-                    let pm = opts.mutation / BITS_PER_VAR as f64;
-                    for c in [&mut c1, &mut c2] {
-                        for bit in c.iter_mut() {
-                            if rng.r#gen::<f64>() < pm {
-                                *bit = !*bit;
-                            }
-                        }
-                    }
-                    off_bin.push(c1);
-                    off_bin.push(c2);
-                }
-            }
-        }
-        let off_pts: Vec<Vec<f64>> = match encoding {
-            GaEncoding::Real => off_real.iter().map(|c| decode(c, bounds)).collect(),
-            GaEncoding::Binary => off_bin
-                .iter()
-                .map(|c| decode(&bits_to_genes(c, d), bounds))
-                .collect(),
-        };
-        let off_fit: Vec<f64> = off_pts.par_iter().map(|x| sanitize(f(x))).collect();
+        let (order, fitv) = linear_ranking(&fit);
+        let parents = sus_parents(&fitv, nsel, &mut rng);
+        let offspring = pop.breed(&parents, d, opts, &mut rng);
+        let off_fit: Vec<f64> = offspring
+            .points(d, bounds)
+            .par_iter()
+            .map(|x| sanitize(f(x)))
+            .collect();
         evaluations += off_fit.len();
         // Reinsertion over the worst individuals (order[0] is the worst).
         for (k, &slot) in order.iter().take(off_fit.len()).enumerate() {
-            match encoding {
-                GaEncoding::Real => real[slot] = off_real[k].clone(),
-                GaEncoding::Binary => bin[slot] = off_bin[k].clone(),
-            }
+            pop.replace(slot, &offspring, k);
             fit[slot] = off_fit[k];
         }
         let b = argbest(&fit);
@@ -248,11 +136,196 @@ pub fn genetic_algorithm_encoded<F: Fn(&[f64]) -> f64 + Sync>(
     }
     let b = argbest(&fit);
     OptResult {
-        x: decode(&genes_of(b, &real, &bin), bounds),
+        x: pop.point(b, d, bounds),
         f: fit[b],
         evaluations,
         history,
     }
+}
+
+/// Index of the smallest objective (the first of equals).
+fn argbest(fit: &[f64]) -> usize {
+    let mut b = 0;
+    for (i, v) in fit.iter().enumerate() {
+        if *v < fit[b] {
+            b = i;
+        }
+    }
+    b
+}
+
+/// Linear ranking, selective pressure 2: (indices worst first, fitness per individual) with
+/// the best at 2 and the worst at 0; ties broken by index, so it is deterministic.
+fn linear_ranking(fit: &[f64]) -> (Vec<usize>, Vec<f64>) {
+    let np = fit.len();
+    let mut order: Vec<usize> = (0..np).collect();
+    order.sort_by(|&a, &b| fit[b].total_cmp(&fit[a]).then(a.cmp(&b))); // worst first
+    let mut fitv = vec![0.0; np];
+    for (pos, &i) in order.iter().enumerate() {
+        fitv[i] = 2.0 * pos as f64 / (np - 1).max(1) as f64;
+    }
+    (order, fitv)
+}
+
+/// `nsel` parents by stochastic universal sampling of the ranking fitness `fitv`, shuffled
+/// (Fisher-Yates) so that consecutive pairs are random.
+fn sus_parents(fitv: &[f64], nsel: usize, rng: &mut ChaCha8Rng) -> Vec<usize> {
+    let np = fitv.len();
+    let total: f64 = fitv.iter().sum();
+    let step = total / nsel as f64;
+    let start = rng.r#gen::<f64>() * step;
+    let mut parents = Vec::with_capacity(nsel);
+    let (mut cum, mut i) = (fitv[0], 0usize);
+    for k in 0..nsel {
+        let ptr = start + k as f64 * step;
+        while cum < ptr && i + 1 < np {
+            i += 1;
+            cum += fitv[i];
+        }
+        parents.push(i);
+    }
+    for k in (1..parents.len()).rev() {
+        let j = rng.gen_range(0..=k);
+        parents.swap(k, j);
+    }
+    parents
+}
+
+/// The chromosomes of a population: real genes in [0, 1] per variable, or
+/// `BITS_PER_VAR` bits per variable.
+enum Chromosomes {
+    Real(Vec<Vec<f64>>),
+    Binary(Vec<Vec<bool>>),
+}
+
+impl Chromosomes {
+    /// `np` uniformly random chromosomes of `d` variables.
+    fn random(encoding: GaEncoding, np: usize, d: usize, rng: &mut ChaCha8Rng) -> Self {
+        match encoding {
+            GaEncoding::Real => Chromosomes::Real(
+                (0..np)
+                    .map(|_| (0..d).map(|_| rng.r#gen::<f64>()).collect())
+                    .collect(),
+            ),
+            GaEncoding::Binary => Chromosomes::Binary(
+                (0..np)
+                    .map(|_| (0..d * BITS_PER_VAR).map(|_| rng.r#gen::<bool>()).collect())
+                    .collect(),
+            ),
+        }
+    }
+
+    /// The point in `bounds` of chromosome `i`.
+    fn point(&self, i: usize, d: usize, bounds: &Bounds) -> Vec<f64> {
+        match self {
+            Chromosomes::Real(real) => decode(&real[i], bounds),
+            Chromosomes::Binary(bin) => decode(&bits_to_genes(&bin[i], d), bounds),
+        }
+    }
+
+    /// The points in `bounds` of all chromosomes.
+    fn points(&self, d: usize, bounds: &Bounds) -> Vec<Vec<f64>> {
+        let len = match self {
+            Chromosomes::Real(real) => real.len(),
+            Chromosomes::Binary(bin) => bin.len(),
+        };
+        (0..len).map(|i| self.point(i, d, bounds)).collect()
+    }
+
+    /// Two children per consecutive pair of `parents`: crossover with probability
+    /// `opts.crossover`, then mutation.
+    fn breed(&self, parents: &[usize], d: usize, opts: &GaOptions, rng: &mut ChaCha8Rng) -> Self {
+        match self {
+            Chromosomes::Real(real) => {
+                let mut off = Vec::with_capacity(parents.len());
+                for pair in parents.chunks(2) {
+                    let (c1, c2) = real_children(&real[pair[0]], &real[pair[1]], d, opts, rng);
+                    off.push(c1);
+                    off.push(c2);
+                }
+                Chromosomes::Real(off)
+            }
+            Chromosomes::Binary(bin) => {
+                let mut off = Vec::with_capacity(parents.len());
+                for pair in parents.chunks(2) {
+                    let (c1, c2) = binary_children(&bin[pair[0]], &bin[pair[1]], opts, rng);
+                    off.push(c1);
+                    off.push(c2);
+                }
+                Chromosomes::Binary(off)
+            }
+        }
+    }
+
+    /// Chromosome `slot` becomes chromosome `k` of `offspring` (same encoding).
+    fn replace(&mut self, slot: usize, offspring: &Self, k: usize) {
+        match (self, offspring) {
+            (Chromosomes::Real(real), Chromosomes::Real(off)) => real[slot] = off[k].clone(),
+            (Chromosomes::Binary(bin), Chromosomes::Binary(off)) => bin[slot] = off[k].clone(),
+            _ => unreachable!("offspring have their parents' encoding"),
+        }
+    }
+}
+
+/// Real coding: intermediate recombination (d = 0.25) of parents `a`, `b`, then breeder
+/// mutation (range 0.1, precision 2^-15) of each gene with probability `opts.mutation`.
+fn real_children(
+    a: &[f64],
+    b: &[f64],
+    d: usize,
+    opts: &GaOptions,
+    rng: &mut ChaCha8Rng,
+) -> (Vec<f64>, Vec<f64>) {
+    let (mut c1, mut c2) = (a.to_vec(), b.to_vec());
+    if rng.r#gen::<f64>() < opts.crossover {
+        for j in 0..d {
+            let al1 = rng.gen_range(-0.25..1.25);
+            let al2 = rng.gen_range(-0.25..1.25);
+            c1[j] = (a[j] + al1 * (b[j] - a[j])).clamp(0.0, 1.0);
+            c2[j] = (b[j] + al2 * (a[j] - b[j])).clamp(0.0, 1.0);
+        }
+    }
+    for c in [&mut c1, &mut c2] {
+        for gene in c.iter_mut() {
+            if rng.r#gen::<f64>() < opts.mutation {
+                let mut delta = 0.0;
+                for k in 0..16 {
+                    if rng.gen_range(0..16) == 0 {
+                        delta += 2f64.powi(-k);
+                    }
+                }
+                let s = if rng.r#gen::<bool>() { 1.0 } else { -1.0 };
+                *gene = (*gene + s * 0.1 * delta).clamp(0.0, 1.0);
+            }
+        }
+    }
+    (c1, c2)
+}
+
+/// Binary coding: single-point crossover of parents `a`, `b`, then bit-flip mutation at
+/// `opts.mutation / BITS_PER_VAR` per bit.
+fn binary_children(
+    a: &[bool],
+    b: &[bool],
+    opts: &GaOptions,
+    rng: &mut ChaCha8Rng,
+) -> (Vec<bool>, Vec<bool>) {
+    let nbits = a.len();
+    let (mut c1, mut c2) = (a.to_vec(), b.to_vec());
+    if rng.r#gen::<f64>() < opts.crossover && nbits > 1 {
+        let cut = rng.gen_range(1..nbits);
+        c1[cut..].copy_from_slice(&b[cut..]);
+        c2[cut..].copy_from_slice(&a[cut..]);
+    }
+    let pm = opts.mutation / BITS_PER_VAR as f64;
+    for c in [&mut c1, &mut c2] {
+        for bit in c.iter_mut() {
+            if rng.r#gen::<f64>() < pm {
+                *bit = !*bit;
+            }
+        }
+    }
+    (c1, c2)
 }
 
 #[cfg(test)]
