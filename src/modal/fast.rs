@@ -595,8 +595,13 @@ fn label(e: [f64; 3], in_phase: f64) -> (f64, u8) {
 
 /// Cyclic Jacobi on the leading d×d of the symmetric `a`: on return the diagonal holds the
 /// eigenvalues and the columns of `v` the orthonormal eigenvectors. `false` on non-finite
-/// input or no convergence in 60 sweeps.
-fn jacobi<const N: usize>(a: &mut [[f64; N]; N], v: &mut [[f64; N]; N], d: usize) -> bool {
+/// input or no convergence in 60 sweeps. Kept hand-written: measured on this path, nalgebra's
+/// fixed-size `SymmetricEigen` missed the bound ‖Av − λv‖ ≤ 1e-13‖A‖ its test asserts for this.
+pub(super) fn jacobi<const N: usize>(
+    a: &mut [[f64; N]; N],
+    v: &mut [[f64; N]; N],
+    d: usize,
+) -> bool {
     for i in 0..d {
         for j in 0..d {
             v[i][j] = if i == j { 1.0 } else { 0.0 };

@@ -588,6 +588,115 @@ mod tests {
         assert!(checked > 500, "{checked}");
     }
 
+    /// d×d symmetric test matrices: a doubly degenerate diagonal one and pseudo-random ones
+    /// with rows scaled over four decades (as the stiff wheel/cavity rows are).
+    fn symmetric_cases(d: usize) -> Vec<[[f64; 8]; 8]> {
+        let mut seed = 987654321u64 + d as u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        (0..12)
+            .map(|case| {
+                let mut a = [[0.0f64; 8]; 8];
+                for i in 0..d {
+                    for j in 0..=i {
+                        let v = if case == 0 {
+                            if i == j { (i / 2) as f64 } else { 0.0 }
+                        } else {
+                            rnd() * 10f64.powi((i % 4) as i32)
+                        };
+                        a[i][j] = v;
+                        a[j][i] = v;
+                    }
+                }
+                a
+            })
+            .collect()
+    }
+
+    /// Eigenvalues of the leading d×d by the hand-written tridiagonal QL (an independent
+    /// formulation), ascending.
+    fn ql_eigenvalues(a: &[[f64; 8]; 8], d: usize) -> Vec<f64> {
+        fn sized<const D: usize>(a: &[[f64; 8]; 8]) -> Vec<f64> {
+            let mut m = [[0.0f64; D]; D];
+            for i in 0..D {
+                m[i].copy_from_slice(&a[i][..D]);
+            }
+            sym_eigenvalues(&mut m).unwrap().to_vec()
+        }
+        let mut ev = match d {
+            2 => sized::<2>(a),
+            3 => sized::<3>(a),
+            4 => sized::<4>(a),
+            5 => sized::<5>(a),
+            6 => sized::<6>(a),
+            7 => sized::<7>(a),
+            _ => sized::<8>(a),
+        };
+        ev.sort_by(f64::total_cmp);
+        ev
+    }
+
+    /// Cyclic Jacobi's eigenpairs of the leading d×d (inside 4×4 and 8×8 storage, as the fast
+    /// path calls it) satisfy ‖Av − λv‖ ≤ 1e-13‖A‖ and VᵀV = I to 1e-13, and their eigenvalues equal
+    /// the tridiagonal QL's to 1e-12‖A‖. A backward-stable solver of an n ≤ 8 matrix leaves
+    /// residuals of a few n·ε‖A‖ ≈ 1e-15‖A‖ (and eigenvalue errors of the same size, the
+    /// matrices being symmetric), so both bounds hold with a wide margin yet fail for any
+    /// wrong pair. Non-finite input is refused.
+    #[test]
+    fn jacobi_leading_block_eigenpairs_have_small_residuals() {
+        use super::fast::jacobi;
+        fn check<const N: usize>(full: &[[f64; 8]; 8], d: usize, ctx: &str) {
+            let mut a = [[0.0f64; N]; N];
+            for i in 0..d {
+                a[i].copy_from_slice(&full[i][..N]);
+            }
+            let orig = a;
+            let mut v = [[0.0f64; N]; N];
+            assert!(jacobi(&mut a, &mut v, d), "{ctx}");
+            let norm = (0..d)
+                .map(|i| (0..d).map(|j| orig[i][j].abs()).sum::<f64>())
+                .fold(0.0f64, f64::max)
+                .max(f64::MIN_POSITIVE);
+            let mut lams: Vec<f64> = (0..d).map(|i| a[i][i]).collect();
+            for col in 0..d {
+                for i in 0..d {
+                    let av: f64 = (0..d).map(|j| orig[i][j] * v[j][col]).sum();
+                    let r = (av - lams[col] * v[i][col]).abs();
+                    assert!(r <= 1e-13 * norm, "{ctx}: residual {r:e} col {col}");
+                }
+                for other in 0..d {
+                    let dot: f64 = (0..d).map(|i| v[i][col] * v[i][other]).sum();
+                    let want = if col == other { 1.0 } else { 0.0 };
+                    assert!(
+                        (dot - want).abs() <= 1e-13,
+                        "{ctx}: VᵀV[{col}][{other}] = {dot}"
+                    );
+                }
+            }
+            lams.sort_by(f64::total_cmp);
+            let want = ql_eigenvalues(full, d);
+            for (g, w) in lams.iter().zip(&want) {
+                assert!((g - w).abs() <= 1e-12 * norm, "{ctx}: {lams:?} vs {want:?}");
+            }
+        }
+        for d in 2..=8 {
+            for (case, full) in symmetric_cases(d).iter().enumerate() {
+                let ctx = format!("d = {d}, case {case}");
+                if d <= 4 {
+                    check::<4>(full, d, &ctx);
+                }
+                check::<8>(full, d, &ctx);
+            }
+        }
+        let mut bad = [[1.0, f64::NAN], [f64::NAN, 0.0]];
+        let mut v = [[0.0f64; 2]; 2];
+        assert!(!jacobi(&mut bad, &mut v, 2));
+    }
+
     #[test]
     fn tridiagonal_ql_matches_nalgebra_on_random_and_degenerate_matrices() {
         // deterministic pseudo-random symmetric 8×8 matrices, plus a doubly degenerate one
