@@ -505,3 +505,41 @@ fn frf_input_of_diagnose_gets_the_plausibility_checks() {
         );
     }
 }
+
+/// The shipped 60 km/h table is `ema` of the model's own FRF: its 7 rows without n or family
+/// (direction 0: one ring of sensors does not resolve the travel direction of every wave) are
+/// modes the baseline has, so every one is matched and the verdict is `none`. Moved to where the
+/// model has no free mode within the 8 % matching window, one of them is a mode the baseline
+/// lacks and is counted as unexplained.
+#[test]
+fn the_60kmh_example_is_explained_by_the_baseline_and_a_foreign_mode_is_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = data("data/examples/gl073a_0p8MPa_60kmh_modes.csv");
+    let out = dir.path().join("d");
+    let j = ok_json(&["diagnose", &table, "--out", out.to_str().unwrap(), "--json"]);
+    assert_eq!(j["verdict"], "none", "{j}");
+    assert_eq!(j["extra_modes"]["given"], 7, "{}", j["extra_modes"]);
+    assert_eq!(j["extra_modes"]["matched_by_baseline"], 7, "{}", j["extra_modes"]);
+
+    // 122.76 Hz (family 1, n = 8 backward, unlabelled) moved to 300 Hz: above every mode the
+    // model has at n <= 8 (the highest, family 2 n = 8 forward at 262.3 Hz, is 13 % off and
+    // taken by its own row), so the refitted baseline cannot reach it within 8 %.
+    let text = std::fs::read_to_string(&table).unwrap();
+    let moved = text.replace(",,,0,122.76169821199765,", ",,,0,300,");
+    assert_ne!(moved, text, "the row to move is in the shipped table");
+    let t = dir.path().join("moved.csv");
+    std::fs::write(&t, moved).unwrap();
+    let tire = data("data/tires/gl073a.toml");
+    let j = ok_json(&[
+        "diagnose",
+        t.to_str().unwrap(),
+        "--params",
+        &tire,
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(j["extra_modes"]["given"], 7, "{}", j["extra_modes"]);
+    assert_eq!(j["extra_modes"]["unexplained_by_baseline"], 1, "{}", j["extra_modes"]);
+    assert_ne!(j["verdict"], "none", "{j}");
+}

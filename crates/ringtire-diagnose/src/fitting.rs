@@ -16,7 +16,9 @@
 //! Extra modes (measured rows of family 0 or with an empty `n`/`family`: cavity and wheel/hub
 //! peaks, the second member of a split doublet) are matched one-to-one, nearest relative
 //! frequency first, to the predicted modes that no labelled row claims (same `n` and `family`
-//! where given, same direction). A labelled row facing an unresolved doublet claims its nearer
+//! where given; the same direction, except that an extra of direction 0, standing or not resolved,
+//! may take a travelling mode: at speed a sensor ring that cannot tell the travel direction writes
+//! 0, and the model has no standing mode there but n = 0). A labelled row facing an unresolved doublet claims its nearer
 //! member; when an extra takes the other member the labelled row is compared with its own member
 //! instead of the doublet's mean. An extra with no free predicted mode within [`EXTRA_WINDOW`]
 //! gets the residual [`EXTRA_WINDOW`] (the model does not have that mode): the squared residual
@@ -190,7 +192,7 @@ impl Problem {
                 m.freq_hz.is_finite()
                     && x.n.is_none_or(|n| n == m.n)
                     && x.family.is_none_or(|f| f == m.family)
-                    && x.direction == m.direction
+                    && (x.direction == m.direction || (x.direction == 0 && m.direction != 0))
             };
             let mut cand: Vec<(f64, usize, usize)> = Vec::new();
             for &e in &ex {
