@@ -298,15 +298,15 @@ impl TableFile {
         requested: Option<Frame>,
         option: &str,
     ) -> Result<Frame, TableError> {
-        if let (Some(r), Some(t)) = (requested, self.meta.frame) {
-            if r != t {
-                return Err(TableError::FrameConflict {
-                    file: self.file.clone(),
-                    line: self.meta.frame_line,
-                    table: frame_name(t),
-                    given: format!("{option} {}", frame_name(r)),
-                });
-            }
+        if let (Some(r), Some(t)) = (requested, self.meta.frame)
+            && r != t
+        {
+            return Err(TableError::FrameConflict {
+                file: self.file.clone(),
+                line: self.meta.frame_line,
+                table: frame_name(t),
+                given: format!("{option} {}", frame_name(r)),
+            });
         }
         if let Some(f) = requested.or(self.meta.frame) {
             return Ok(f);

@@ -252,8 +252,8 @@ proptest! {
         let text = lines.join("\n");
         let lim = Limits::default();
         // Never a panic; whatever passes both the reader and the checks is inside the limits.
-        if let Ok(t) = TableFile::from_csv_str(&text, "fuzz.csv") {
-            if t.check_plausible(&lim).is_ok() {
+        if let Ok(t) = TableFile::from_csv_str(&text, "fuzz.csv")
+            && t.check_plausible(&lim).is_ok() {
                 for r in &t.table.rows {
                     prop_assert!(r.pressure_pa >= lim.pressure_pa.0 && r.pressure_pa <= lim.pressure_pa.1);
                     prop_assert!(r.freq_hz >= lim.freq_hz.0 && r.freq_hz <= lim.freq_hz.1);
@@ -262,6 +262,5 @@ proptest! {
                     prop_assert!(r.damping_ratio.is_none_or(|z| z.is_finite() && z >= 0.0));
                 }
             }
-        }
     }
 }

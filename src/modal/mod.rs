@@ -192,7 +192,7 @@ fn freq_scale(m: &DMatrix<f64>, k: &DMatrix<f64>) -> f64 {
 /// Complex form of one pair-structured matrix.
 fn complex_form_one(a: &DMatrix<f64>) -> Option<DMatrix<C64>> {
     let dim = a.nrows();
-    if dim % 2 != 0 {
+    if !dim.is_multiple_of(2) {
         return None;
     }
     let h = dim / 2;

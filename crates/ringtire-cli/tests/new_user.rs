@@ -519,7 +519,11 @@ fn the_60kmh_example_is_explained_by_the_baseline_and_a_foreign_mode_is_not() {
     let j = ok_json(&["diagnose", &table, "--out", out.to_str().unwrap(), "--json"]);
     assert_eq!(j["verdict"], "none", "{j}");
     assert_eq!(j["extra_modes"]["given"], 7, "{}", j["extra_modes"]);
-    assert_eq!(j["extra_modes"]["matched_by_baseline"], 7, "{}", j["extra_modes"]);
+    assert_eq!(
+        j["extra_modes"]["matched_by_baseline"], 7,
+        "{}",
+        j["extra_modes"]
+    );
 
     // 122.76 Hz (family 1, n = 8 backward, unlabelled) moved to 300 Hz: above every mode the
     // model has at n <= 8 (the highest, family 2 n = 8 forward at 262.3 Hz, is 13 % off and
@@ -540,6 +544,10 @@ fn the_60kmh_example_is_explained_by_the_baseline_and_a_foreign_mode_is_not() {
         "--json",
     ]);
     assert_eq!(j["extra_modes"]["given"], 7, "{}", j["extra_modes"]);
-    assert_eq!(j["extra_modes"]["unexplained_by_baseline"], 1, "{}", j["extra_modes"]);
+    assert_eq!(
+        j["extra_modes"]["unexplained_by_baseline"], 1,
+        "{}",
+        j["extra_modes"]
+    );
     assert_ne!(j["verdict"], "none", "{j}");
 }

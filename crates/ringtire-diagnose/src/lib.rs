@@ -1,7 +1,7 @@
 //! ringtire-diagnose: shows what the tyre simulation gets wrong, names the missing physical
 //! effect, extends the model with it and measures the gain on held-out data (issue 5).
 //!
-//! Pipeline ([`diagnose`]):
+//! Pipeline ([`diagnose()`]):
 //! 1. baseline fit of the ring model (Eq. 39 with the Eq. 47 pressure law; Table-1 unknowns and
 //!    AA..DD free) or of the beam of Eq. 1; per-mode measured vs predicted table;
 //! 2. every applicable [`causes::Cause`] of the catalogue is fitted on top (DE on its own few

@@ -159,7 +159,7 @@ mod tests {
 }
 
 /// Noise level estimated from the roughness of residuals along n, robust to a smooth model
-/// error: the second differences d = r[n−1] − 2r[n] + r[n+1] of the relative residuals within
+/// error: the second differences d = r[n−1] − 2r\[n\] + r[n+1] of the relative residuals within
 /// one operating point, family, direction and doublet member (ordered by n) have variance 6σ²
 /// for white noise, while a trend in n (quadratic or slower) cancels in them. Differences beyond
 /// 3.5 MAD-scales (a localised misfit, an outlier) are left out; the trimmed mean square is

@@ -225,7 +225,7 @@ pub const UNITS: &[(&str, [i8; 8])] = &[
 
 /// Tire parameters, one per `TireParams::SYMBOLS` entry, in its order: (paper symbol, value
 /// reference). Unit, start value (`TireParams::gl073a()`) and description come from the core's
-/// `ringtire::params::SYMBOL_INFO` ([`tire_param_row`]); the test `tire_param_rows_match_core`
+/// `ringtire::params::SYMBOL_INFO` (`tire_param_row`); the test `tire_param_rows_match_core`
 /// pins the order. Extension symbols: writing a value different from the current one enables
 /// that extension (see `ringtire::extensions`).
 pub const TIRE_PARAMS: &[(&str, u32)] = &[
@@ -315,7 +315,7 @@ fn tire_param_row(symbol: &'static str, vr: u32, defaults: &TireParams) -> Var {
 /// range; equal to `ringtire::params::MIN_STIFFNESS_FRACTION` (pinned by a test).
 pub const MIN_STIFFNESS_FRACTION: f64 = 0.1;
 
-/// Valid `inflation_pressure` range [Pa] of the default tire (`TireParams::gl073a()`):
+/// Valid `inflation_pressure` range \[Pa\] of the default tire (`TireParams::gl073a()`):
 /// (min, max), max `None` when unbounded, for the linear Eq. 47 (no quadratic term by default);
 /// a test pins it to the core's `TireParams::valid_pressure_range`.
 pub fn default_pressure_range() -> (f64, Option<f64>) {

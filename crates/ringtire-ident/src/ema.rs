@@ -467,7 +467,7 @@ const MONOTONE_SLACK: f64 = 0.01;
 /// 2. Anchor: the lowest row of the lowest n is family 1 (in the model the anti-phase family
 ///    lies above the whole lower in-phase range).
 /// 3. Repeatedly, a lone row takes the family whose sequence in its direction it continues
-///    monotonically in n (within [`MONOTONE_SLACK`]), with at least one row of that family on
+///    monotonically in n (within `MONOTONE_SLACK`), with at least one row of that family on
 ///    another n as support, and whose order against the other family at the same n holds;
 ///    rows for which both or neither family fit stay unlabelled.
 pub fn assign_families_by_frequency(rows: &mut [ModalRow], rotating: bool) {

@@ -26,11 +26,11 @@ use ringtire::{OperatingPoint, TireParams};
 /// stiffness needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SettleCriterion {
-    /// Averaging window [s].
+    /// Averaging window \[s\].
     pub window_s: f64,
     /// Relative tolerance on the window means [-].
     pub rel_tol: f64,
-    /// Give up (error) after this much hold time [s].
+    /// Give up (error) after this much hold time \[s\].
     pub max_hold_s: f64,
 }
 
@@ -47,17 +47,17 @@ impl Default for SettleCriterion {
 /// One settled static point on the flat road.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StaticPoint {
-    /// Hub deflection towards the road [m] (compression +).
+    /// Hub deflection towards the road \[m\] (compression +).
     pub deflection_m: f64,
-    /// Vertical force of the tyre on the hub [N] (> 0 under load): mean of the last window.
+    /// Vertical force of the tyre on the hub \[N\] (> 0 under load): mean of the last window.
     pub fz_hub_n: f64,
-    /// Longitudinal force [N] (≈ 0 on a standing tyre).
+    /// Longitudinal force \[N\] (≈ 0 on a standing tyre).
     pub fx_hub_n: f64,
-    /// Contact patch length [m].
+    /// Contact patch length \[m\].
     pub contact_length_m: f64,
-    /// Total energy [J].
+    /// Total energy \[J\].
     pub energy_j: f64,
-    /// Hold time the criterion needed [s].
+    /// Hold time the criterion needed \[s\].
     pub hold_s: f64,
 }
 
@@ -121,7 +121,7 @@ pub fn settled_static(
     })
 }
 
-/// The wheel-free tire's first hub resonance from the modal model [Hz]: the n = 1 mode (Ω = 0,
+/// The wheel-free tire's first hub resonance from the modal model \[Hz\]: the n = 1 mode (Ω = 0,
 /// wheel free, no road, damping of `params`) with the largest share of its kinetic energy
 /// (diagonal of M) in the wheel translation x*, y*. `None` if the block has no such mode.
 pub fn modal_hub_frequency(params: &TireParams, pressure_pa: f64, harmonics: usize) -> Option<f64> {
@@ -164,7 +164,7 @@ pub enum HubDirection {
     Longitudinal,
 }
 
-/// The free tire's (no road, force-in) hub resonance from a simulation [Hz]: a 1 ms force pulse
+/// The free tire's (no road, force-in) hub resonance from a simulation \[Hz\]: a 1 ms force pulse
 /// on the wheel mass along `dir`, then `record_s` of the hub velocity sampled at `dt_s`; the
 /// frequency of the largest peak of its Hann-windowed spectrum in (`fmin_hz`, `fmax_hz`), refined
 /// by a parabola through the three lines around it (line spacing 0.05 Hz). The velocity is used
@@ -212,7 +212,7 @@ pub fn simulated_hub_frequency(
     })
 }
 
-/// Frequency [Hz] of the largest Hann-windowed DFT magnitude of `x` (sampled at `dt_s`) on the
+/// Frequency \[Hz\] of the largest Hann-windowed DFT magnitude of `x` (sampled at `dt_s`) on the
 /// lines fmin, fmin + df, …, fmax, refined by a parabola through the peak line and its
 /// neighbours; `None` if the largest line is at an end of the band.
 pub fn peak_frequency(x: &[f64], dt_s: f64, fmin_hz: f64, fmax_hz: f64, df_hz: f64) -> Option<f64> {
@@ -256,15 +256,15 @@ pub fn peak_frequency(x: &[f64], dt_s: f64, fmin_hz: f64, fmax_hz: f64, df_hz: f
 /// Settings of [`pressure_sweep`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepSettings {
-    /// Inflation pressures [Pa]; each must lie in `TireParams::valid_pressure_range`.
+    /// Inflation pressures \[Pa\]; each must lie in `TireParams::valid_pressure_range`.
     pub pressures_pa: Vec<f64>,
-    /// The two static deflections [m] whose settled forces give the secant vertical stiffness.
+    /// The two static deflections \[m\] whose settled forces give the secant vertical stiffness.
     pub deflections_m: [f64; 2],
     /// Settling of the static runs.
     pub settle: SettleCriterion,
-    /// Record length of the hub response [s].
+    /// Record length of the hub response \[s\].
     pub record_s: f64,
-    /// Band searched for the hub resonance [Hz].
+    /// Band searched for the hub resonance \[Hz\].
     pub band_hz: (f64, f64),
 }
 
@@ -285,17 +285,17 @@ impl Default for SweepSettings {
 /// One pressure of the sweep.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SweepPoint {
-    /// Inflation pressure [Pa].
+    /// Inflation pressure \[Pa\].
     pub pressure_pa: f64,
-    /// Settled Fz at the two deflections [N].
+    /// Settled Fz at the two deflections \[N\].
     pub fz_hub_n: [f64; 2],
     /// Secant vertical stiffness (Fz2 − Fz1)/(d2 − d1) on the flat road [N/m].
     pub vertical_stiffness_n_per_m: f64,
-    /// Hub resonance of the free tire from the simulated vertical blow [Hz].
+    /// Hub resonance of the free tire from the simulated vertical blow \[Hz\].
     pub hub_vertical_hz: f64,
-    /// Same from the longitudinal blow [Hz].
+    /// Same from the longitudinal blow \[Hz\].
     pub hub_longitudinal_hz: f64,
-    /// The modal model's hub mode (wheel free, n = 1) [Hz].
+    /// The modal model's hub mode (wheel free, n = 1) \[Hz\].
     pub hub_modal_hz: f64,
 }
 

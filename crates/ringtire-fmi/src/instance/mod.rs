@@ -1,9 +1,9 @@
 //! One FMU instance in safe Rust over the engine `ringtire_sim::TireSlave`: its data, the
 //! lifecycle calls and the communication step here; the rooms:
-//! - [`machine`]: the FMI 2.0 Co-Simulation state machine (FMI 2.0.4 §4.2.4);
-//! - [`access`]: value-reference dispatch through the variable table (get/set);
-//! - [`fmu_state`]: FMU state snapshots and their versioned serialisation;
-//! - [`derivatives`]: directional derivatives.
+//! - `machine`: the FMI 2.0 Co-Simulation state machine (FMI 2.0.4 §4.2.4);
+//! - `access`: value-reference dispatch through the variable table (get/set);
+//! - `fmu_state`: FMU state snapshots and their versioned serialisation;
+//! - `derivatives`: directional derivatives.
 //!
 //! `crate::ffi` turns C arguments into calls here; nothing here touches a raw pointer.
 

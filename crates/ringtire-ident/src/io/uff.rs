@@ -745,7 +745,7 @@ impl Decoded {
 
 /// [`parse_uff`], plus notes on what was not used (datasets out of the tire plane).
 ///
-/// Operating point per dataset: ID-line tokens ([`id_operating_point`]), else the sidecar
+/// Operating point per dataset: ID-line tokens (`id_operating_point`), else the sidecar
 /// `[load_cases.<record 6 load case>]`, else the sidecar defaults; several load cases without
 /// a per-case operating point are an error (they would be merged silently). Directions: see
 /// [`Sidecar::uff_directions`]; global X/Z responses at a node are resolved into radial and
