@@ -357,9 +357,13 @@ fn the_exported_uff_says_which_tire_and_frame() {
     // Dataset 151: model file name and description records.
     assert_eq!(lines[1].trim(), "151");
     let canon = std::fs::canonicalize(&tire).unwrap();
-    assert_eq!(lines[2].trim(), format!("tire: {}", canon.display()));
+    // The tire is named relative to the UFF's folder where the two share more than the root,
+    // else absolute (which of the two depends on where the clone and the temp folder are): it
+    // must lead to the tire file either way.
+    let named = lines[2].trim().strip_prefix("tire: ").expect("a tire record");
+    let resolved = std::fs::canonicalize(dir.path().join(named)).unwrap();
+    assert_eq!(resolved, canon, "the UFF names {named}");
     assert_eq!(lines[3].trim(), "frame: fixed");
-    // The identification still reads the file.
     // The identification still reads the file, and its table carries the UFF's tire (on stdout
     // the table's folder is unknown: an absolute path) and frame.
     let o = ok(&["ema", uff.to_str().unwrap()]);
