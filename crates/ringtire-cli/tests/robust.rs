@@ -360,7 +360,10 @@ fn the_exported_uff_says_which_tire_and_frame() {
     // The tire is named relative to the UFF's folder where the two share more than the root,
     // else absolute (which of the two depends on where the clone and the temp folder are): it
     // must lead to the tire file either way.
-    let named = lines[2].trim().strip_prefix("tire: ").expect("a tire record");
+    let named = lines[2]
+        .trim()
+        .strip_prefix("tire: ")
+        .expect("a tire record");
     let resolved = std::fs::canonicalize(dir.path().join(named)).unwrap();
     assert_eq!(resolved, canon, "the UFF names {named}");
     assert_eq!(lines[3].trim(), "frame: fixed");
