@@ -12,7 +12,9 @@
 //!
 //! Full tables: `cargo test --release -p ringtire-diagnose --test independent -- --ignored
 //! --nocapture` (env `RINGTIRE_INDEPENDENT_SEEDS` = seeds per cause of the modal-table table,
-//! default 20; the FRF table runs a fifth of them, from seed 100). Each missed case prints its
+//! default 20; the FRF table runs a fifth of them, from seed 100; `RINGTIRE_INDEPENDENT_CAUSES`
+//! = comma-separated cause names to run only those; `RINGTIRE_INDEPENDENT_FIRST_SEED` = first
+//! seed). Each missed case prints its
 //! seed, tyre, noise, detectability t, rows and, for FRF input, the rms difference of the
 //! identified frequencies from the generator's noise-free ones (large values: mislabelled
 //! modes).
@@ -167,6 +169,27 @@ fn all_causes() -> Vec<Cause> {
     std::iter::once(Cause::Null).chain(Cause::EFFECTS).collect()
 }
 
+/// The causes of the hit tables: all, or those named in `RINGTIRE_INDEPENDENT_CAUSES`
+/// (comma-separated cause names, e.g. `cavity,hub_compliance`).
+fn table_causes() -> Vec<Cause> {
+    match std::env::var("RINGTIRE_INDEPENDENT_CAUSES") {
+        Ok(list) if !list.trim().is_empty() => {
+            let wanted: Vec<&str> = list.split(',').map(str::trim).collect();
+            let causes: Vec<Cause> = all_causes()
+                .into_iter()
+                .filter(|c| wanted.contains(&c.name()))
+                .collect();
+            assert!(
+                !causes.is_empty(),
+                "RINGTIRE_INDEPENDENT_CAUSES={list} names no cause of {:?}",
+                all_causes().iter().map(|c| c.name()).collect::<Vec<_>>()
+            );
+            causes
+        }
+        _ => all_causes(),
+    }
+}
+
 /// Runs `seeds` cases per cause through `run`, prints the table, returns (cause, hits, total)
 /// and the misses.
 fn hit_table(
@@ -175,7 +198,7 @@ fn hit_table(
     run: fn(&Case) -> Outcome,
     title: &str,
 ) -> (Vec<(Cause, usize, usize)>, Vec<String>) {
-    let jobs: Vec<(Cause, u64)> = all_causes()
+    let jobs: Vec<(Cause, u64)> = table_causes()
         .into_iter()
         .flat_map(|c| (first_seed..first_seed + seeds).map(move |s| (c, s)))
         .collect();
@@ -197,7 +220,7 @@ fn hit_table(
     let mut table = Vec::new();
     let mut misses = Vec::new();
     println!("{title}: cause, hits/cases, verdicts");
-    for cause in all_causes() {
+    for cause in table_causes() {
         let mine: Vec<_> = results.iter().filter(|r| r.0 == cause).collect();
         let hits = mine.iter().filter(|r| r.5.hit(cause)).count();
         let mut verdicts: BTreeMap<String, usize> = BTreeMap::new();
@@ -262,17 +285,36 @@ fn seeds_from_env(default: u64) -> u64 {
         .unwrap_or(default)
 }
 
+/// First seed of a hit table: `RINGTIRE_INDEPENDENT_FIRST_SEED`, else `default` (a development
+/// run on other seeds than the reported table keeps the table a test of what was not tuned on).
+fn first_seed_from_env(default: u64) -> u64 {
+    std::env::var("RINGTIRE_INDEPENDENT_FIRST_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
 #[test]
 #[ignore = "the diagnosis does not meet the targets on independent data yet (see the printed table)"]
 fn independent_cases_meet_the_hit_rate_targets() {
-    let (table, misses) = hit_table(seeds_from_env(20), 0, run_table, "modal-table input");
+    let (table, misses) = hit_table(
+        seeds_from_env(20),
+        first_seed_from_env(0),
+        run_table,
+        "modal-table input",
+    );
     assert_targets(&table, &misses);
 }
 
 #[test]
 #[ignore = "the diagnosis does not meet the targets on independent FRF data yet (see the printed table)"]
 fn independent_frf_cases_meet_the_hit_rate_targets() {
-    let (table, misses) = hit_table(seeds_from_env(20) / 5, 100, run_frf, "FRF input (UFF58)");
+    let (table, misses) = hit_table(
+        seeds_from_env(20) / 5,
+        first_seed_from_env(100),
+        run_frf,
+        "FRF input (UFF58)",
+    );
     assert_targets(&table, &misses);
 }
 
