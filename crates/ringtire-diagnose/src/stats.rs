@@ -245,15 +245,5 @@ pub fn roughness_noise(rows: &[crate::table::ModalRow], res: &[f64]) -> Option<R
     })
 }
 
-/// Median and MAD-scale (1.4826·MAD, the σ of normal data) of `v`; None when empty.
-pub fn median_mad(v: &[f64]) -> Option<(f64, f64)> {
-    let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-    if s.is_empty() {
-        return None;
-    }
-    s.sort_by(f64::total_cmp);
-    let med = s[s.len() / 2];
-    let mut dev: Vec<f64> = s.iter().map(|x| (x - med).abs()).collect();
-    dev.sort_by(f64::total_cmp);
-    Some((med, 1.4826 * dev[dev.len() / 2]))
-}
+/// Median and MAD-scale of `v` (shared with the outlier screening of `ringtire fit`).
+pub use ringtire_ident::outliers::median_mad;

@@ -7,6 +7,7 @@ use anyhow::{Context, Result, bail};
 use ringtire::TireParams;
 use ringtire::modal_table::{Limits, TableFile};
 use ringtire_ident::fit::{FitConfig, FitSpec, FreeParam, Method, ModelKind, Objective, fit_with};
+use ringtire_ident::outliers;
 
 use crate::args::{FitArgs, FitMethod, FitModel};
 use crate::common;
@@ -57,14 +58,14 @@ fn bound_warnings(free: &[FreeParam], values: &[(String, f64, f64)]) -> Vec<Stri
     w
 }
 
-/// `warning: ...` lines for the measured rows the fitted model pairs with no mode (they do not
-/// enter the frequency errors; each costs the objective a 100 % residual), naming `file:line`.
-fn unmatched_warnings(
+/// The relative frequency error of every row of `file` under the fitted parameters (None:
+/// the row is not used, or the model pairs no mode with it), in file order.
+fn fitted_errors(
     fitted: &TireParams,
     file: &TableFile,
     spec: &FitSpec,
     cfg: &FitConfig,
-) -> Result<Vec<String>> {
+) -> Result<Vec<Option<f64>>> {
     let at_fit = FitSpec {
         free: Vec::new(),
         ..spec.clone()
@@ -73,26 +74,110 @@ fn unmatched_warnings(
     let mut r = vec![0.0; obj.n_residuals()];
     let rel = obj.residuals(&[], &mut r);
     // The objective keeps the rows with a positive, finite frequency, in file order.
-    let used = file
+    let mut rel = rel.into_iter();
+    Ok(file
         .table
         .rows
         .iter()
-        .zip(&file.lines)
-        .filter(|(row, _)| row.freq_hz > 0.0 && row.freq_hz.is_finite());
-    Ok(used
-        .zip(rel)
-        .filter(|(_, e)| e.is_none())
-        .map(|((row, line), _)| {
-            format!(
-                "{}:{line}: the row at {} Hz (n {}, family {}, direction {}) stays unmatched by the fitted model: it is left out of the frequency errors",
-                file.file,
-                row.freq_hz,
-                row.n.map_or("?".into(), |n| n.to_string()),
-                row.family.map_or("?".into(), |f| f.to_string()),
-                row.direction
-            )
+        .map(|row| {
+            if row.freq_hz > 0.0 && row.freq_hz.is_finite() {
+                rel.next().flatten()
+            } else {
+                None
+            }
         })
         .collect())
+}
+
+/// What a row is, for messages: `file:line: the row at F Hz (n N, family F, direction D)`.
+fn describe_row(file: &TableFile, i: usize) -> String {
+    let row = &file.table.rows[i];
+    format!(
+        "{}:{}: the row at {} Hz (n {}, family {}, direction {})",
+        file.file,
+        file.lines.get(i).copied().unwrap_or(0),
+        row.freq_hz,
+        row.n.map_or("?".into(), |n| n.to_string()),
+        row.family.map_or("?".into(), |f| f.to_string()),
+        row.direction
+    )
+}
+
+/// `warning: ...` lines for the measured rows the fitted model pairs with no mode (they do not
+/// enter the frequency errors; each costs the objective a 100 % residual), naming `file:line`.
+fn unmatched_warnings(errors: &[Option<f64>], file: &TableFile) -> Vec<String> {
+    let used = |i: usize| {
+        let f = file.table.rows[i].freq_hz;
+        f > 0.0 && f.is_finite()
+    };
+    (0..errors.len())
+        .filter(|&i| used(i) && errors[i].is_none())
+        .map(|i| {
+            format!(
+                "{} stays unmatched by the fitted model: it is left out of the frequency errors",
+                describe_row(file, i)
+            )
+        })
+        .collect()
+}
+
+/// The gross outliers of the fit, screened as the diagnosis screens its baseline
+/// (`ringtire_ident::outliers`): the rows to leave out (indices into `file`) with a warning
+/// each, or none and one warning when they are too many to be outliers (a misfit).
+fn outlier_rows(errors: &[Option<f64>], file: &TableFile) -> (Vec<usize>, Vec<String>) {
+    let matched: Vec<usize> = (0..errors.len()).filter(|&i| errors[i].is_some()).collect();
+    let res: Vec<f64> = matched.iter().filter_map(|&i| errors[i]).collect();
+    let keys: Vec<_> = matched
+        .iter()
+        .map(|&i| {
+            let r = &file.table.rows[i];
+            (r.n, r.family, r.direction)
+        })
+        .collect();
+    let found = outliers::screen(&keys, &res, outliers::OUTLIER_Z);
+    if found.is_empty() {
+        return (Vec::new(), Vec::new());
+    }
+    if !outliers::few_enough(found.len(), res.len()) {
+        return (
+            Vec::new(),
+            vec![format!(
+                "{} of {} matched rows of {} lie far outside the spread of the fitted residuals (robust z > {}); too many to leave out as outliers, so they are kept: check the labels (n, family) and units",
+                found.len(),
+                res.len(),
+                file.file,
+                outliers::OUTLIER_Z
+            )],
+        );
+    }
+    let rows = found.iter().map(|o| matched[o.index]).collect();
+    let warnings = found
+        .iter()
+        .map(|o| {
+            format!(
+                "{} left out as an outlier: fitted residual {:+.3e}, robust z = {:.1}; the parameters are refitted without it",
+                describe_row(file, matched[o.index]),
+                o.rel_error,
+                o.robust_z
+            )
+        })
+        .collect();
+    (rows, warnings)
+}
+
+/// `file` without the rows `drop` (indices), lines kept with their rows.
+fn without_rows(file: &TableFile, drop: &[usize]) -> TableFile {
+    let keep = |i: &usize| !drop.contains(i);
+    let mut t = file.clone();
+    t.table.rows = (0..file.table.rows.len())
+        .filter(keep)
+        .map(|i| file.table.rows[i].clone())
+        .collect();
+    t.lines = (0..file.lines.len())
+        .filter(keep)
+        .map(|i| file.lines[i])
+        .collect();
+    t
 }
 
 pub fn run(a: &FitArgs) -> Result<()> {
@@ -154,24 +239,53 @@ pub fn run(a: &FitArgs) -> Result<()> {
     common::print_notes(&notes);
     // Generations of the chosen optimiser (ident's defaults: GA 1000, DE 120) for the bar.
     let gens = if spec.method == Method::Ga { 1000 } else { 120 };
-    let pb = common::progress(gens, "fit");
-    let cb = |g: usize, best: f64| {
-        pb.set_position(g as u64);
-        pb.set_message(format!("objective {best:.3e}"));
+    let run_fit = |table: &ringtire::modal_table::ModalTable, what: &str| {
+        let pb = common::progress(gens, what);
+        let cb = |g: usize, best: f64| {
+            pb.set_position(g as u64);
+            pb.set_message(format!("objective {best:.3e}"));
+        };
+        let r = fit_with(&base, table, &spec, &cfg, Some(&cb));
+        pb.finish_and_clear();
+        r.with_context(|| format!("fitting {}", a.table.display()))
     };
-    let r = fit_with(&base, table, &spec, &cfg, Some(&cb));
-    pb.finish_and_clear();
-    let r = r.with_context(|| format!("fitting {}", a.table.display()))?;
-    let mut warnings = unmatched_warnings(&r.params, &file, &spec, &cfg).with_context(|| {
+    let mut r = run_fit(table, "fit")?;
+    let pairing = || {
         format!(
             "pairing the rows of {} with the fitted model",
             a.table.display()
         )
-    })?;
-    warnings.extend(bound_warnings(&spec.free, &r.values));
+    };
+    // A gross outlier is left out with a warning and the fit repeated, as in `diagnose`.
+    let errors = fitted_errors(&r.params, &file, &spec, &cfg).with_context(pairing)?;
+    let (left_out, mut warnings) = outlier_rows(&errors, &file);
     for w in &warnings {
         eprintln!("warning: {w}");
     }
+    let mut file = file;
+    if !left_out.is_empty() {
+        file = without_rows(&file, &left_out);
+        Objective::new(&base, &file.table, &spec, &cfg).with_context(|| {
+            format!(
+                "fitting {} without its {} outlier row(s)",
+                a.table.display(),
+                left_out.len()
+            )
+        })?;
+        let first_evaluations = r.evaluations;
+        r = run_fit(&file.table, "refit")?;
+        r.evaluations += first_evaluations;
+    }
+    let errors = fitted_errors(&r.params, &file, &spec, &cfg).with_context(pairing)?;
+    let new_warnings: Vec<String> = unmatched_warnings(&errors, &file)
+        .into_iter()
+        .chain(bound_warnings(&spec.free, &r.values))
+        .collect();
+    for w in &new_warnings {
+        eprintln!("warning: {w}");
+    }
+    warnings.extend(new_warnings);
+    let table = &file.table;
     if let Some(out) = &a.out {
         common::write_file(out, &r.params.to_toml_string())?;
         eprintln!("wrote {}", out.display());
@@ -188,8 +302,12 @@ pub fn run(a: &FitArgs) -> Result<()> {
             "warnings": warnings,
         }));
     }
+    let left_out_note = match left_out.len() {
+        0 => String::new(),
+        k => format!(", {k} outlier row(s) left out"),
+    };
     println!(
-        "fitted parameters ({} rows of {}):",
+        "fitted parameters ({} rows of {}{left_out_note}):",
         table.rows.len(),
         a.table.display()
     );

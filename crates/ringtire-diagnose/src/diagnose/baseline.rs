@@ -8,8 +8,8 @@ use crate::error::DiagnoseError;
 use crate::fitting::{FitOut, FreeParam, Problem, fit};
 use crate::model::{ModelKind, TireModel};
 use crate::report::OutlierRow;
-use crate::stats;
 use crate::table::{Measured, ModalRow};
+use ringtire_ident::outliers::{Outlier, few_enough, screen};
 
 /// Eq. 47 coefficient bounds: at most ±90 % change of the spring over 0.5 MPa.
 pub(crate) fn law_params(base: &TireModel, which: &[&str]) -> Vec<FreeParam> {
@@ -52,48 +52,12 @@ pub fn baseline_free(base: &TireModel, data: &DataSummary) -> Vec<FreeParam> {
     v
 }
 
-/// A structural row far outside the spread of the baseline residuals.
-struct Outlier {
-    /// Index into the structural rows.
-    local: usize,
-    rel_error: f64,
-    robust_z: f64,
-}
-
 /// Rows whose baseline residual lies more than `opts.outlier_z` MAD-scales from the median AND
-/// more than 5 % from it (no plausible noise level), and that are isolated: the rows of the
-/// same mode key at the other operating points deviate by less than a quarter as much (a
-/// physical effect, e.g. a soft hub lowering n = 1, moves the mode at every pressure).
+/// more than 5 % from it, and that are isolated from the same mode key at the other operating
+/// points: the screening `ringtire fit` uses too (`ringtire_ident::outliers::screen`).
 fn screen_outliers(rows: &[ModalRow], res: &[f64], opts: &DiagnoseOptions) -> Vec<Outlier> {
-    let Some((med, scale)) = stats::median_mad(res) else {
-        return Vec::new();
-    };
-    let scale = scale.max(1e-9);
-    (0..rows.len())
-        .filter_map(|i| {
-            let dev = (res[i] - med).abs();
-            let z = dev / scale;
-            if !(z > opts.outlier_z && dev > 0.05) {
-                return None;
-            }
-            let r = &rows[i];
-            let mut peers: Vec<f64> = (0..rows.len())
-                .filter(|&j| {
-                    j != i
-                        && (rows[j].n, rows[j].family, rows[j].direction)
-                            == (r.n, r.family, r.direction)
-                })
-                .map(|j| (res[j] - med).abs())
-                .collect();
-            peers.sort_by(f64::total_cmp);
-            let isolated = peers.get(peers.len() / 2).is_none_or(|&m| m < 0.25 * dev);
-            isolated.then_some(Outlier {
-                local: i,
-                rel_error: res[i],
-                robust_z: z,
-            })
-        })
-        .collect()
+    let keys: Vec<_> = rows.iter().map(|r| (r.n, r.family, r.direction)).collect();
+    screen(&keys, res, opts.outlier_z)
 }
 
 /// The baseline fitted to the full data, after the outlier screening.
@@ -135,7 +99,7 @@ pub(super) fn fit_baseline(
             outliers: Vec::new(),
         });
     }
-    if outliers.len() * 20 > ns {
+    if !few_enough(outliers.len(), ns) {
         warnings.push(format!(
             "{} of {} rows lie far outside the spread of the baseline residuals (robust z > {}); too many to leave out as outliers, so they are kept: check the labels (n, family) and units",
             outliers.len(),
@@ -153,8 +117,8 @@ pub(super) fn fit_baseline(
     let outlier_rows: Vec<OutlierRow> = outliers
         .iter()
         .map(|o| OutlierRow {
-            measured_row: rows.struct_index[o.local],
-            row: rows.structural[o.local],
+            measured_row: rows.struct_index[o.index],
+            row: rows.structural[o.index],
             rel_error: o.rel_error,
             robust_z: o.robust_z,
         })

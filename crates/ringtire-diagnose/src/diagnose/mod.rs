@@ -110,7 +110,7 @@ impl Default for DiagnoseOptions {
             budget: Budget::default(),
             mode_folds: 4,
             default_noise: 0.003,
-            outlier_z: 10.0,
+            outlier_z: ringtire_ident::outliers::OUTLIER_Z,
         }
     }
 }
