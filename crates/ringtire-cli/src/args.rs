@@ -28,7 +28,10 @@ pub enum Command {
     #[command(
         after_help = "Examples:\n  ringtire modes --model closed-form --pressure 0.8e6\n  \
 ringtire modes --params data/tires/gl073a.toml --pressure 0.3e6,0.8e6 --speed 16.67 --wheel free\n  \
-ringtire modes --set R_s=0.55 --set EsIs=19.7 --harmonics 6 --json\n\n\
+ringtire modes --set R_s=0.55 --set EsIs=19.7 --harmonics 6 --json\n  \
+ringtire modes --params data/tires/gl073a.toml --speed 16.67 --fmax-hz 300 --out out/modes.csv\n\n\
+Every CSV table starts with `# tire: FILE` (when its parameters are a file) and `# frame: fixed|rotating`,\n  \
+so that `ringtire fit` and `ringtire diagnose` read it as what it is.\n\n\
 Output columns: pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio\n  \
 family 1 = belt and sidewall in phase, 2 = anti-phase, 0 = other (wheel, cavity)\n  \
 direction 0 = standing (speed 0), +1 = forward (travels with the spin), -1 = backward"
@@ -204,7 +207,8 @@ pub struct ModesArgs {
     #[arg(long, value_enum, default_value = "fixed")]
     pub frame: FrameArg,
     /// Keep only modes at or below this frequency, Hz (the full model also has extensional ring
-    /// modes in the kHz range).
+    /// modes in the kHz range). Default: 10000, the band of a tire's structural modes that `fit`
+    /// and `diagnose` read (modes above it are left out, said on stderr).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     pub fmax_hz: Option<f64>,
     /// Print JSON (array of rows) instead of CSV.
@@ -213,6 +217,11 @@ pub struct ModesArgs {
     /// Also write a plot "frequency vs n" per family and pressure to FILE(.png/.svg).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Write the CSV table to FILE instead of stdout, its `# tire:` line relative to FILE's
+    /// folder (a tire that is not one file as it stands, the bundled set or one changed by
+    /// --set, is written next to it as STEM.tire.toml).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]

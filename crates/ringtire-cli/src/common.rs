@@ -116,7 +116,34 @@ pub fn ensure_dir(dir: &Path) -> Result<()> {
         .with_context(|| format!("cannot create output directory {}", dir.display()))
 }
 
+/// Refuses an output file path that exists as something other than a regular file (a device
+/// such as /dev/full, a folder, a pipe): an output path names a file.
+pub fn check_output_file(path: &Path) -> Result<()> {
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        anyhow::bail!(
+            "cannot write {}: it exists and is not a regular file (a device, folder or pipe)",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+/// Refuses an output folder that exists as something other than a folder (a device such as
+/// /dev/full, a file).
+pub fn check_output_dir(dir: &Path) -> Result<()> {
+    if std::fs::metadata(dir).is_ok_and(|m| !m.is_dir()) {
+        anyhow::bail!(
+            "cannot create output directory {}: it exists and is not a folder",
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// Writes `text` to the file `path`, creating its folder. An output path names a file: one that
+/// exists as something else (a device such as /dev/full, a folder, a pipe) is refused.
 pub fn write_file(path: &Path, text: &str) -> Result<()> {
+    check_output_file(path)?;
     if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         ensure_dir(d)?;
     }

@@ -8,7 +8,7 @@ use common::*;
 #[test]
 fn ema_identifies_the_modes_of_a_synthetic_hammer_test() {
     let dir = tempfile::tempdir().unwrap();
-    let uff = hammer_uff(dir.path(), "hammer.uff");
+    let uff = hammer_uff(dir.path(), "hammer.uff", &[]);
     let out_dir = dir.path().join("ema");
     ok(&[
         "ema",
@@ -146,4 +146,100 @@ fn diagnose_finds_nothing_on_model_data_and_writes_the_report() {
         1,
         &["R_s"],
     );
+}
+
+/// A table with one typing error (a frequency 25 % high): `fit` screens it as `diagnose` screens
+/// its baseline (the same robust-residual rule, `ringtire_ident::outliers`), names it as
+/// `file:line`, leaves it out and refits. The other rows are the model itself (Eq. 39 at three
+/// pressures), so the refit is exact to the optimiser's tolerance (rms < 1e-6), while the row
+/// kept would leave at least 0.25 / sqrt(54) = 3 % rms.
+#[test]
+fn fit_leaves_out_an_outlying_row_as_diagnose_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = dir.path().join("t.csv");
+    ok(&[
+        "modes",
+        "--model",
+        "closed-form",
+        "--pressure",
+        "0.4e6,0.6e6,0.8e6",
+        "--out",
+        t.to_str().unwrap(),
+    ]);
+    // line 20 of the file (two markers and the header come first): 400 kPa, n = 8, family 1
+    let text = std::fs::read_to_string(&t).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let mut c: Vec<String> = lines[19].split(',').map(String::from).collect();
+    let f: f64 = c[5].parse().unwrap();
+    c[5] = (1.25 * f).to_string();
+    lines[19] = c.join(",");
+    let bad = dir.path().join("typo.csv");
+    std::fs::write(&bad, lines.join("\n") + "\n").unwrap();
+    let bad = bad.to_str().unwrap();
+    let v = ok_json(&["fit", bad, "--json"]);
+    let w: Vec<&str> = v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("typo.csv:20") && w[0].contains("outlier"),
+        "{w:?}"
+    );
+    let rms = v["rms_rel_error"].as_f64().unwrap();
+    assert!(rms < 1e-6, "rms {rms}: the outlier was not left out");
+    // The diagnosis leaves out the same row.
+    let out = dir.path().join("d");
+    let d = ok_json(&["diagnose", bad, "--out", out.to_str().unwrap(), "--json"]);
+    let o = d["outliers"].as_array().unwrap();
+    assert_eq!(o.len(), 1, "{d}");
+    let f_out = o[0]["row"]["freq_hz"].as_f64().unwrap();
+    assert!((f_out / (1.25 * f) - 1.0).abs() < 1e-12, "{f_out}");
+}
+
+/// A tyre's own `modes` output is the model itself, a closed form of "no effect": fed straight
+/// to `diagnose` (the `--out` file with its markers, or stdout with `--params` of the same tire)
+/// it is read as what it says it is (fixed or rotating frame at speed, its tire), and the
+/// verdict is `none`. The full model differs from the diagnosis's in-extensible baseline by
+/// terms of order 1/EA (MODEL.md §5.4: 1e-4 relative here), so the held-out error stays below
+/// 1e-3, far under the 0.3 % of the smallest catalogue effect.
+#[test]
+fn diagnosing_a_tires_own_modes_output_gives_none() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("d");
+    let out = out.to_str().unwrap();
+    let verdict = |args: &[&str]| {
+        let mut a = vec!["diagnose"];
+        a.extend_from_slice(args);
+        a.extend_from_slice(&["--out", out, "--json"]);
+        let v = ok_json(&a);
+        let before = v["extended"]["heldout_rms_rel_error_before"]
+            .as_f64()
+            .unwrap();
+        assert!(before < 1e-3, "{args:?}: held-out rms {before}");
+        v["verdict"].as_str().unwrap().to_string()
+    };
+    // the bundled tire rolling, through --out (the tire written beside the table)
+    let own = dir.path().join("own.csv");
+    let own = own.to_str().unwrap();
+    let ops = ["--pressure", "0.4e6,0.6e6,0.8e6", "--speed", "0,16.67"];
+    let mut a = vec!["modes", "--out", own];
+    a.extend_from_slice(&ops);
+    ok(&a);
+    assert_eq!(verdict(&[own]), "none");
+    // another tire on stdout, diagnosed against the same --params
+    let truck = data("data/tires/example_truck_315.toml");
+    let mut a = vec!["modes", "--params", &truck];
+    a.extend_from_slice(&ops);
+    let t = stdout_to_file(dir.path(), "truck.csv", &a);
+    assert_eq!(verdict(&[&t, "--params", &truck]), "none");
+    // rotating-frame frequencies, converted by the diagnosis as the marker says
+    let rot = dir.path().join("rot.csv");
+    let rot = rot.to_str().unwrap();
+    let mut a = vec!["modes", "--frame", "rotating", "--out", rot];
+    a.extend_from_slice(&ops);
+    ok(&a);
+    assert_eq!(verdict(&[rot]), "none");
 }

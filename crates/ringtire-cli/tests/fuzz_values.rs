@@ -149,7 +149,7 @@ fn uff_targets(lines: &[&str]) -> Vec<usize> {
 #[test]
 fn ema_on_value_mutated_uff_gives_a_result_or_an_error() {
     let dir = tempfile::tempdir().unwrap();
-    let uff = hammer_uff(dir.path(), "h.uff");
+    let uff = hammer_uff(dir.path(), "h.uff", &[]);
     let text = std::fs::read_to_string(&uff).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     let m = dir.path().join("m.uff");

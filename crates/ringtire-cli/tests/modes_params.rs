@@ -326,3 +326,74 @@ fn modes_rejects_a_pressure_outside_the_law_range() {
         &["--pressure", "2.020000e5"],
     );
 }
+
+/// Every table `modes` writes says its frame and its tire: `# frame:` as `--frame` asked; a
+/// `--params` file as `# tire:` (relative to the `--out` folder, absolute on stdout), resolving
+/// to that file; a set that is no file (the bundled one, or changed by `--set`) written beside
+/// `--out` as STEM.tire.toml, holding the values used.
+#[test]
+fn modes_tables_say_their_frame_and_tire() {
+    let dir = tempfile::tempdir().unwrap();
+    let head = |text: &str| -> Vec<String> {
+        text.lines()
+            .take_while(|l| l.starts_with('#'))
+            .map(String::from)
+            .collect()
+    };
+    // stdout, the bundled tire
+    let o = ok(&["modes", "--speed", "16.67", "--fmax-hz", "300"]);
+    let h = head(&o.stdout);
+    assert!(h.contains(&"# frame: fixed".to_string()), "{h:?}");
+    assert!(h.iter().any(|l| l.contains("GL073A")), "{h:?}");
+    assert!(!h.iter().any(|l| l.starts_with("# tire:")), "{h:?}");
+    // stdout, a file: absolute path to it
+    let truck = data("data/tires/example_truck_315.toml");
+    let canon = std::fs::canonicalize(&truck).unwrap();
+    let o = ok(&[
+        "modes", "--params", &truck, "--frame", "rotating", "--speed", "10",
+    ]);
+    assert_eq!(
+        head(&o.stdout),
+        [
+            format!("# tire: {}", canon.display()),
+            "# frame: rotating".to_string()
+        ]
+    );
+    // --out FILE: relative to its folder (a new folder), nothing on stdout
+    let out = dir.path().join("sub/t.csv");
+    let o = ok(&["modes", "--params", &truck, "--out", out.to_str().unwrap()]);
+    assert!(o.stdout.is_empty(), "{}", o.stdout);
+    let text = std::fs::read_to_string(&out).unwrap();
+    let named = head(&text)[0]
+        .strip_prefix("# tire: ")
+        .expect("a tire line")
+        .to_string();
+    assert_eq!(
+        std::fs::canonicalize(out.parent().unwrap().join(&named)).unwrap(),
+        canon,
+        "{named}"
+    );
+    // the same rows as on stdout
+    let rows = |t: &str| without_markers(t);
+    assert_eq!(
+        rows(&text),
+        rows(&ok(&["modes", "--params", &truck]).stdout)
+    );
+    // --set: the values used, beside the table
+    let out = dir.path().join("s.csv");
+    ok(&["modes", "--set", "EI=60", "--out", out.to_str().unwrap()]);
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(head(&text), ["# tire: s.tire.toml", "# frame: fixed"]);
+    let side = dir.path().join("s.tire.toml");
+    let c = ok_json(&["params", "check", side.to_str().unwrap(), "--json"]);
+    assert_eq!(c["symbols"]["EI"].as_f64(), Some(60.0));
+    // On stdout a --set table names no file, and says so.
+    let o = ok(&["modes", "--set", "EI=60"]);
+    assert!(
+        o.stderr
+            .contains("warning: the table on stdout names no tire file"),
+        "{}",
+        o.stderr
+    );
+    assert!(head(&o.stdout)[0].contains("--set EI=60"), "{}", o.stdout);
+}

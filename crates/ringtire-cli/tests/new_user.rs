@@ -100,6 +100,8 @@ fn run_in_turn(line: &str, tmp: &Path, written: &mut Vec<String>) {
                     args.extend(["--out".into(), map("RingTire.fmu")]);
                 }
             }
+            // the default --out of simulate is a folder of the working directory
+            Some("simulate") if !has_out => args.extend(["--out".into(), map("simulate")]),
             Some("demo") => {
                 for flag in ["--quick", "--no-fmu"] {
                     if !args.iter().any(|a| a == flag) {
@@ -182,8 +184,33 @@ fn every_help_example_and_readme_call_runs() {
     let steps = dir.path().join("guide");
     std::fs::create_dir_all(&steps).unwrap();
     let mut written = Vec::new();
-    for c in calls {
+    for c in &calls {
         run_in_turn(c, &steps, &mut written);
+    }
+    // The guide's claim: the tire's own modes, diagnosed, give `none`.
+    let report = std::fs::read_to_string(steps.join("out/diag-model/report.json")).unwrap();
+    let report: serde_json::Value = serde_json::from_str(&report).unwrap();
+    assert_eq!(report["verdict"], "none", "{report}");
+    // Every other call the README shows in running text (after the guides' and the table's):
+    // a call has an argument, or is a subcommand that needs none; placeholders (FILE, DIR,
+    // <subcommand>) and the maintainers' README rewrite are not calls.
+    let prose = readme.replace('\n', " ");
+    for span in prose.split('`').skip(1).step_by(2) {
+        let words: Vec<&str> = span.split_whitespace().collect();
+        let is_call = words.first() == Some(&"ringtire")
+            && (words.len() >= 3
+                || words
+                    .get(1)
+                    .is_some_and(|w| ["demo", "pack", "modes", "--help"].contains(w)));
+        let placeholder = span.contains('<')
+            || span.contains("--readme")
+            || words
+                .iter()
+                .any(|w| w.len() >= 3 && w.chars().all(|c| c.is_ascii_uppercase()));
+        let seen = lines.iter().any(|l| l == span) || calls.contains(&span);
+        if is_call && !placeholder && !seen {
+            lines.push(span.to_string());
+        }
     }
     for (k, l) in lines.iter().enumerate() {
         let tmp = dir.path().join(k.to_string());
@@ -442,7 +469,11 @@ fn diagnose_and_fit_default_to_the_tires_speed_rating() {
     let dir = tempfile::tempdir().unwrap();
     let m = ok(&["modes", "--model", "closed-form", "--speed", "40"]);
     let t = dir.path().join("fast.csv");
-    std::fs::write(&t, format!("# frame: fixed\n{}", m.stdout)).unwrap();
+    std::fs::write(
+        &t,
+        format!("# frame: fixed\n{}", without_markers(&m.stdout)),
+    )
+    .unwrap();
     let t = t.to_str().unwrap();
     let tire = data("data/tires/gl073a.toml");
     let out = dir.path().join("d");

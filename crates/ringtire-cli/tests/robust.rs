@@ -148,7 +148,7 @@ fn stdout_fails(args: &[&str]) {
 fn stdout_failures_are_errors_in_every_subcommand() {
     let dir = tempfile::tempdir().unwrap();
     let table = model_table(dir.path(), "t.csv", &["--pressure", "0.4e6,0.6e6,0.8e6"]);
-    let uff = hammer_uff(dir.path(), "h.uff");
+    let uff = hammer_uff(dir.path(), "h.uff", &[]);
     let diag = dir.path().join("d");
     for args in [
         &["modes"][..],
@@ -305,7 +305,9 @@ fn a_rotating_table_is_diagnosed_in_the_fixed_frame() {
     // The rotating-frame rows under the marker `frame`, diagnosed against the tire itself.
     let diagnose = |name: &str, frame: &str| {
         let t = dir.path().join(name);
-        std::fs::write(&t, format!("# frame: {frame}\n{}", rot.stdout)).unwrap();
+        // (the markers `modes` wrote replaced by the one under test)
+        let rows = without_markers(&rot.stdout);
+        std::fs::write(&t, format!("# frame: {frame}\n{rows}")).unwrap();
         let t = t.to_str().unwrap();
         let o = ok(&[
             "diagnose",
@@ -340,18 +342,7 @@ fn a_rotating_table_is_diagnosed_in_the_fixed_frame() {
 fn the_exported_uff_says_which_tire_and_frame() {
     let dir = tempfile::tempdir().unwrap();
     let tire = data("data/tires/gl073a.toml");
-    let uff = dir.path().join("h.uff");
-    ok(&[
-        "frf",
-        "--params",
-        &tire,
-        "--export-uff",
-        uff.to_str().unwrap(),
-        "--angles-deg",
-        "0",
-        "--df-hz",
-        "10",
-    ]);
+    let uff = hammer_uff(dir.path(), "h.uff", &["--params", &tire]);
     let text = std::fs::read_to_string(&uff).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     // Dataset 151: model file name and description records.
@@ -380,17 +371,88 @@ fn the_exported_uff_says_which_tire_and_frame() {
         ]
     );
     // With --set the data are not that file's tire any more: no tire recorded.
-    ok(&[
-        "frf",
-        "--params",
-        &tire,
-        "--set",
-        "EI=40",
-        "--export-uff",
-        uff.to_str().unwrap(),
-        "--angles-deg",
-        "0",
-    ]);
+    let uff = hammer_uff(dir.path(), "h.uff", &["--params", &tire, "--set", "EI=40"]);
     let text = std::fs::read_to_string(&uff).unwrap();
     assert!(!text.contains("tire:") && text.contains("frame: fixed"));
+}
+
+/// The files of `dir` and below (paths relative to it), sorted.
+fn tree(dir: &std::path::Path) -> Vec<String> {
+    let mut v = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p.clone());
+            }
+            v.push(p.strip_prefix(dir).unwrap().display().to_string());
+        }
+    }
+    v.sort();
+    v
+}
+
+/// A plot or output path names a file: a device (/dev/full would become /dev/full.png and
+/// /dev/full.svg), a folder, or a place no file can be made (/proc, even for root) is an error
+/// naming the path, exit 1, and nothing is written anywhere else.
+#[test]
+fn output_paths_that_cannot_be_files_are_errors_naming_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = model_table(dir.path(), "t.csv", &["--pressure", "0.4e6,0.6e6,0.8e6"]);
+    let folder = dir.path().join("figs");
+    std::fs::create_dir(&folder).unwrap();
+    let folder = folder.to_str().unwrap();
+    let table = table.as_str();
+    let before = tree(dir.path());
+    for (args, path) in [
+        (&["modes", "--plot", "/dev/full"][..], "/dev/full"),
+        (
+            &["modes", "--plot", "/proc/ringtire-modes"],
+            "/proc/ringtire-modes",
+        ),
+        (&["modes", "--plot", folder], folder),
+        (&["modes", "--out", "/dev/full"], "/dev/full"),
+        (&["modes", "--out", folder], folder),
+        (
+            &["frf", "--export-uff", "/dev/full", "--df-hz", "10"],
+            "/dev/full",
+        ),
+        (&["frf", "--out", "/dev/full", "--df-hz", "10"], "/dev/full"),
+        (
+            &[
+                "simulate",
+                "static",
+                "--deflection-m",
+                "0.01",
+                "--out",
+                "/dev/full",
+            ],
+            "/dev/full",
+        ),
+        (
+            &[
+                "fit",
+                table,
+                "--free",
+                "EsIs:5:200:log",
+                "--out",
+                "/dev/full",
+            ],
+            "/dev/full",
+        ),
+        (
+            &["fit", table, "--free", "EsIs:5:200:log", "--out", folder],
+            folder,
+        ),
+        (&["diagnose", table, "--out", "/dev/full"], "/dev/full"),
+        (&["pack", "--out", "/dev/full", "--no-build"], "/dev/full"),
+    ] {
+        let o = fails(args, 1, &[path]);
+        assert!(o.stdout.is_empty(), "{args:?}: {}", o.stdout);
+    }
+    for f in ["/dev/full.png", "/dev/full.svg", "/proc/ringtire-modes.png"] {
+        assert!(!std::path::Path::new(f).exists(), "{f} was written");
+    }
+    assert_eq!(tree(dir.path()), before, "nothing written beside the paths");
 }

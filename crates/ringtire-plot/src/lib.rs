@@ -101,6 +101,9 @@ pub enum PlotError {
     Grid(String),
     #[error("embedded font could not be loaded")]
     Font,
+    /// The plot path, or a file it names, is not a file that can be written.
+    #[error("plot path '{path}': {reason}")]
+    NotAFile { path: PathBuf, reason: &'static str },
 }
 
 /// Pixel size of one chart in the PNG (the SVG uses the same user units).
@@ -172,6 +175,7 @@ pub fn save_grid(
         .map(Prepared::new)
         .collect::<Result<Vec<_>, _>>()?;
     ensure_font()?;
+    let [png, svg] = targets(path_without_ext)?;
     if let Some(dir) = path_without_ext
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -181,40 +185,101 @@ pub fn save_grid(
             source,
         })?;
     }
-    let cols = cols.min(charts.len());
-    let rows = charts.len().div_ceil(cols);
-    let (pw, ph) = if charts.len() == 1 {
+    // Nothing half-written stays behind: a file this call created is removed when a later
+    // one fails.
+    let existed = [png.exists(), svg.exists()];
+    let written = render_both(&prepared, cols, &png, &svg);
+    if written.is_err() {
+        for (f, was) in [&png, &svg].into_iter().zip(existed) {
+            if !was && f.is_file() {
+                let _ = std::fs::remove_file(f);
+            }
+        }
+    }
+    written.map(|()| vec![png, svg])
+}
+
+/// Whether `p` exists as something other than a regular file (a device, a directory, a pipe,
+/// a socket); a link is followed.
+fn not_a_regular_file(p: &Path) -> bool {
+    std::fs::metadata(p).is_ok_and(|m| !m.is_file())
+}
+
+/// `<path>.png` and `<path>.svg` of a plot path, refused (before anything is written) when the
+/// path does not name a file: it ends in a separator, `.` or `..`, or it or either target
+/// exists and is not a regular file (`/dev/full` would otherwise put `full.png` into `/dev`).
+pub fn targets(path_without_ext: &Path) -> Result<[PathBuf; 2], PlotError> {
+    let refuse = |path: &Path, reason| {
+        Err(PlotError::NotAFile {
+            path: path.to_path_buf(),
+            reason,
+        })
+    };
+    let text = path_without_ext.as_os_str().to_string_lossy();
+    if path_without_ext.file_name().is_none() || text.ends_with('/') || text.ends_with("/.") {
+        return refuse(
+            path_without_ext,
+            "names a folder, not a file (give a file name such as out/modes)",
+        );
+    }
+    if not_a_regular_file(path_without_ext) {
+        return refuse(
+            path_without_ext,
+            "exists and is not a regular file (a device, folder or pipe): a plot path names a file",
+        );
+    }
+    let png = path_without_ext.with_extension("png");
+    let svg = path_without_ext.with_extension("svg");
+    for t in [&png, &svg] {
+        if not_a_regular_file(t) {
+            return refuse(
+                t,
+                "exists and is not a regular file (a device, folder or pipe)",
+            );
+        }
+    }
+    Ok([png, svg])
+}
+
+/// Draws every panel into `png` and `svg`, `cols` panels a row.
+fn render_both(
+    prepared: &[Prepared<'_>],
+    cols: usize,
+    png: &Path,
+    svg: &Path,
+) -> Result<(), PlotError> {
+    let cols = cols.min(prepared.len());
+    let rows = prepared.len().div_ceil(cols);
+    let (pw, ph) = if prepared.len() == 1 {
         CHART_SIZE
     } else {
         PANEL_SIZE
     };
     let size = (pw * cols as u32, ph * rows as u32);
 
-    let png = path_without_ext.with_extension("png");
-    let svg = path_without_ext.with_extension("svg");
     {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        draw_all(&root, &prepared, rows, cols).map_err(|m| PlotError::Backend {
-            path: png.clone(),
+        let root = BitMapBackend::new(png, size).into_drawing_area();
+        draw_all(&root, prepared, rows, cols).map_err(|m| PlotError::Backend {
+            path: png.to_path_buf(),
             message: m,
         })?;
         root.present().map_err(|e| PlotError::Backend {
-            path: png.clone(),
+            path: png.to_path_buf(),
             message: e.to_string(),
         })?;
     }
     {
-        let root = SVGBackend::new(&svg, size).into_drawing_area();
-        draw_all(&root, &prepared, rows, cols).map_err(|m| PlotError::Backend {
-            path: svg.clone(),
+        let root = SVGBackend::new(svg, size).into_drawing_area();
+        draw_all(&root, prepared, rows, cols).map_err(|m| PlotError::Backend {
+            path: svg.to_path_buf(),
             message: m,
         })?;
         root.present().map_err(|e| PlotError::Backend {
-            path: svg.clone(),
+            path: svg.to_path_buf(),
             message: e.to_string(),
         })?;
     }
-    Ok(vec![png, svg])
+    Ok(())
 }
 
 /// A chart with its filtered data and axis ranges.

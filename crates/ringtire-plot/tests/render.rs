@@ -135,3 +135,69 @@ fn bad_input_gives_named_errors() {
     assert!(matches!(e, PlotError::CreateDir { .. }), "{e}");
     assert!(e.to_string().contains("file"));
 }
+
+/// Every file in `dir` (names), sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn a_plot_path_that_is_not_a_file_is_refused_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    // A folder given as the plot path: `<folder>.png` next to it would be a file nobody asked for.
+    std::fs::create_dir(dir.path().join("figs")).unwrap();
+    let e = save(&sine_chart(), &dir.path().join("figs")).unwrap_err();
+    assert!(matches!(e, PlotError::NotAFile { .. }), "{e}");
+    assert!(e.to_string().contains("figs"), "{e}");
+    // A path ending in a separator names a folder.
+    let slash = format!("{}/new/", dir.path().display());
+    let e = save(&sine_chart(), Path::new(&slash)).unwrap_err();
+    assert!(matches!(e, PlotError::NotAFile { .. }), "{e}");
+    // A target that exists as a folder.
+    std::fs::create_dir(dir.path().join("x.svg")).unwrap();
+    let e = save(&sine_chart(), &dir.path().join("x")).unwrap_err();
+    assert!(matches!(e, PlotError::NotAFile { .. }), "{e}");
+    assert!(e.to_string().contains("x.svg"), "{e}");
+    assert_eq!(
+        listing(dir.path()),
+        ["figs", "x.svg"],
+        "nothing else written"
+    );
+
+    // A device: /dev/full would otherwise become /dev/full.png and /dev/full.svg.
+    if Path::new("/dev/full").exists() {
+        let e = save(&sine_chart(), Path::new("/dev/full")).unwrap_err();
+        assert!(matches!(e, PlotError::NotAFile { .. }), "{e}");
+        assert!(e.to_string().contains("/dev/full"), "{e}");
+        assert!(!Path::new("/dev/full.png").exists());
+        assert!(!Path::new("/dev/full.svg").exists());
+    }
+}
+
+#[test]
+fn a_plot_path_in_an_unwritable_folder_is_an_error_naming_it() {
+    // /proc refuses new files even to root, where a permission bit would not.
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let e = save(&sine_chart(), Path::new("/proc/ringtire-plot-test")).unwrap_err();
+    assert!(matches!(e, PlotError::Backend { .. }), "{e}");
+    assert!(
+        e.to_string().contains("/proc/ringtire-plot-test.png"),
+        "{e}"
+    );
+    assert!(!Path::new("/proc/ringtire-plot-test.png").exists());
+}
+
+#[test]
+fn an_existing_regular_file_is_overwritten() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("m.png"), b"old").unwrap();
+    let files = save(&sine_chart(), &dir.path().join("m")).unwrap();
+    assert_eq!(decode(&files[0]).0, CHART_SIZE.0);
+}

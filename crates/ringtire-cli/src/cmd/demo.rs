@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 
 use anyhow::{Result, bail};
-use ringtire::modal_table::{Direction, Family, ModalRow, ModalTable};
+use ringtire::modal_table::{Direction, Family, ModalRow, ModalTable, TableMeta};
 use ringtire::{Frame, OperatingPoint, TireParams, WheelBc};
 use ringtire_plot::{Chart, Series, Style};
 
@@ -128,6 +128,16 @@ fn fmu_step(d: &mut Demo) {
     }
 }
 
+/// The markers of the demo's modal tables: the GL073A set written as `tire.toml` beside them,
+/// fixed frame.
+fn demo_table_meta() -> TableMeta {
+    TableMeta {
+        tire: Some("tire.toml".to_string()),
+        frame: Some(Frame::Fixed),
+        ..TableMeta::default()
+    }
+}
+
 /// Step 2: The modal table at p0 (full, Eq. 39, beam) against the MODEL.md §7.1 reference, its plot,
 /// and Eq. 39 vs pressure.
 fn modal_table_step(d: &mut Demo) -> Result<()> {
@@ -137,7 +147,12 @@ fn modal_table_step(d: &mut Demo) -> Result<()> {
     let cf = modes::compute(&d.params, &d.op, &standing_request(ModesMethod::ClosedForm))?;
     let beam = closed::beam_rows_with(&closed::beam_params(&d.params, d.p0, true), &d.op, 8);
     let full_table = ModalTable { rows: full.clone() };
-    common::write_file(&d.out.join("modes.csv"), &full_table.to_csv_string())?;
+    // The tables say what they are: the tire beside them, the frame of their frequencies.
+    common::write_file(&d.out.join("tire.toml"), &d.params.to_toml_string())?;
+    common::write_file(
+        &d.out.join("modes.csv"),
+        &full_table.to_csv_string_with(&demo_table_meta()),
+    )?;
 
     let mut cmp = String::from(
         "| n | ring Eq. 39 f_n1 | ring full f_n1 | beam Eq. 1 f_n1 | ring Eq. 39 f_n2 | ring full f_n2 | beam Eq. 1 f_n2 | MODEL.md §7.1 f_n1 / f_n2 |\n\
@@ -228,7 +243,10 @@ fn modal_table_step(d: &mut Demo) -> Result<()> {
         "Eq. 39 vs pressure (Eq. 47, Table 3 as printed: erratum E20)",
     );
     ringtire_plot::save(&pchart, &d.out.join("modes_pressure"))?;
-    common::write_file(&d.out.join("modes_pressure.csv"), &sweep.to_csv_string())?;
+    common::write_file(
+        &d.out.join("modes_pressure.csv"),
+        &sweep.to_csv_string_with(&demo_table_meta()),
+    )?;
     let _ = writeln!(
         d.md,
         "## 2. Modal table at {:.1} MPa: ring vs beam\n\n\
@@ -238,7 +256,7 @@ fn modal_table_step(d: &mut Demo) -> Result<()> {
          the paper's beam-identified Table 2 values. Reference: the independent implementation of docs/MODEL.md \
          §7.1. Largest |Eq. 39 − reference| = {max_dev:.4} Hz.\n\n{cmp}\n\
          ![modes](modes.png)\n\n![pressure](modes_pressure.png)\n\n\
-         Files: `modes.csv` (full model, modal-table format), `comparison.csv`, `modes_pressure.csv`.\n",
+         Files: `modes.csv` (full model, modal-table format), `comparison.csv`, `modes_pressure.csv`, `tire.toml` (the tire the tables name).\n",
         d.p0 / 1e6
     );
 

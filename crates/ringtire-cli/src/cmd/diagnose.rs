@@ -198,6 +198,85 @@ pub fn rotating_to_fixed(t: &TableFile, p: &TireParams) -> Result<ModalTable> {
     Ok(ModalTable { rows })
 }
 
+/// Lowest extensional ring mode of the tire `p` at `op`, Hz: the full model's family-0 modes
+/// with the wheel fixed and no extension are the belt and sidewall stretching (MODEL.md §5),
+/// which the in-extensible baseline of the diagnosis does not have. None when the modal
+/// analysis fails.
+fn first_extensional_hz(p: &TireParams, op: &ringtire::OperatingPoint) -> Option<f64> {
+    let mut bare = p.clone();
+    bare.extensions = Default::default();
+    let opts = ringtire::ModelOptions {
+        // the breathing (n = 0) and n = 1, 2 stretching modes: the lowest is among them
+        harmonics: 2,
+        frame: Frame::Fixed,
+        wheel: ringtire::WheelBc::Fixed,
+        inextensible: false,
+    };
+    let modes = ringtire::modal::try_modes(&bare, op, &opts).ok()?;
+    modes
+        .iter()
+        .filter(|m| m.family == 0)
+        .map(|m| m.freq_hz)
+        .reduce(f64::min)
+}
+
+/// `file` without its rows that no family labels as structural (family 0 or empty) at or above
+/// half the tire's first extensional ring mode at the row's operating point, said in `notes`
+/// with their lines. The in-extensible baseline has no mode there, and its error on the
+/// structural modes grows as (f / f_ext)², a quarter at f_ext / 2: no cause of the catalogue
+/// (cavity, wheel, doublet modes lie far below) can be judged on such rows. A table of the
+/// full model itself (`ringtire modes`) holds the extensional modes.
+fn without_extensional_rows(
+    file: &TableFile,
+    p: &TireParams,
+    notes: &mut Vec<String>,
+) -> TableFile {
+    let mut limit_at: Vec<((f64, f64), Option<f64>)> = Vec::new();
+    let mut limit = |pressure_pa: f64, speed_mps: f64| {
+        if let Some((_, f)) = limit_at
+            .iter()
+            .find(|(k, _)| *k == (pressure_pa, speed_mps))
+        {
+            return *f;
+        }
+        let op = ringtire::OperatingPoint {
+            pressure_pa,
+            speed_mps,
+        };
+        let f = first_extensional_hz(p, &op);
+        limit_at.push(((pressure_pa, speed_mps), f));
+        f
+    };
+    let mut out = file.clone();
+    out.table.rows.clear();
+    out.lines.clear();
+    let mut left: Vec<String> = Vec::new();
+    let mut f_ext_seen = f64::INFINITY;
+    for (i, r) in file.table.rows.iter().enumerate() {
+        let line = file.lines.get(i).copied().unwrap_or(0);
+        let structural = matches!(r.family, Some(Family::InPhase | Family::AntiPhase));
+        let f_ext = limit(r.pressure_pa, r.speed_mps);
+        if !structural && f_ext.is_some_and(|f| r.freq_hz >= 0.5 * f) {
+            f_ext_seen = f_ext_seen.min(f_ext.unwrap_or(f64::INFINITY));
+            left.push(line.to_string());
+        } else {
+            out.table.rows.push(r.clone());
+            out.lines.push(line);
+        }
+    }
+    if !left.is_empty() {
+        notes.push(format!(
+            "warning: {}: {} row(s) without a structural family at or above {:.0} Hz, half the tire's first extensional ring mode ({:.0} Hz), left out (lines {}): the in-extensible baseline has no mode there",
+            file.file,
+            left.len(),
+            0.5 * f_ext_seen,
+            f_ext_seen,
+            left.join(", ")
+        ));
+    }
+    out
+}
+
 /// A modal-table input checked for plausibility (warnings to `notes`) and, when its
 /// frequencies are in the rotating frame at speed, converted to the fixed frame (said in
 /// `notes`).
@@ -211,6 +290,13 @@ fn table_measured(
 ) -> Result<Measured> {
     let w = file.check_plausible(limits)?;
     notes.extend(w.iter().map(|w| format!("warning: {w}")));
+    let kept = without_extensional_rows(file, params, notes);
+    let (text, file) = if kept.table.rows.len() == file.table.rows.len() {
+        (text.to_string(), file)
+    } else {
+        (kept.table.to_csv_string(), &kept)
+    };
+    let text = text.as_str();
     if frame == Frame::Rotating && file.table.rows.iter().any(|r| r.speed_mps != 0.0) {
         let fixed = rotating_to_fixed(file, params)?;
         notes.push(format!(

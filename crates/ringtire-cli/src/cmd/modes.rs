@@ -1,8 +1,10 @@
 //! `ringtire modes`: the modal table at pressures × speeds, in the exchange CSV format of
 //! `ringtire::modal_table` (`pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio`).
 
+use std::path::Path;
+
 use anyhow::{Context, Result};
-use ringtire::modal_table::{Direction, Family, ModalRow, ModalTable};
+use ringtire::modal_table::{Direction, Family, Limits, ModalRow, ModalTable, TableMeta};
 use ringtire::{Frame, ModelOptions, OperatingPoint, TireParams, WheelBc};
 use ringtire_plot::{Chart, Series, Style};
 
@@ -63,25 +65,138 @@ pub fn run(a: &ModesArgs) -> Result<()> {
         pb.inc(1);
     }
     pb.finish_and_clear();
-    if let Some(fmax) = a.fmax_hz {
-        common::check_range("--fmax-hz", fmax, 0.0, 1e6)?;
-        table.rows.retain(|r| r.freq_hz <= fmax);
+    let mut notes = Vec::new();
+    match a.fmax_hz {
+        Some(fmax) => {
+            common::check_range("--fmax-hz", fmax, 0.0, 1e6)?;
+            table.rows.retain(|r| r.freq_hz <= fmax);
+        }
+        None => {
+            // Above the band of a tire's structural modes (the extensional ring modes of a
+            // stiff belt) `fit` and `diagnose` refuse a row: the table stays readable by them.
+            let band_hz = Limits::default().freq_hz.1;
+            let before = table.rows.len();
+            table.rows.retain(|r| r.freq_hz <= band_hz);
+            let cut = before - table.rows.len();
+            if cut > 0 {
+                notes.push(format!(
+                    "{cut} mode(s) above {band_hz} Hz left out (extensional ring modes, beyond the band of a tire's structural modes that fit and diagnose read); --fmax-hz HZ sets the cut"
+                ));
+            }
+        }
     }
 
     if let Some(path) = &a.plot {
         let chart =
             frequency_vs_n_chart(&table, &format!("modal frequencies ({:?} model)", a.model));
-        let files = ringtire_plot::save(&chart, path).context("writing the --plot figure")?;
+        let files = ringtire_plot::save(&chart, path).context("--plot: writing the figure")?;
         for f in files {
             eprintln!("wrote {}", f.display());
         }
     }
+    let csv = marked_csv(&table, a, &params, &req, &mut notes)?;
+    common::print_notes(&notes);
+    if let Some(out) = &a.out {
+        common::write_file(out, &csv)?;
+        eprintln!("wrote {}", out.display());
+    }
     if a.json {
         common::print_json(&rows_json(&table.rows))
+    } else if a.out.is_none() {
+        print!("{csv}");
+        Ok(())
     } else {
-        print!("{}", table.to_csv_string());
         Ok(())
     }
+}
+
+/// The CSV table with what it is: `# frame:` always; `# tire: FILE` when the parameters are a
+/// file, relative to the folder of `--out` (absolute on stdout, whose folder is unknown). A
+/// parameter set that is no file as it stands (the bundled GL073A, or changed by `--set`) is
+/// written as `STEM.tire.toml` beside `--out`; on stdout a `# parameters:` comment says what
+/// it is (a reader without `# tire:` takes the bundled GL073A, and warns).
+fn marked_csv(
+    table: &ModalTable,
+    a: &ModesArgs,
+    params: &TireParams,
+    req: &ModesRequest,
+    notes: &mut Vec<String>,
+) -> Result<String> {
+    let table_dir = a.out.as_deref().map(|o| {
+        o.parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."))
+            .to_path_buf()
+    });
+    let mut comment = None;
+    let tire = if req.beam_table2 && req.model == ModesMethod::Beam {
+        comment = Some(
+            "the paper's Table 2 beam-identified values of GL073A (Eq. 1), not a parameter file"
+                .to_string(),
+        );
+        None
+    } else if let (Some(file), true) = (a.p.params.as_deref(), a.p.set.is_empty()) {
+        let written = match &table_dir {
+            Some(d) => {
+                common::ensure_dir(d)?;
+                common::relative_path(file, d)
+            }
+            None => std::fs::canonicalize(file).ok(),
+        };
+        let written = written
+            .with_context(|| format!("--params {}: cannot resolve the path", file.display()))?;
+        Some(written.display().to_string())
+    } else {
+        let what = match a.p.params.as_deref() {
+            Some(f) => format!("{} changed by", f.display()),
+            None => "the bundled GL073A set".to_string(),
+        };
+        let sets: Vec<String> =
+            a.p.set
+                .iter()
+                .map(|(k, v)| format!("--set {k}={v}"))
+                .collect();
+        let what = if sets.is_empty() {
+            what
+        } else if a.p.params.is_some() {
+            format!("{what} {}", sets.join(" "))
+        } else {
+            format!("{what} changed by {}", sets.join(" "))
+        };
+        match &a.out {
+            Some(out) => {
+                let name = format!(
+                    "{}.tire.toml",
+                    out.file_stem()
+                        .map_or("modes".into(), |s| s.to_string_lossy())
+                );
+                let path = table_dir.as_deref().unwrap_or(Path::new(".")).join(&name);
+                common::write_file(&path, &params.to_toml_string())?;
+                notes.push(format!("wrote {} (the parameters: {what})", path.display()));
+                Some(name)
+            }
+            None => {
+                if !sets.is_empty() {
+                    notes.push(format!(
+                        "warning: the table on stdout names no tire file (its parameters are {what}): give --out FILE to write them beside the table, or pass the same --params/--set to fit and diagnose"
+                    ));
+                }
+                comment = Some(format!("{what} (no parameter file)"));
+                None
+            }
+        }
+    };
+    let meta = TableMeta {
+        tire,
+        frame: Some(req.frame),
+        ..TableMeta::default()
+    };
+    let mut s = String::new();
+    if let Some(c) = comment {
+        s.push_str(&format!("# parameters: {c}\n"));
+    }
+    s.push_str(&table.to_csv_string_with(&meta));
+    Ok(s)
 }
 
 /// Error naming `option` and the valid range when `pressure_pa` lies outside the range in which

@@ -140,19 +140,33 @@ pub fn stdout_to_file(dir: &Path, name: &str, args: &[&str]) -> String {
     p.display().to_string()
 }
 
-/// Closed-form modes of `args` written to `dir/name` (a model table: every row is a possible
-/// measurement and the true answer is known).
+/// A modal table without its `#` lines (the `# tire:` / `# frame:` markers, comments): a table
+/// as a tool that writes no markers gives it.
+pub fn without_markers(csv: &str) -> String {
+    csv.lines()
+        .filter(|l| !l.trim_start().starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
+/// Closed-form modes of `args` written to `dir/name` without the markers `modes` writes (a
+/// model table as another tool gives it: every row is a possible measurement and the true
+/// answer is known; which tire and frame it is must come from the command line or a marker
+/// the test adds).
 pub fn model_table(dir: &Path, name: &str, args: &[&str]) -> String {
     let mut a = vec!["modes", "--model", "closed-form"];
     a.extend_from_slice(args);
-    stdout_to_file(dir, name, &a)
+    let p = dir.join(name);
+    std::fs::write(&p, without_markers(&ok(&a).stdout)).unwrap();
+    p.display().to_string()
 }
 
-/// A synthetic hammer test of the bundled tire (`frf --export-uff`, one FRF angle on a 10 Hz
-/// grid: the UFF is the fixed 32-sensor export) at `dir/name`.
-pub fn hammer_uff(dir: &Path, name: &str) -> PathBuf {
+/// A synthetic hammer test (`frf --export-uff`, one FRF angle on a 10 Hz grid: the UFF is the
+/// fixed 32-sensor export) at `dir/name`, of the bundled tire or of what `extra` (further `frf`
+/// arguments, e.g. `--params FILE`) says.
+pub fn hammer_uff(dir: &Path, name: &str, extra: &[&str]) -> PathBuf {
     let uff = dir.join(name);
-    ok(&[
+    let mut args = vec![
         "frf",
         "--export-uff",
         uff.to_str().unwrap(),
@@ -160,7 +174,9 @@ pub fn hammer_uff(dir: &Path, name: &str) -> PathBuf {
         "0",
         "--df-hz",
         "10",
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    ok(&args);
     uff
 }
 
