@@ -177,12 +177,7 @@ fn fit_leaves_out_an_outlying_row_as_diagnose_does() {
     std::fs::write(&bad, lines.join("\n") + "\n").unwrap();
     let bad = bad.to_str().unwrap();
     let v = ok_json(&["fit", bad, "--json"]);
-    let w: Vec<&str> = v["warnings"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|w| w.as_str().unwrap())
-        .collect();
+    let w = strs(&v["warnings"]);
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(
         w[0].contains("typo.csv:20") && w[0].contains("outlier"),

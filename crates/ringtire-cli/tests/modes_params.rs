@@ -253,28 +253,24 @@ fn params_check_prints_derived_quantities() {
 fn params_check_rejects_bad_files_naming_the_problem() {
     let dir = tempfile::tempdir().unwrap();
     let good = ok(&["params", "default"]).stdout;
+    // `params check` of the template with `from` replaced by `to`, which must fail naming `needles`.
+    let refused = |name: &str, from: &str, to: &str, needles: &[&str]| {
+        let f = dir.path().join(name);
+        std::fs::write(&f, good.replace(from, to)).unwrap();
+        fails(&["params", "check", f.to_str().unwrap()], 1, needles);
+    };
     // An unknown key: the toml message names the key and the line.
-    let bad = dir.path().join("bad.toml");
-    std::fs::write(
-        &bad,
-        good.replace("[geometry]\n", "[geometry]\nradius_typo = 1.0\n"),
-    )
-    .unwrap();
-    fails(
-        &["params", "check", bad.to_str().unwrap()],
-        1,
+    refused(
+        "bad.toml",
+        "[geometry]\n",
+        "[geometry]\nradius_typo = 1.0\n",
         &["bad.toml", "radius_typo"],
     );
     // A negative value: the field is named.
-    let neg = dir.path().join("neg.toml");
-    std::fs::write(
-        &neg,
-        good.replace("belt_width_m = 0.35", "belt_width_m = -0.35"),
-    )
-    .unwrap();
-    fails(
-        &["params", "check", neg.to_str().unwrap()],
-        1,
+    refused(
+        "neg.toml",
+        "belt_width_m = 0.35",
+        "belt_width_m = -0.35",
         &["geometry.belt_width_m"],
     );
     // The default template round-trips through the checker.

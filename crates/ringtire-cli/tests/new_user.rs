@@ -366,27 +366,9 @@ fn closed_stdout(args: &[&str]) -> Out {
 #[test]
 fn a_closed_stdout_is_an_error_in_every_subcommand() {
     let dir = tempfile::tempdir().unwrap();
-    let d = dir.path().to_str().unwrap();
-    let table = "data/examples/gl073a_0p8MPa_modes.csv";
-    for args in [
-        &["modes"][..],
-        &["params", "default"],
-        &["frf", "--df-hz", "5"],
-        &["ema", "data/examples/gl073a_0p8MPa.uff"],
-        &["fit", table, "--free", "EsIs:5:200:log"],
-        &["diagnose", table, "--out", d],
-        &[
-            "simulate",
-            "static",
-            "--deflection-m",
-            "0.01",
-            "--json",
-            "--out",
-            d,
-        ],
-        &["pack", "--list-variables"],
-        &["--help"],
-    ] {
+    for args in stdout_calls(dir.path().to_str().unwrap()) {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let args = args.as_slice();
         let o = closed_stdout(args);
         assert_eq!(o.code, 1, "{args:?}: {}", o.stderr);
         assert_eq!(
@@ -436,12 +418,7 @@ fn fit_warns_about_unmatched_rows_and_values_held_by_a_bound() {
     ]);
     assert!(out.is_file(), "--out creates the missing folders");
     let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
-    let w: Vec<&str> = v["warnings"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|w| w.as_str().unwrap())
-        .collect();
+    let w = strs(&v["warnings"]);
     assert_eq!(w.len(), 2, "{w:?}");
     assert!(
         w[0].contains("extra.csv:20") && w[0].contains("unmatched"),

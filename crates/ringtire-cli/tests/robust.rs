@@ -18,10 +18,8 @@ fn mutate(text: &str, row: usize, col: usize, value: &str) -> String {
 #[test]
 fn garbage_tables_are_refused_by_fit_and_diagnose_with_the_row() {
     let dir = tempfile::tempdir().unwrap();
-    let good = model_table(dir.path(), "good.csv", &["--pressure", "0.4e6,0.6e6,0.8e6"]);
-    let text = std::fs::read_to_string(&good).unwrap();
-    let out = dir.path().join("diag");
-    let out = out.to_str().unwrap();
+    let (_, text) = model_table_text(dir.path(), "good.csv", &["--pressure", "0.4e6,0.6e6,0.8e6"]);
+    let out = &path_in(dir.path(), "diag");
     // Swapping family labels 1 <-> 2 of every row.
     let swapped: String = text
         .lines()
@@ -147,33 +145,9 @@ fn stdout_fails(args: &[&str]) {
 #[test]
 fn stdout_failures_are_errors_in_every_subcommand() {
     let dir = tempfile::tempdir().unwrap();
-    let table = model_table(dir.path(), "t.csv", &["--pressure", "0.4e6,0.6e6,0.8e6"]);
-    let uff = hammer_uff(dir.path(), "h.uff", &[]);
-    let diag = dir.path().join("d");
-    for args in [
-        &["modes"][..],
-        &["modes", "--json"],
-        &["params", "default"],
-        &["params", "check", "data/tires/gl073a.toml"],
-        &["frf", "--df-hz", "5"],
-        &["frf", "--df-hz", "5", "--json"],
-        &["ema", uff.to_str().unwrap()],
-        &["fit", &table, "--free", "EsIs:5:200:log"],
-        &["fit", &table, "--free", "EsIs:5:200:log", "--json"],
-        &["diagnose", &table, "--out", diag.to_str().unwrap()],
-        &["pack", "--list-variables"],
-        &[
-            "simulate",
-            "static",
-            "--deflection-m",
-            "0.01",
-            "--json",
-            "--out",
-            diag.to_str().unwrap(),
-        ],
-        &["--help"],
-    ] {
-        stdout_fails(args);
+    for args in stdout_calls(dir.path().to_str().unwrap()) {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        stdout_fails(&args);
     }
 }
 
@@ -227,10 +201,8 @@ fn the_tables_tire_is_fitted_and_a_missing_tire_is_a_warning() {
 #[test]
 fn a_rolling_table_must_say_its_frame() {
     let dir = tempfile::tempdir().unwrap();
-    let t = model_table(dir.path(), "roll.csv", &["--speed", "16.6667"]);
-    let text = std::fs::read_to_string(&t).unwrap();
-    let out = dir.path().join("d");
-    let out = out.to_str().unwrap();
+    let (t, text) = model_table_text(dir.path(), "roll.csv", &["--speed", "16.6667"]);
+    let out = &path_in(dir.path(), "d");
     fails(
         &["fit", &t, "--free", "EsIs:5:200:log"],
         1,

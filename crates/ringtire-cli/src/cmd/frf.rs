@@ -34,6 +34,23 @@ pub struct FrfRequest {
     pub harmonics: usize,
 }
 
+impl FrfRequest {
+    /// The operating point and the full model (fixed frame: the sensors are on the ground).
+    fn model(&self) -> (OperatingPoint, ModelOptions) {
+        let op = OperatingPoint {
+            pressure_pa: self.pressure_pa,
+            speed_mps: self.speed_mps,
+        };
+        let opts = ModelOptions {
+            harmonics: self.harmonics,
+            frame: Frame::Fixed,
+            wheel: self.wheel,
+            inextensible: false,
+        };
+        (op, opts)
+    }
+}
+
 pub fn compute(params: &TireParams, r: &FrfRequest) -> Result<FrfResult> {
     common::check_range("--fmin-hz", r.fmin_hz, 0.0, 1e5)?;
     common::check_range("--fmax-hz", r.fmax_hz, 0.0, 1e5)?;
@@ -60,16 +77,7 @@ pub fn compute(params: &TireParams, r: &FrfRequest) -> Result<FrfResult> {
     {
         common::check_range("--angles-deg/--drive-angle-deg (deg)", a, -720.0, 720.0)?;
     }
-    let op = OperatingPoint {
-        pressure_pa: r.pressure_pa,
-        speed_mps: r.speed_mps,
-    };
-    let opts = ModelOptions {
-        harmonics: r.harmonics,
-        frame: Frame::Fixed,
-        wheel: r.wheel,
-        inextensible: false,
-    };
+    let (op, opts) = r.model();
     let load = Excitation {
         radial: 1.0,
         tangential: 0.0,
@@ -265,16 +273,7 @@ pub fn export_uff(
     use ringtire_ident::frf::{Direction, Point, Quantity, Ring};
     use ringtire_ident::synth::{add_noise, ring_points, synthesize};
     common::check_range("--noise", noise, 0.0, 1.0)?;
-    let op = OperatingPoint {
-        pressure_pa: r.pressure_pa,
-        speed_mps: r.speed_mps,
-    };
-    let opts = ModelOptions {
-        harmonics: r.harmonics,
-        frame: Frame::Fixed,
-        wheel: r.wheel,
-        inextensible: false,
-    };
+    let (op, opts) = r.model();
     let mut resp = ring_points(Ring::Belt, Direction::Radial, 16, 0.0);
     resp.extend(ring_points(Ring::Sidewall, Direction::Radial, 16, 0.0));
     let freq: Vec<f64> = (0..=2048).map(|k| k as f64 * 400.0 / 2048.0).collect();

@@ -124,6 +124,15 @@ pub fn ok_json(args: &[&str]) -> serde_json::Value {
         .unwrap_or_else(|e| panic!("ringtire {args:?}: stdout is not JSON ({e}): {}", o.stdout))
 }
 
+/// The strings of a JSON array (e.g. the `warnings` of `fit --json`).
+pub fn strs(v: &serde_json::Value) -> Vec<&str> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("not an array: {v}"))
+        .iter()
+        .map(|x| x.as_str().unwrap())
+        .collect()
+}
+
 /// The numbers of a JSON array.
 pub fn f64s(v: &serde_json::Value) -> Vec<f64> {
     v.as_array()
@@ -159,6 +168,54 @@ pub fn model_table(dir: &Path, name: &str, args: &[&str]) -> String {
     let p = dir.join(name);
     std::fs::write(&p, without_markers(&ok(&a).stdout)).unwrap();
     p.display().to_string()
+}
+
+/// [`model_table`] and its text.
+pub fn model_table_text(dir: &Path, name: &str, args: &[&str]) -> (String, String) {
+    let p = model_table(dir, name, args);
+    let text = std::fs::read_to_string(&p).unwrap();
+    (p, text)
+}
+
+/// `dir/name` as a string, e.g. an output folder.
+pub fn path_in(dir: &Path, name: &str) -> String {
+    dir.join(name).display().to_string()
+}
+
+/// One call of every subcommand that writes to stdout (with and without `--json`), on the
+/// shipped examples, its output folders in `out`: for the tests of a stdout that fails.
+pub fn stdout_calls(out: &str) -> Vec<Vec<String>> {
+    let table = "data/examples/gl073a_0p8MPa_modes.csv";
+    let uff = "data/examples/gl073a_0p8MPa.uff";
+    let static_out = format!("{out}/static");
+    let diag_out = format!("{out}/diag");
+    let calls: [&[&str]; 13] = [
+        &["modes"],
+        &["modes", "--json"],
+        &["params", "default"],
+        &["params", "check", "data/tires/gl073a.toml"],
+        &["frf", "--df-hz", "5"],
+        &["frf", "--df-hz", "5", "--json"],
+        &["ema", uff],
+        &["fit", table, "--free", "EsIs:5:200:log"],
+        &["fit", table, "--free", "EsIs:5:200:log", "--json"],
+        &["diagnose", table, "--out", &diag_out],
+        &["pack", "--list-variables"],
+        &[
+            "simulate",
+            "static",
+            "--deflection-m",
+            "0.01",
+            "--json",
+            "--out",
+            &static_out,
+        ],
+        &["--help"],
+    ];
+    calls
+        .iter()
+        .map(|c| c.iter().map(|w| w.to_string()).collect())
+        .collect()
 }
 
 /// A synthetic hammer test (`frf --export-uff`, one FRF angle on a 10 Hz grid: the UFF is the
