@@ -56,16 +56,24 @@ fn modes_full_model_converges_to_closed_form() {
 #[test]
 fn modes_rotating_split_matches_d73() {
     // 60 km/h: V = 16.6667 m/s, Ω = V/R = 25.641 rad/s (MODEL.md §7.3), fixed frame.
-    let out = ok(&[
-        "modes",
-        "--model",
-        "closed-form",
-        "--speed",
-        "16.666667",
-        "--harmonics",
-        "8",
-    ]);
-    let rows = parse_table(&out.stdout);
+    // the closed form at 60 km/h in `frame`
+    let at_60 = |frame: &str| {
+        parse_table(
+            &ok(&[
+                "modes",
+                "--model",
+                "closed-form",
+                "--speed",
+                "16.666667",
+                "--harmonics",
+                "8",
+                "--frame",
+                frame,
+            ])
+            .stdout,
+        )
+    };
+    let rows = at_60("fixed");
     let p = 0.8e6;
     let cases = [
         (2u32, 1u8, 59.27, 69.07),
@@ -84,16 +92,7 @@ fn modes_rotating_split_matches_d73() {
     assert!((b - f).abs() < 1e-9 && (b - 54.61).abs() < 0.0051);
 
     // Rotating frame: split 4nΩ/(2π(1+n²)) = 6.53 Hz at n = 2 (MODEL.md §7.3).
-    let out = ok(&[
-        "modes",
-        "--model",
-        "closed-form",
-        "--speed",
-        "16.666667",
-        "--frame",
-        "rotating",
-    ]);
-    let rows = parse_table(&out.stdout);
+    let rows = at_60("rotating");
     let split = find(&rows, p, 2, 1, -1)[0] - find(&rows, p, 2, 1, 1)[0];
     assert!((split - 6.53).abs() < 0.011, "rotating split {split}");
 }

@@ -213,29 +213,23 @@ fn a_rolling_table_must_say_its_frame() {
         1,
         &["roll.csv:2", "--frame"],
     );
-    let v = ok_json(&[
-        "fit",
-        &t,
-        "--free",
-        "EsIs:5:200:log",
-        "--frame",
-        "fixed",
-        "--json",
-    ]);
+    let rms_in = |frame: &str| {
+        let v = ok_json(&[
+            "fit",
+            &t,
+            "--free",
+            "EsIs:5:200:log",
+            "--frame",
+            frame,
+            "--json",
+        ]);
+        v["rms_rel_error"].as_f64().unwrap()
+    };
     // `modes` reports fixed-frame frequencies by default: fitted in that frame they are the
     // model itself.
-    assert!(v["rms_rel_error"].as_f64().unwrap() < 1e-9);
+    assert!(rms_in("fixed") < 1e-9);
     // Read as rotating-frame data the same numbers are another tire: a worse fit.
-    let v = ok_json(&[
-        "fit",
-        &t,
-        "--free",
-        "EsIs:5:200:log",
-        "--frame",
-        "rotating",
-        "--json",
-    ]);
-    assert!(v["rms_rel_error"].as_f64().unwrap() > 1e-4);
+    assert!(rms_in("rotating") > 1e-4);
     let marked = dir.path().join("marked.csv");
     std::fs::write(&marked, format!("# frame: fixed\n{text}")).unwrap();
     let m = marked.to_str().unwrap();

@@ -356,51 +356,35 @@ fn hammer_step(d: &mut Demo) {
     // 4. Hammer in the time domain (the FMU's engine)
     d.pb.set_message("hammer (time domain)");
     let hreq = simulate::SimRequest {
-        scenario: Scenario::Hammer,
-        speed_mps: 0.0,
-        deflections_m: vec![0.0],
-        cleat_height_m: 0.0,
-        cleat_length_m: 0.02,
         impulse_ns: 1.0,
-        duration_s: if d.args.quick { 0.5 } else { 1.0 },
-        dt_s: 2e-4,
-        harmonics: 16,
+        ..demo_request(Scenario::Hammer, if d.args.quick { 0.5 } else { 1.0 }, 2e-4)
     };
-    match simulate::run_scenario(&d.params, &hreq)
-        .and_then(|t| simulate::write_outputs(&t, &hreq, &d.out.join("hammer")))
-    {
-        Ok(v) => {
-            let peaks = v["summary"]["peaks_Hz"]
-                .as_array()
-                .cloned()
-                .unwrap_or_default();
-            let txt: Vec<String> = peaks
-                .iter()
-                .filter_map(|p| p.as_f64())
-                .map(|f| format!("{f:.2}"))
-                .collect();
-            println!(
-                "hammer (time domain, {} s) spectral peaks [Hz]: {}",
-                hreq.duration_s,
-                txt.join(", ")
-            );
-            let _ = writeln!(
-                d.md,
-                "## 4. Hammer test in the time domain\n\n1 N·s radial impulse (1 ms) at φ = 0 on the standing tire, \
+    const TITLE: &str = "## 4. Hammer test in the time domain";
+    if let Some(v) = simulated(d, &hreq, "hammer", TITLE) {
+        let peaks = v["summary"]["peaks_Hz"]
+            .as_array()
+            .cloned()
+            .unwrap_or_default();
+        let txt: Vec<String> = peaks
+            .iter()
+            .filter_map(|p| p.as_f64())
+            .map(|f| format!("{f:.2}"))
+            .collect();
+        println!(
+            "hammer (time domain, {} s) spectral peaks [Hz]: {}",
+            hreq.duration_s,
+            txt.join(", ")
+        );
+        let _ = writeln!(
+            d.md,
+            "{}\n\n1 N·s radial impulse (1 ms) at φ = 0 on the standing tire, \
                  hub fixed, no road contact, N = 16 harmonics, exact per-harmonic step (`ringtire-sim`, the FMU's \
                  engine), {} s record. Spectral peaks of u_r under the load [Hz]: {} — compare the modal table.\n\n\
                  ![hammer](hammer/hammer.png)\n\nFile: `hammer/hammer.csv`.\n",
-                hreq.duration_s,
-                txt.join(", ")
-            );
-        }
-        Err(e) => {
-            d.failures.push(format!("hammer simulation: {e:#}"));
-            let _ = writeln!(
-                d.md,
-                "## 4. Hammer test in the time domain\n\n**failed: {e:#}**\n"
-            );
-        }
+            TITLE,
+            hreq.duration_s,
+            txt.join(", ")
+        );
     }
 }
 
@@ -409,39 +393,61 @@ fn cleat_step(d: &mut Demo) {
     // 5. Cleat
     d.pb.set_message("cleat");
     let hreq = simulate::SimRequest {
-        scenario: Scenario::Cleat,
         speed_mps: 5.0,
         deflections_m: vec![0.03],
         cleat_height_m: 0.02,
-        cleat_length_m: 0.02,
-        impulse_ns: 0.0,
-        duration_s: if d.args.quick { 0.6 } else { 1.0 },
-        dt_s: 5e-4,
-        harmonics: 16,
+        ..demo_request(Scenario::Cleat, if d.args.quick { 0.6 } else { 1.0 }, 5e-4)
     };
-    match simulate::run_scenario(&d.params, &hreq)
-        .and_then(|t| simulate::write_outputs(&t, &hreq, &d.out.join("cleat")))
-    {
-        Ok(v) => {
-            let s = &v["summary"];
-            let fz0 = s["before"]["fz_mean_n"].as_f64().unwrap_or(f64::NAN);
-            let fzmax = s["after"]["fz_max_n"].as_f64().unwrap_or(f64::NAN);
-            let fzmin = s["after"]["fz_min_n"].as_f64().unwrap_or(f64::NAN);
-            println!(
-                "cleat (20 x 20 mm at 5 m/s, 30 mm deflection): Fz before {fz0:.0} N, during/after {fzmin:.0} .. {fzmax:.0} N"
-            );
-            let _ = writeln!(
-                d.md,
-                "## 5. Cleat run\n\nAxle held at 30 mm deflection (drum/cleat rig), rolling at 5 m/s over a 20 mm × 20 mm \
+    if let Some(v) = simulated(d, &hreq, "cleat", "## 5. Cleat run") {
+        let s = &v["summary"];
+        let fz0 = s["before"]["fz_mean_n"].as_f64().unwrap_or(f64::NAN);
+        let fzmax = s["after"]["fz_max_n"].as_f64().unwrap_or(f64::NAN);
+        let fzmin = s["after"]["fz_min_n"].as_f64().unwrap_or(f64::NAN);
+        println!(
+            "cleat (20 x 20 mm at 5 m/s, 30 mm deflection): Fz before {fz0:.0} N, during/after {fzmin:.0} .. {fzmax:.0} N"
+        );
+        let _ = writeln!(
+            d.md,
+            "## 5. Cleat run\n\nAxle held at 30 mm deflection (drum/cleat rig), rolling at 5 m/s over a 20 mm × 20 mm \
                  cleat reached at t = {:.2} s. Forces are those the tire exerts on the hub (Z up). Fz before the cleat \
                  {fz0:.0} N; during and after: {fzmin:.0} … {fzmax:.0} N.\n\n![cleat](cleat/cleat.png)\n\n\
                  File: `cleat/cleat.csv`.\n",
-                simulate::cleat_time(&hreq)
-            );
-        }
+            simulate::cleat_time(&hreq)
+        );
+    }
+}
+
+/// A demo simulation request: standing, undeflected, no cleat or impulse, N = 16 harmonics.
+fn demo_request(scenario: Scenario, duration_s: f64, dt_s: f64) -> simulate::SimRequest {
+    simulate::SimRequest {
+        scenario,
+        speed_mps: 0.0,
+        deflections_m: vec![0.0],
+        cleat_height_m: 0.0,
+        cleat_length_m: 0.02,
+        impulse_ns: 0.0,
+        duration_s,
+        dt_s,
+        harmonics: 16,
+    }
+}
+
+/// Runs `req` and writes its outputs into `dir`; its JSON summary, or None with the failure
+/// recorded (a failed step, not an abort) and written under the section `title`.
+fn simulated(
+    d: &mut Demo,
+    req: &simulate::SimRequest,
+    dir: &str,
+    title: &str,
+) -> Option<serde_json::Value> {
+    match simulate::run_scenario(&d.params, req)
+        .and_then(|t| simulate::write_outputs(&t, req, &d.out.join(dir)))
+    {
+        Ok(v) => Some(v),
         Err(e) => {
-            d.failures.push(format!("cleat simulation: {e:#}"));
-            let _ = writeln!(d.md, "## 5. Cleat run\n\n**failed: {e:#}**\n");
+            d.failures.push(format!("{dir} simulation: {e:#}"));
+            let _ = writeln!(d.md, "{title}\n\n**failed: {e:#}**\n");
+            None
         }
     }
 }
