@@ -122,4 +122,20 @@ fn demo_writes_report_with_paper_comparison() {
     let rows = parse_table(&std::fs::read_to_string(d.join("modes.csv")).unwrap());
     let f11 = find(&rows, 0.8e6, 1, 1, 0);
     assert!(f11.iter().all(|f| (f - 54.61).abs() < 0.02), "{f11:?}");
+    // It says what it is, and diagnosed as it stands, the model's own modes give `none`.
+    let text = std::fs::read_to_string(d.join("modes.csv")).unwrap();
+    assert!(
+        text.starts_with("# tire: tire.toml\n# frame: fixed\n"),
+        "{text}"
+    );
+    let diag = dir.path().join("diag");
+    let o = ok(&[
+        "diagnose",
+        d.join("modes.csv").to_str().unwrap(),
+        "--out",
+        diag.to_str().unwrap(),
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
+    assert_eq!(v["verdict"], "none", "{v}");
 }

@@ -146,7 +146,9 @@ fn modal_table_step(d: &mut Demo) -> Result<()> {
     let full = modes::compute(&d.params, &d.op, &standing_request(ModesMethod::Full))?;
     let cf = modes::compute(&d.params, &d.op, &standing_request(ModesMethod::ClosedForm))?;
     let beam = closed::beam_rows_with(&closed::beam_params(&d.params, d.p0, true), &d.op, 8);
-    let full_table = ModalTable { rows: full.clone() };
+    let mut full_table = ModalTable { rows: full.clone() };
+    // the table is readable by fit and diagnose, as the one `modes` writes
+    let cut = modes::keep_readable_band(&mut full_table);
     // The tables say what they are: the tire beside them, the frame of their frequencies.
     common::write_file(&d.out.join("tire.toml"), &d.params.to_toml_string())?;
     common::write_file(
@@ -256,8 +258,9 @@ fn modal_table_step(d: &mut Demo) -> Result<()> {
          the paper's beam-identified Table 2 values. Reference: the independent implementation of docs/MODEL.md \
          §7.1. Largest |Eq. 39 − reference| = {max_dev:.4} Hz.\n\n{cmp}\n\
          ![modes](modes.png)\n\n![pressure](modes_pressure.png)\n\n\
-         Files: `modes.csv` (full model, modal-table format), `comparison.csv`, `modes_pressure.csv`, `tire.toml` (the tire the tables name).\n",
-        d.p0 / 1e6
+         Files: `modes.csv` (full model, modal-table format{}), `comparison.csv`, `modes_pressure.csv`, `tire.toml` (the tire the tables name).\n",
+        d.p0 / 1e6,
+        cut.map_or(String::new(), |c| format!("; {c}"))
     );
 
     Ok(())
@@ -278,36 +281,32 @@ fn modes_chart(d: &Demo, full: &[ModalRow], cf: &[ModalRow], beam: &[ModalRow]) 
             .filter_map(|n| family_freqs(rows, n, fam).map(|f| (n as f64, f)))
             .collect()
     };
-    chart.series.push(Series::new(
-        "ring, full model, family 1 (in phase)",
-        pts(full, 1),
-        Style::LineAndPoints,
-    ));
-    chart.series.push(Series::new(
-        "ring, full model, family 2 (anti-phase)",
-        pts(full, 2),
-        Style::LineAndPoints,
-    ));
-    chart.series.push(Series::new(
-        "ring, Eq. 39, family 1",
-        pts(cf, 1),
-        Style::Points,
-    ));
-    chart.series.push(Series::new(
-        "ring, Eq. 39, family 2",
-        pts(cf, 2),
-        Style::Points,
-    ));
-    chart.series.push(Series::new(
-        "beam Eq. 1 (Table 2 beam values), family 1",
-        pts(beam, 1),
-        Style::Line,
-    ));
-    chart.series.push(Series::new(
-        "beam Eq. 1, family 2",
-        pts(beam, 2),
-        Style::Line,
-    ));
+    let curves: [(&str, &[ModalRow], u8, Style); 6] = [
+        (
+            "ring, full model, family 1 (in phase)",
+            full,
+            1,
+            Style::LineAndPoints,
+        ),
+        (
+            "ring, full model, family 2 (anti-phase)",
+            full,
+            2,
+            Style::LineAndPoints,
+        ),
+        ("ring, Eq. 39, family 1", cf, 1, Style::Points),
+        ("ring, Eq. 39, family 2", cf, 2, Style::Points),
+        (
+            "beam Eq. 1 (Table 2 beam values), family 1",
+            beam,
+            1,
+            Style::Line,
+        ),
+        ("beam Eq. 1, family 2", beam, 2, Style::Line),
+    ];
+    for (label, rows, fam, style) in curves {
+        chart.series.push(Series::new(label, pts(rows, fam), style));
+    }
     ringtire_plot::save(&chart, &d.out.join("modes"))?;
 
     Ok(())

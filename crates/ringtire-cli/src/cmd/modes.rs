@@ -72,16 +72,8 @@ pub fn run(a: &ModesArgs) -> Result<()> {
             table.rows.retain(|r| r.freq_hz <= fmax);
         }
         None => {
-            // Above the band of a tire's structural modes (the extensional ring modes of a
-            // stiff belt) `fit` and `diagnose` refuse a row: the table stays readable by them.
-            let band_hz = Limits::default().freq_hz.1;
-            let before = table.rows.len();
-            table.rows.retain(|r| r.freq_hz <= band_hz);
-            let cut = before - table.rows.len();
-            if cut > 0 {
-                notes.push(format!(
-                    "{cut} mode(s) above {band_hz} Hz left out (extensional ring modes, beyond the band of a tire's structural modes that fit and diagnose read); --fmax-hz HZ sets the cut"
-                ));
+            if let Some(note) = keep_readable_band(&mut table) {
+                notes.push(format!("{note}; --fmax-hz HZ sets the cut"));
             }
         }
     }
@@ -108,6 +100,21 @@ pub fn run(a: &ModesArgs) -> Result<()> {
     } else {
         Ok(())
     }
+}
+
+/// Leaves out the rows above the band of a tire's structural modes (the extensional ring modes
+/// of a stiff belt), which `fit` and `diagnose` refuse, so that the table stays readable by
+/// them; a note saying how many, or None when there were none.
+pub fn keep_readable_band(table: &mut ModalTable) -> Option<String> {
+    let band_hz = Limits::default().freq_hz.1;
+    let before = table.rows.len();
+    table.rows.retain(|r| r.freq_hz <= band_hz);
+    let cut = before - table.rows.len();
+    (cut > 0).then(|| {
+        format!(
+            "{cut} mode(s) above {band_hz} Hz left out (extensional ring modes, beyond the band of a tire's structural modes that fit and diagnose read)"
+        )
+    })
 }
 
 /// The CSV table with what it is: `# frame:` always; `# tire: FILE` when the parameters are a
