@@ -1,5 +1,6 @@
-//! Writes one generated case to a directory: `case.csv` (modal table), `nominal.toml` (the
-//! core parameter file the diagnosis is given), `truth.txt` (the hidden truth) and, with
+//! Writes one generated case to a directory: `case.csv` (modal table, marked `# tire:
+//! nominal.toml` and `# frame: fixed`), `nominal.toml` (the core parameter file the diagnosis
+//! is given), `truth.txt` (the hidden truth) and, with
 //! `--frf`, `hammer.uff` (UFF58 receptances, 16 belt + 16 sidewall radial sensors, 0-400 Hz).
 //!
 //! Usage: `testgen --cause <none|cavity|hub_compliance|nonuniformity|pressure_nonlinearity|
@@ -72,7 +73,12 @@ fn run(cli: &Cli) -> Result<(), String> {
         let p = out.join(name);
         std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))
     };
-    write("case.csv", &case.csv)?;
+    // The table says what it is, as every table of the ringtire tools does: the tire it is
+    // given as (the nominal file beside it) and the frame (speed 0: either frame, fixed).
+    write(
+        "case.csv",
+        &format!("# tire: nominal.toml\n# frame: fixed\n{}", case.csv),
+    )?;
     write("nominal.toml", &case.nominal_toml)?;
     write(
         "truth.txt",
