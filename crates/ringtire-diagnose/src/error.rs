@@ -5,10 +5,13 @@ use std::path::PathBuf;
 /// Why a diagnosis could not be made. No variant is a guess: the caller gets the reason.
 #[derive(Debug, thiserror::Error)]
 pub enum DiagnoseError {
-    /// A measured row holds a non-finite or non-physical value.
-    #[error("measured row {row}: field '{field}' = {value} is invalid: {reason}")]
+    /// A measured row holds a non-finite or non-physical value. `row` is its index (labelled
+    /// rows, then unassigned ones); `at` names it in the message: `file:line` where it was read
+    /// from text, `measured row k` otherwise.
+    #[error("{at}: field '{field}' = {value} is invalid: {reason}")]
     BadValue {
         row: usize,
+        at: String,
         field: &'static str,
         value: f64,
         reason: &'static str,

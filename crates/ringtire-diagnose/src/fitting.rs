@@ -6,7 +6,8 @@
 //! length and nested models stay comparable.
 //!
 //! A row with direction 0 (standing, or unresolved) at an operating point where the model predicts
-//! only travelling waves of its (n, family) is compared with that forward/backward pair.
+//! only travelling waves of its (n, family) is compared with that forward/backward pair (the
+//! direction-0 rule, [`direction_match`]).
 //!
 //! Doublets: several measured rows with the same (operating point, n, family, direction) are
 //! ranked by frequency and paired with the predicted modes of that key in frequency order; a
@@ -18,7 +19,7 @@
 //! frequency first, to the predicted modes that no labelled row claims (same `n` and `family`
 //! where given; the same direction, except that an extra of direction 0, standing or not resolved,
 //! may take a travelling mode: at speed a sensor ring that cannot tell the travel direction writes
-//! 0, and the model has no standing mode there but n = 0). A labelled row facing an unresolved doublet claims its nearer
+//! 0, and the model has no standing mode there but n = 0; [`direction_match`]). A labelled row facing an unresolved doublet claims its nearer
 //! member; when an extra takes the other member the labelled row is compared with its own member
 //! instead of the doublet's mean. An extra with no free predicted mode within [`EXTRA_WINDOW`]
 //! gets the residual [`EXTRA_WINDOW`] (the model does not have that mode): the squared residual
@@ -26,7 +27,7 @@
 
 use crate::model::{PredMode, TireModel};
 use crate::optim;
-use crate::table::{ModalRow, UnassignedRow, same};
+use crate::table::{Direction, Family, ModalRow, UnassignedRow, same};
 
 /// Relative-error penalty for a row the model cannot predict (100 %).
 pub const MISSING_PENALTY: f64 = 1.0;
@@ -161,18 +162,7 @@ impl Problem {
                 if self.row_op[i] != k {
                     continue;
                 }
-                let mut key_modes: Vec<usize> = (0..pk.len())
-                    .filter(|&j| {
-                        let m = &pk[j];
-                        m.n == r.n && m.family == r.family && m.direction == r.direction
-                    })
-                    .collect();
-                if key_modes.is_empty() && r.direction == 0 {
-                    // a row without a resolved direction (0) at speed: the travelling pair
-                    key_modes = (0..pk.len())
-                        .filter(|&j| pk[j].n == r.n && pk[j].family == r.family)
-                        .collect();
-                }
+                let mut key_modes: Vec<usize> = labelled_candidates(r, pk).collect();
                 if key_modes.is_empty() {
                     continue;
                 }
@@ -190,9 +180,10 @@ impl Problem {
             }
             let fits = |x: &UnassignedRow, m: &PredMode| {
                 m.freq_hz.is_finite()
-                    && x.n.is_none_or(|n| n == m.n)
+                    && x.n().is_none_or(|n| n == m.n)
                     && x.family.is_none_or(|f| f == m.family)
-                    && (x.direction == m.direction || (x.direction == 0 && m.direction != 0))
+                    // an extra may take either kind of match
+                    && direction_match(x.direction, m.direction).is_some()
             };
             let mut cand: Vec<(f64, usize, usize)> = Vec::new();
             for &e in &ex {
@@ -295,36 +286,75 @@ impl Problem {
     }
 }
 
-fn key(r: &ModalRow) -> (usize, u8, i8) {
+fn key(r: &ModalRow) -> (usize, Family, Direction) {
     (r.n, r.family, r.direction)
+}
+
+/// How a predicted mode's direction can stand for a measured row's: the direction-0 rule.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DirectionMatch {
+    /// The same direction.
+    Exact,
+    /// The row is labelled standing (direction 0: standing, or not resolved: at speed a sensor
+    /// ring that cannot tell the travel direction writes 0) and the mode travels.
+    Unresolved,
+}
+
+/// The direction-0 rule: a predicted mode of direction `predicted` can partner a measured row
+/// of direction `measured` when both are the same ([`DirectionMatch::Exact`]) or the row is
+/// standing and the mode travels ([`DirectionMatch::Unresolved`]); a forward or backward row
+/// never takes a mode of another direction. A labelled row takes an unresolved match only when
+/// no exact mode of its (n, family) exists, i.e. the model predicts only the travelling pair
+/// there (at speed every n ≥ 1 travels; n = 1 does not split in the fixed frame), see
+/// [`labelled_candidates`]; an extra mode may take either.
+pub fn direction_match(measured: Direction, predicted: Direction) -> Option<DirectionMatch> {
+    if measured == predicted {
+        Some(DirectionMatch::Exact)
+    } else if measured == Direction::Standing {
+        Some(DirectionMatch::Unresolved)
+    } else {
+        None
+    }
+}
+
+/// Indices into `preds` of the modes that can partner the labelled row `r`: those of its n and
+/// family with an exact direction match, or, when there is none, those with an unresolved one
+/// ([`direction_match`]), in the order of `preds`.
+pub fn labelled_candidates<'a>(
+    r: &'a ModalRow,
+    preds: &'a [PredMode],
+) -> impl Iterator<Item = usize> + 'a {
+    let same_order = move |m: &PredMode| m.n == r.n && m.family == r.family;
+    let wanted = if preds
+        .iter()
+        .any(|m| same_order(m) && m.direction == r.direction)
+    {
+        DirectionMatch::Exact
+    } else {
+        DirectionMatch::Unresolved
+    };
+    preds
+        .iter()
+        .enumerate()
+        .filter(move |(_, m)| {
+            same_order(m) && direction_match(r.direction, m.direction) == Some(wanted)
+        })
+        .map(|(j, _)| j)
 }
 
 fn partner(r: &ModalRow, (rank, count): (usize, usize), preds: &[PredMode]) -> Option<f64> {
     // At most a few predicted modes share a key (doublet, wheel, cavity): a small stack buffer.
     let mut buf = [0.0f64; 8];
     let mut len = 0;
-    for m in preds {
-        if m.n == r.n && m.family == r.family && m.direction == r.direction && len < buf.len() {
-            buf[len] = m.freq_hz;
-            len += 1;
-        }
-    }
-    if len == 0 && r.direction == 0 {
-        // A row labelled standing (direction unresolved) where the model predicts only travelling
-        // waves (at speed): the pair of that n and family, e.g. n = 1, which does not split in the
-        // fixed frame.
-        for m in preds {
-            if m.n == r.n && m.family == r.family && len < buf.len() {
-                buf[len] = m.freq_hz;
-                len += 1;
-            }
-        }
+    for j in labelled_candidates(r, preds).take(buf.len()) {
+        buf[len] = preds[j].freq_hz;
+        len += 1;
     }
     let fs = &mut buf[..len];
     if fs.is_empty() {
         return None;
     }
-    if r.family == 0 {
+    if r.family == Family::Other {
         // Wheel / cavity modes: nearest in frequency.
         return fs
             .iter()

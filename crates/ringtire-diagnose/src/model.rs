@@ -20,6 +20,7 @@ use nalgebra::{DMatrix, DVector};
 use ringtire::beam::BeamParams;
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
 use ringtire::modal::structural_modes;
+use ringtire::modal_table::{Direction, Family};
 use ringtire::params::{DampingModel, SymbolInfo};
 use ringtire::{OperatingPoint, TireParams};
 use serde::{Deserialize, Serialize};
@@ -124,10 +125,11 @@ pub struct TireModel {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PredMode {
     pub n: usize,
-    /// 1 in phase (belt and sidewall), 2 anti-phase, 0 other (wheel, cavity).
-    pub family: u8,
-    /// 0 standing, +1 forward, −1 backward (fixed frame).
-    pub direction: i8,
+    /// In phase (belt and sidewall), anti-phase, or other (wheel, cavity); serialised as the
+    /// table's code 1, 2, 0.
+    pub family: Family,
+    /// Travelling direction in the fixed frame; serialised as 0, +1, −1.
+    pub direction: Direction,
     pub freq_hz: f64,
     /// Fraction of modal kinetic energy in the belt and sidewall (1 for a purely structural mode).
     pub structural_fraction: f64,
@@ -494,8 +496,8 @@ impl TireModel {
                         keys.iter()
                             .map(|m| PredMode {
                                 n: m.key.n,
-                                family: m.key.family,
-                                direction: m.key.direction,
+                                family: Family::from_code(m.key.family).unwrap_or(Family::Other),
+                                direction: Direction::from_sign(m.key.direction),
                                 freq_hz: m.key.freq_hz,
                                 structural_fraction: m.structural_fraction,
                             })
@@ -513,12 +515,12 @@ impl TireModel {
         let mut out = Vec::with_capacity(2 * (self.harmonics + 1));
         for n in 0..=self.harmonics {
             let (f1, f2) = beam.frequencies(n);
-            for (family, f) in [(1u8, f1), (2, f2)] {
+            for (family, f) in [(Family::InPhase, f1), (Family::AntiPhase, f2)] {
                 if f.is_finite() && f > 0.0 {
                     out.push(PredMode {
                         n,
                         family,
-                        direction: 0,
+                        direction: Direction::Standing,
                         freq_hz: f,
                         structural_fraction: 1.0,
                     });
@@ -626,7 +628,7 @@ mod tests {
 
     fn find(ms: &[PredMode], n: usize, fam: u8) -> f64 {
         ms.iter()
-            .find(|m| m.n == n && m.family == fam)
+            .find(|m| m.n == n && m.family.code() == fam)
             .map(|m| m.freq_hz)
             .unwrap_or(f64::NAN)
     }
@@ -680,7 +682,7 @@ mod tests {
         let ms = t.modes(8e5, 60.0 / 3.6);
         let get = |n: usize, fam: u8, dir: i8| {
             ms.iter()
-                .find(|m| m.n == n && m.family == fam && m.direction == dir)
+                .find(|m| m.n == n && m.family.code() == fam && m.direction.code() == dir)
                 .unwrap()
                 .freq_hz
         };
@@ -735,14 +737,19 @@ mod tests {
         for n in 2..=8 {
             let fs: Vec<f64> = ms
                 .iter()
-                .filter(|m| m.n == n && m.family == 1)
+                .filter(|m| m.n == n && m.family == Family::InPhase)
                 .map(|m| m.freq_hz)
                 .collect();
             assert_eq!(fs.len(), 2);
             assert!((fs[0] - fs[1]).abs() > 1e-3 * fs[0], "n={n} {fs:?}");
             assert!(fs.iter().all(|&f| f < find(&base, n, 1)));
         }
-        assert_eq!(ms.iter().filter(|m| m.n == 0 && m.family == 1).count(), 1);
+        assert_eq!(
+            ms.iter()
+                .filter(|m| m.n == 0 && m.family == Family::InPhase)
+                .count(),
+            1
+        );
     }
 
     #[test]

@@ -7,6 +7,7 @@ use ringtire_plot::{Chart, Series, Style, save, save_grid};
 
 use crate::error::DiagnoseError;
 use crate::report::{ModeComparison, Report};
+use crate::table::Family;
 
 fn perr(e: ringtire_plot::PlotError) -> DiagnoseError {
     DiagnoseError::Io {
@@ -36,7 +37,7 @@ pub fn write_plots(r: &Report, dir: &Path) -> Result<Vec<PathBuf>, DiagnoseError
             "circumferential order n [-]",
             "frequency [Hz]",
         );
-        for fam in [1u8, 2] {
+        for fam in [Family::InPhase, Family::AntiPhase] {
             let pick = |ms: &[ModeComparison], pred: bool| -> Vec<(f64, f64)> {
                 ms.iter()
                     .filter(|m| (m.pressure_pa - p).abs() < 1.0 && m.family == fam)

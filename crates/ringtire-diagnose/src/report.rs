@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::error::DiagnoseError;
 use crate::model::{ModelKind, TireModel};
-use crate::table::{Measured, ModalRow};
+use crate::table::{Direction, Family, Measured, ModalRow, row_name};
 
 /// Goodness of fit of a model, or the residual-trend test, against the noise.
 #[derive(Clone, Debug, Serialize)]
@@ -43,8 +43,8 @@ pub struct ExtraComparison {
     pub speed_mps: f64,
     /// null: not assigned in the table.
     pub n: Option<usize>,
-    pub family: Option<u8>,
-    pub direction: i8,
+    pub family: Option<Family>,
+    pub direction: Direction,
     pub freq_measured_hz: f64,
     /// Matched predicted mode of the baseline / of the final model (null: none free within the window).
     pub freq_baseline_hz: Option<f64>,
@@ -84,8 +84,8 @@ pub struct ModeComparison {
     pub pressure_pa: f64,
     pub speed_mps: f64,
     pub n: usize,
-    pub family: u8,
-    pub direction: i8,
+    pub family: Family,
+    pub direction: Direction,
     pub freq_measured_hz: f64,
     pub freq_predicted_hz: Option<f64>,
     /// (predicted − measured)/measured.
@@ -367,7 +367,11 @@ impl Report {
                 "Rows left out as outliers: {}.\n\n",
                 self.outliers
                     .iter()
-                    .map(|o| format!("{} ({} Hz)", o.measured_row, o.row.freq_hz))
+                    .map(|o| format!(
+                        "{} ({} Hz)",
+                        row_name(o.row.source.as_ref(), "measured row", o.measured_row),
+                        o.row.freq_hz
+                    ))
                     .collect::<Vec<_>>()
                     .join(", ")
             ));

@@ -25,7 +25,7 @@ use crate::diagnose::baseline_free;
 use crate::diagnose::streams::Stream;
 use crate::fitting::{FreeParam, Problem};
 use crate::model::TireModel;
-use crate::table::{Frf, Measured, ModalRow};
+use crate::table::{CoreRow, Family, Frf, Measured, ModalRow};
 
 /// Which causes to hide.
 #[derive(Clone, Debug)]
@@ -71,7 +71,7 @@ fn clean_rows(model: &TireModel, ops: &[(f64, f64)], n_min: usize) -> Vec<ModalR
     let mut rows = Vec::new();
     for &(p, v) in ops {
         for m in model.modes(p, v) {
-            if m.family == 0 || m.n < n_min || !m.freq_hz.is_finite() {
+            if m.family == Family::Other || m.n < n_min || !m.freq_hz.is_finite() {
                 continue;
             }
             rows.push(ModalRow {
@@ -82,6 +82,7 @@ fn clean_rows(model: &TireModel, ops: &[(f64, f64)], n_min: usize) -> Vec<ModalR
                 direction: m.direction,
                 freq_hz: m.freq_hz,
                 damping_ratio: f64::NAN,
+                source: None,
             });
         }
     }
@@ -454,18 +455,21 @@ fn noisy_extras(rng: &mut ChaCha8Rng, setup: &Setup) -> Vec<crate::table::Unassi
     let mut unassigned = Vec::new();
     for &(p, v) in setup.ops.iter().filter(|o| o.1 == 0.0) {
         for m in setup.truth.modes(p, v) {
-            if m.family != 0 || m.n < setup.n_min || !m.freq_hz.is_finite() {
+            if m.family != Family::Other || m.n < setup.n_min || !m.freq_hz.is_finite() {
                 continue;
             }
             let k = unassigned.len();
             unassigned.push(crate::table::UnassignedRow {
-                pressure_pa: p,
-                speed_mps: v,
-                n: (k % 2 == 0).then_some(m.n),
-                family: None,
-                direction: m.direction,
-                freq_hz: m.freq_hz * (1.0 + setup.noise * gauss(rng)),
-                damping_ratio: f64::NAN,
+                row: CoreRow {
+                    pressure_pa: p,
+                    speed_mps: v,
+                    n: (k % 2 == 0).then_some(m.n as u32),
+                    family: None,
+                    direction: m.direction,
+                    freq_hz: m.freq_hz * (1.0 + setup.noise * gauss(rng)),
+                    damping_ratio: None,
+                },
+                source: None,
             });
         }
     }

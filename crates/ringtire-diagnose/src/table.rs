@@ -2,26 +2,88 @@
 //! (`pressure_Pa,speed_mps,n,family,direction,freq_Hz,damping_ratio`), read and written by the
 //! core's `ringtire::modal_table`, and optional FRFs.
 
+use std::fmt;
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
-use ringtire::modal_table::{Direction, Family, ModalRow as CoreRow, ModalTable, TableFile};
+pub use ringtire::modal_table::{Direction, Family, ModalRow as CoreRow};
+use ringtire::modal_table::{ModalTable, TableFile};
 
 use crate::error::DiagnoseError;
 
-/// One measured (or predicted) mode. Units: Pa, m/s, Hz; damping ratio dimensionless.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// Where a row was read: the file (as named in messages) and its 1-based line.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RowSource {
+    pub file: Arc<str>,
+    pub line: usize,
+}
+
+/// Writes `file:line`, as the core's plausibility messages do.
+impl fmt::Display for RowSource {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.file, self.line)
+    }
+}
+
+/// How a message names a row: `file:line` where the row was read from text, otherwise `what k`
+/// (e.g. `measured row 3`, the index in its list).
+pub fn row_name(source: Option<&RowSource>, what: &str, index: usize) -> String {
+    match source {
+        Some(s) => s.to_string(),
+        None => format!("{what} {index}"),
+    }
+}
+
+/// One measured (or predicted) mode whose harmonic number and family are known: the checked
+/// view of a core [`CoreRow`] the diagnosis fits ([`ModalRow::from_core`]). Units: Pa, m/s,
+/// Hz; damping ratio dimensionless. Serialised with the table's codes (family 0/1/2,
+/// direction −1/0/+1); `source` is not serialised.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ModalRow {
     pub pressure_pa: f64,
     pub speed_mps: f64,
     /// Circumferential order.
     pub n: usize,
-    /// 1 in phase, 2 anti-phase, 0 other (wheel, cavity).
-    pub family: u8,
-    /// 0 standing, +1 forward, −1 backward.
-    pub direction: i8,
+    pub family: Family,
+    /// Travelling direction in the fixed frame.
+    pub direction: Direction,
     pub freq_hz: f64,
     /// Modal damping ratio; NaN when not identified.
     pub damping_ratio: f64,
+    /// Where the row was read (None: made in code, e.g. a prediction or a synthetic case).
+    #[serde(skip)]
+    pub source: Option<RowSource>,
+}
+
+impl ModalRow {
+    /// The labelled view of a core row: `None` when its `n` or `family` is not assigned
+    /// (unknown damping ↦ NaN).
+    pub fn from_core(r: &CoreRow, source: Option<RowSource>) -> Option<Self> {
+        Some(Self {
+            pressure_pa: r.pressure_pa,
+            speed_mps: r.speed_mps,
+            n: r.n? as usize,
+            family: r.family?,
+            direction: r.direction,
+            freq_hz: r.freq_hz,
+            damping_ratio: r.damping_ratio.unwrap_or(f64::NAN),
+            source,
+        })
+    }
+
+    /// The core row (NaN damping ↦ unknown).
+    pub fn to_core(&self) -> CoreRow {
+        CoreRow {
+            pressure_pa: self.pressure_pa,
+            speed_mps: self.speed_mps,
+            n: Some(self.n as u32),
+            family: Some(self.family),
+            direction: self.direction,
+            freq_hz: self.freq_hz,
+            damping_ratio: self.damping_ratio.is_finite().then_some(self.damping_ratio),
+        }
+    }
 }
 
 /// A measured point FRF (radial drive and response at the same belt point), for overlays.
@@ -36,21 +98,48 @@ pub struct Frf {
 
 /// A measured mode whose harmonic number or family the table leaves empty ("not assigned" in
 /// the modal-table format): typically a cavity or wheel/hub peak, or the second member of a
-/// split doublet. The diagnosis matches it to a mode of each candidate model that no labelled
-/// row claims (see `fitting`). Units as [`ModalRow`].
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// split doublet; also a labelled family-0 row when the diagnosis treats it as an extra. The
+/// core row itself (units as [`ModalRow`]) and where it was read. The diagnosis matches it to
+/// a mode of each candidate model that no labelled row claims (see `fitting`).
+#[derive(Clone, Debug, PartialEq)]
 pub struct UnassignedRow {
-    pub pressure_pa: f64,
-    pub speed_mps: f64,
+    pub row: CoreRow,
+    /// Where the row was read (None: made in code).
+    pub source: Option<RowSource>,
+}
+
+impl UnassignedRow {
     /// Circumferential order, if known.
-    pub n: Option<usize>,
-    /// 1 in phase, 2 anti-phase, 0 other (wheel, cavity), if known.
-    pub family: Option<u8>,
-    /// 0 standing, +1 forward, −1 backward.
-    pub direction: i8,
-    pub freq_hz: f64,
+    pub fn n(&self) -> Option<usize> {
+        self.row.n.map(|n| n as usize)
+    }
+
     /// Modal damping ratio; NaN when not identified.
-    pub damping_ratio: f64,
+    pub fn damping_ratio(&self) -> f64 {
+        self.row.damping_ratio.unwrap_or(f64::NAN)
+    }
+}
+
+impl std::ops::Deref for UnassignedRow {
+    type Target = CoreRow;
+    fn deref(&self) -> &CoreRow {
+        &self.row
+    }
+}
+
+impl std::ops::DerefMut for UnassignedRow {
+    fn deref_mut(&mut self) -> &mut CoreRow {
+        &mut self.row
+    }
+}
+
+impl From<&ModalRow> for UnassignedRow {
+    fn from(r: &ModalRow) -> Self {
+        Self {
+            row: r.to_core(),
+            source: r.source.clone(),
+        }
+    }
 }
 
 /// Highest circumferential order the diagnosis evaluates: a measured `n` above it is refused
@@ -62,17 +151,15 @@ const _: () = assert!(MAX_HARMONIC == 64);
 
 /// What the diagnosis consumes: a modal table (from a test or from the identification module's
 /// LSCE of an FRF set) and, optionally, the FRFs it came from.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Measured {
     /// Labelled modes (n and family given).
     pub rows: Vec<ModalRow>,
     pub frfs: Vec<Frf>,
     /// Modes with an empty `n` or `family`, in file order.
-    #[serde(default)]
     pub unassigned: Vec<UnassignedRow>,
     /// Relative 1-σ frequency uncertainty of each row of `rows` (same order), e.g. the
     /// identification's pole uncertainty; empty when not known, NaN for a row without one.
-    #[serde(default)]
     pub freq_rel_sigma: Vec<f64>,
 }
 
@@ -85,16 +172,23 @@ impl Measured {
     }
 
     /// Parses the exchange CSV with the core's reader (`ringtire::modal_table`, the
-    /// identification module's output format). `file` is used in error messages only. Rows
-    /// with an empty `n` or `family` go to [`Measured::unassigned`].
+    /// identification module's output format). `file` is used in error messages and in each
+    /// row's [`RowSource`]. Rows with an empty `n` or `family` go to [`Measured::unassigned`].
     pub fn from_csv_str(text: &str, file: &str) -> Result<Self, DiagnoseError> {
         let t = TableFile::from_csv_str(text, file).map_err(|e| table_error(e, file))?;
-        Self::from_rows_at(&t.table, file, &t.lines)
+        Self::from_table_file(&t)
+    }
+
+    /// A table read by the core (its rows, file name and row lines), e.g. after converting its
+    /// frequencies to another frame: every row keeps its `file:line`.
+    pub fn from_table_file(t: &TableFile) -> Result<Self, DiagnoseError> {
+        Self::from_rows_at(&t.table, &t.file, &t.lines)
     }
 
     /// Converts a core modal table (unknown damping ↦ NaN); rows with an empty `n` or `family`
-    /// become [`UnassignedRow`]s. `file` and `text` locate a row whose `n` exceeds
-    /// [`MAX_HARMONIC`] in the error message (pass "" when there is no text).
+    /// become [`UnassignedRow`]s. `file` and `text` locate the rows (their [`RowSource`]) and
+    /// a row whose `n` exceeds [`MAX_HARMONIC`] in the error message (pass "" when there is no
+    /// text: the rows then have no source).
     pub fn from_table(table: &ModalTable, file: &str, text: &str) -> Result<Self, DiagnoseError> {
         let lines = if text.is_empty() {
             Vec::new()
@@ -112,38 +206,30 @@ impl Measured {
         file: &str,
         data_lines: &[usize],
     ) -> Result<Self, DiagnoseError> {
+        let file: Arc<str> = Arc::from(file);
         let mut out = Self::default();
         for (k, r) in table.rows.iter().enumerate() {
+            let line = data_lines.get(k).copied();
             if let Some(n) = r.n
                 && n as usize > MAX_HARMONIC
             {
                 return Err(DiagnoseError::Parse {
-                    file: file.into(),
-                    line: data_lines.get(k).copied().unwrap_or(0),
+                    file: file.to_string(),
+                    line: line.unwrap_or(0),
                     reason: format!(
-                        "row {k}: n = {n} exceeds the highest harmonic the model evaluates ({MAX_HARMONIC})"
+                        "n = {n} exceeds the highest harmonic the model evaluates ({MAX_HARMONIC})"
                     ),
                 });
             }
-            let damping_ratio = r.damping_ratio.unwrap_or(f64::NAN);
-            match (r.n, r.family) {
-                (Some(n), Some(family)) => out.rows.push(ModalRow {
-                    pressure_pa: r.pressure_pa,
-                    speed_mps: r.speed_mps,
-                    n: n as usize,
-                    family: family.code(),
-                    direction: r.direction.code(),
-                    freq_hz: r.freq_hz,
-                    damping_ratio,
-                }),
-                (n, family) => out.unassigned.push(UnassignedRow {
-                    pressure_pa: r.pressure_pa,
-                    speed_mps: r.speed_mps,
-                    n: n.map(|n| n as usize),
-                    family: family.map(Family::code),
-                    direction: r.direction.code(),
-                    freq_hz: r.freq_hz,
-                    damping_ratio,
+            let source = line.map(|line| RowSource {
+                file: file.clone(),
+                line,
+            });
+            match ModalRow::from_core(r, source.clone()) {
+                Some(row) => out.rows.push(row),
+                None => out.unassigned.push(UnassignedRow {
+                    row: r.clone(),
+                    source,
                 }),
             }
         }
@@ -153,29 +239,15 @@ impl Measured {
     /// The rows as a core modal table (NaN damping ↦ unknown): labelled rows, then the
     /// unassigned ones with their empty fields.
     pub fn to_table(&self) -> ModalTable {
-        let damp = |z: f64| z.is_finite().then_some(z);
-        let mut rows: Vec<CoreRow> = self
+        let rows = self
             .rows
             .iter()
-            .map(|r| CoreRow {
-                pressure_pa: r.pressure_pa,
-                speed_mps: r.speed_mps,
-                n: Some(r.n as u32),
-                family: Family::from_code(r.family),
-                direction: Direction::from_sign(r.direction),
-                freq_hz: r.freq_hz,
-                damping_ratio: damp(r.damping_ratio),
-            })
+            .map(ModalRow::to_core)
+            .chain(self.unassigned.iter().map(|x| CoreRow {
+                damping_ratio: x.damping_ratio.filter(|z| z.is_finite()),
+                ..x.row.clone()
+            }))
             .collect();
-        rows.extend(self.unassigned.iter().map(|r| CoreRow {
-            pressure_pa: r.pressure_pa,
-            speed_mps: r.speed_mps,
-            n: r.n.map(|n| n as u32),
-            family: r.family.and_then(Family::from_code),
-            direction: Direction::from_sign(r.direction),
-            freq_hz: r.freq_hz,
-            damping_ratio: damp(r.damping_ratio),
-        }));
         ModalTable { rows }
     }
 
@@ -185,8 +257,8 @@ impl Measured {
     }
 
     /// Checks every row (finite, positive frequency and pressure; damping NaN or in [0, 1);
-    /// n ≤ [`MAX_HARMONIC`]; family 0, 1 or 2). Row indices count the labelled rows first, then
-    /// the unassigned ones (the order of [`Measured::to_table`]).
+    /// n ≤ [`MAX_HARMONIC`]). Row indices count the labelled rows first, then the unassigned
+    /// ones (the order of [`Measured::to_table`]); a row read from text is named `file:line`.
     pub fn validate(&self) -> Result<(), DiagnoseError> {
         let all = self
             .rows
@@ -196,68 +268,54 @@ impl Measured {
                     r.pressure_pa,
                     r.speed_mps,
                     Some(r.n),
-                    Some(r.family),
                     r.freq_hz,
                     r.damping_ratio,
+                    r.source.as_ref(),
                 )
             })
-            .chain(self.unassigned.iter().map(|r| {
+            .chain(self.unassigned.iter().map(|x| {
                 (
-                    r.pressure_pa,
-                    r.speed_mps,
-                    r.n,
-                    r.family,
-                    r.freq_hz,
-                    r.damping_ratio,
+                    x.pressure_pa,
+                    x.speed_mps,
+                    x.n(),
+                    x.freq_hz,
+                    x.damping_ratio(),
+                    x.source.as_ref(),
                 )
             }));
-        for (i, (pressure_pa, speed_mps, n, family, freq_hz, damping_ratio)) in all.enumerate() {
-            let r = ModalRow {
-                pressure_pa,
-                speed_mps,
-                n: n.unwrap_or(0),
-                family: family.unwrap_or(0),
-                direction: 0,
-                freq_hz,
-                damping_ratio,
-            };
+        for (i, (pressure_pa, speed_mps, n, freq_hz, damping_ratio, source)) in all.enumerate() {
             let bad = |field, value, reason| {
                 Err(DiagnoseError::BadValue {
                     row: i,
+                    at: row_name(source, "measured row", i),
                     field,
                     value,
                     reason,
                 })
             };
-            if r.n > MAX_HARMONIC {
+            let n = n.unwrap_or(0);
+            if n > MAX_HARMONIC {
                 return bad(
                     "n",
-                    r.n as f64,
+                    n as f64,
                     "exceeds the highest harmonic the model evaluates (64)",
                 );
             }
-            if r.family > 2 {
-                return bad("family", r.family as f64, "must be 0, 1 or 2");
+            if !freq_hz.is_finite() || freq_hz <= 0.0 {
+                return bad("freq_Hz", freq_hz, "must be finite and > 0");
             }
-            if !r.freq_hz.is_finite() || r.freq_hz <= 0.0 {
-                return bad("freq_Hz", r.freq_hz, "must be finite and > 0");
-            }
-            if !r.pressure_pa.is_finite() || r.pressure_pa <= 0.0 {
+            if !pressure_pa.is_finite() || pressure_pa <= 0.0 {
                 return bad(
                     "pressure_Pa",
-                    r.pressure_pa,
+                    pressure_pa,
                     "must be finite and > 0 (Pa, gauge)",
                 );
             }
-            if !r.speed_mps.is_finite() || r.speed_mps < 0.0 {
-                return bad("speed_mps", r.speed_mps, "must be finite and >= 0");
+            if !speed_mps.is_finite() || speed_mps < 0.0 {
+                return bad("speed_mps", speed_mps, "must be finite and >= 0");
             }
-            if !(r.damping_ratio.is_nan() || (0.0..1.0).contains(&r.damping_ratio)) {
-                return bad(
-                    "damping_ratio",
-                    r.damping_ratio,
-                    "must be in [0, 1) or empty",
-                );
+            if !(damping_ratio.is_nan() || (0.0..1.0).contains(&damping_ratio)) {
+                return bad("damping_ratio", damping_ratio, "must be in [0, 1) or empty");
             }
         }
         if !self.freq_rel_sigma.is_empty() {
@@ -275,6 +333,7 @@ impl Measured {
             {
                 return Err(DiagnoseError::BadValue {
                     row: i,
+                    at: row_name(self.rows[i].source.as_ref(), "measured row", i),
                     field: "freq_rel_sigma",
                     value: self.freq_rel_sigma[i],
                     reason: "must be >= 0 and finite, or NaN (unknown)",

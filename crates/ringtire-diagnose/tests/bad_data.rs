@@ -1,16 +1,18 @@
 //! Bad or too little data gives a clear error naming the problem, never a guess.
 
+use ringtire_diagnose::table::{Direction, Family};
 use ringtire_diagnose::{DiagnoseError, DiagnoseOptions, Measured, ModalRow, TireModel, diagnose};
 
-fn row(p: f64, n: usize, family: u8, f: f64) -> ModalRow {
+fn row(p: f64, n: usize, family: Family, f: f64) -> ModalRow {
     ModalRow {
         pressure_pa: p,
         speed_mps: 0.0,
         n,
         family,
-        direction: 0,
+        direction: Direction::Standing,
         freq_hz: f,
         damping_ratio: 0.02,
+        source: None,
     }
 }
 
@@ -18,7 +20,7 @@ fn table_at(p: f64) -> Vec<ModalRow> {
     let t = TireModel::gl073a();
     t.modes(p, 0.0)
         .iter()
-        .filter(|m| m.family != 0 && m.n >= 1)
+        .filter(|m| m.family != Family::Other && m.n >= 1)
         .map(|m| row(p, m.n, m.family, m.freq_hz))
         .collect()
 }
@@ -26,7 +28,7 @@ fn table_at(p: f64) -> Vec<ModalRow> {
 #[test]
 fn one_mode_is_too_little() {
     let e = diagnose(
-        &Measured::from_rows(vec![row(8e5, 2, 1, 64.0)]),
+        &Measured::from_rows(vec![row(8e5, 2, Family::InPhase, 64.0)]),
         &TireModel::gl073a(),
         &DiagnoseOptions::default(),
     )

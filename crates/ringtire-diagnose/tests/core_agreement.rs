@@ -99,7 +99,7 @@ fn assert_same(
     let mut a: Vec<(usize, u8, i8, f64)> = mine
         .modes(pressure, speed)
         .iter()
-        .map(|m| (m.n, m.family, m.direction, m.freq_hz))
+        .map(|m| (m.n, m.family.code(), m.direction.code(), m.freq_hz))
         .collect();
     let mut b = core.to_vec();
     let key = |x: &(usize, u8, i8, f64)| (x.0, x.1, x.2);

@@ -3,18 +3,19 @@
 //! model's standing modes, exactly as the same doublet labelled standing (direction 0, two rows
 //! of one key), and say so; no row may be left without a partner (which made every rms NaN).
 
+use ringtire_diagnose::table::{Direction, Family};
 use ringtire_diagnose::{DiagnoseOptions, Measured, ModalRow, TireModel, diagnose};
 
 /// GL073A's structural modes n = 1..8 at 0.8 MPa, each as a doublet of two rows split by a
 /// deterministic ±0.05 % and perturbed by a ±0.3 % pattern in n; directions `(first, second)`.
-fn doublets(directions: (i8, i8)) -> Measured {
+fn doublets(directions: (Direction, Direction)) -> Measured {
     let p = 8e5;
     let mut rows = Vec::new();
     for m in TireModel::gl073a().modes(p, 0.0) {
-        if m.family == 0 || m.n == 0 {
+        if m.family == Family::Other || m.n == 0 {
             continue;
         }
-        let pattern = 0.003 * (((m.n * 5 + m.family as usize) % 3) as f64 - 1.0);
+        let pattern = 0.003 * (((m.n * 5 + m.family.code() as usize) % 3) as f64 - 1.0);
         for (d, split) in [(directions.0, -5e-4), (directions.1, 5e-4)] {
             rows.push(ModalRow {
                 pressure_pa: p,
@@ -24,6 +25,7 @@ fn doublets(directions: (i8, i8)) -> Measured {
                 direction: d,
                 freq_hz: m.freq_hz * (1.0 + pattern + split),
                 damping_ratio: 0.02,
+                source: None,
             });
         }
     }
@@ -37,8 +39,18 @@ fn travelling_labels_at_rest_are_compared_as_the_standing_doublet() {
         ..Default::default()
     };
     let base = TireModel::gl073a();
-    let standing = diagnose(&doublets((0, 0)), &base, &opts).expect("standing labels");
-    let travelling = diagnose(&doublets((1, -1)), &base, &opts).expect("travelling labels");
+    let standing = diagnose(
+        &doublets((Direction::Standing, Direction::Standing)),
+        &base,
+        &opts,
+    )
+    .expect("standing labels");
+    let travelling = diagnose(
+        &doublets((Direction::Forward, Direction::Backward)),
+        &base,
+        &opts,
+    )
+    .expect("travelling labels");
     // Every row has a partner, so the rms values are numbers.
     assert!(
         travelling

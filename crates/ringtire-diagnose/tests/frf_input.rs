@@ -77,7 +77,11 @@ fn frf_input_is_identified_diagnosed_and_the_extended_frf_fits_better() {
     println!("{info:?}; {} rows", measured.rows.len());
     assert_eq!(info.operating_points, pressures.len());
     assert_eq!(measured.frfs.len(), pressures.len());
-    let structural = measured.rows.iter().filter(|r| r.family != 0).count();
+    let structural = measured
+        .rows
+        .iter()
+        .filter(|r| r.family != ringtire_diagnose::table::Family::Other)
+        .count();
     assert!(
         structural >= 12 * pressures.len(),
         "only {structural} labelled structural modes identified"

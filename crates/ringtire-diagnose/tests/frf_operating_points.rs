@@ -106,8 +106,8 @@ fn shipped_60kmh_example_is_labelled_and_diagnosed() {
             .iter()
             .filter(|t| {
                 t.n == Some(r.n as u32)
-                    && t.family.map(|f| f.code()) == Some(r.family)
-                    && (r.direction == 0 || t.direction.code() == r.direction)
+                    && t.family == Some(r.family)
+                    && (r.direction == ringtire::Direction::Standing || t.direction == r.direction)
             })
             .map(|t| (t.freq_hz / r.freq_hz - 1.0).abs())
             .fold(f64::INFINITY, f64::min);

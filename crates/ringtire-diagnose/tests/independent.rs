@@ -107,7 +107,13 @@ fn identification_scatter(case: &Case, measured: &Measured) -> f64 {
         let nearest = case.modes[pi]
             .1
             .iter()
-            .filter(|m| m.n == r.n && m.kind == ModeKind::Ring { family: r.family })
+            .filter(|m| {
+                m.n == r.n
+                    && m.kind
+                        == ModeKind::Ring {
+                            family: r.family.code(),
+                        }
+            })
             .map(|m| r.freq_hz / m.freq_hz - 1.0)
             .min_by(|a, b| a.abs().total_cmp(&b.abs()));
         if let Some(x) = nearest {
@@ -357,7 +363,7 @@ fn nominal_tyres_parse_and_the_two_formulations_agree() {
             for (n, fam, f) in fd {
                 let c = core
                     .iter()
-                    .find(|m| m.n == n && m.family == fam)
+                    .find(|m| m.n == n && m.family.code() == fam)
                     .unwrap_or_else(|| panic!("{}: no core mode n={n} family {fam}", tire.name));
                 let rel = f / c.freq_hz - 1.0;
                 worst = worst.max(rel.abs());

@@ -10,6 +10,7 @@ mod common;
 use rayon::prelude::*;
 use ringtire_diagnose::diagnose;
 use ringtire_diagnose::synth::{Hidden, SynthOptions, generate_with};
+use ringtire_diagnose::table::Direction;
 
 const SEEDS: std::ops::Range<u64> = 8000..8006;
 /// As in the hidden-effect suite.
@@ -31,12 +32,12 @@ fn hidden_effect_is_named_with_rotating_data() {
             let rolling: Vec<_> = rows.iter().filter(|r| r.speed_mps > 0.0).collect();
             assert!(
                 !rolling.is_empty()
-                    && rolling.iter().any(|r| r.direction == 1)
-                    && rolling.iter().any(|r| r.direction == -1)
+                    && rolling.iter().any(|r| r.direction == Direction::Forward)
+                    && rolling.iter().any(|r| r.direction == Direction::Backward)
                     && rolling
                         .iter()
                         .filter(|r| r.n >= 1)
-                        .all(|r| r.direction != 0),
+                        .all(|r| r.direction != Direction::Standing),
                 "seed {seed}: the rolling rows n >= 1 are not all forward/backward split"
             );
             let r = (|| {

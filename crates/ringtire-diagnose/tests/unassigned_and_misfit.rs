@@ -5,7 +5,7 @@
 use rayon::prelude::*;
 use ringtire_diagnose::stats::roughness_noise;
 use ringtire_diagnose::synth::{Hidden, SynthOptions, generate_with};
-use ringtire_diagnose::table::UnassignedRow;
+use ringtire_diagnose::table::{Direction, Family, UnassignedRow};
 use ringtire_diagnose::{DiagnoseError, DiagnoseOptions, Measured, ModalRow, diagnose};
 
 const CATALOGUE: &[&str] = &[
@@ -107,17 +107,12 @@ fn doublet_members_without_family_name_the_nonuniformity() {
                 });
                 if upper {
                     let k = m.unassigned.len();
-                    m.unassigned.push(UnassignedRow {
-                        pressure_pa: r.pressure_pa,
-                        speed_mps: r.speed_mps,
-                        n: k.is_multiple_of(2).then_some(r.n),
-                        family: None,
-                        direction: r.direction,
-                        freq_hz: r.freq_hz,
-                        damping_ratio: r.damping_ratio,
-                    });
+                    let mut x = UnassignedRow::from(r);
+                    x.n = k.is_multiple_of(2).then_some(r.n as u32);
+                    x.family = None;
+                    m.unassigned.push(x);
                 } else {
-                    m.rows.push(*r);
+                    m.rows.push(r.clone());
                 }
             }
             assert!(m.unassigned.len() >= 8, "seed {seed}: too few doublets");
@@ -171,7 +166,11 @@ fn garbage_is_unexplained_never_none_or_a_cause() {
             match kind {
                 "swapped" => {
                     for r in rows.iter_mut() {
-                        r.family = 3 - r.family;
+                        r.family = match r.family {
+                            Family::InPhase => Family::AntiPhase,
+                            Family::AntiPhase => Family::InPhase,
+                            Family::Other => Family::Other,
+                        };
                     }
                 }
                 "reversed_n" => {
@@ -295,16 +294,17 @@ fn roughness_noise_ignores_a_smooth_trend() {
     let mut rows = Vec::new();
     let mut res = Vec::new();
     for p in [3e5, 4e5, 5e5, 6e5, 7e5, 8e5] {
-        for family in [1u8, 2] {
+        for family in [Family::InPhase, Family::AntiPhase] {
             for n in 1..=8usize {
                 rows.push(ModalRow {
                     pressure_pa: p,
                     speed_mps: 0.0,
                     n,
                     family,
-                    direction: 0,
+                    direction: Direction::Standing,
                     freq_hz: 100.0,
                     damping_ratio: f64::NAN,
+                    source: None,
                 });
                 let x = (n as f64 - 4.5) / 3.5;
                 res.push(0.02 * x * x + 0.01 * p / 8e5 + sigma * standard_normal(&mut rng));

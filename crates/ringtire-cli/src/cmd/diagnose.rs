@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use ringtire::modal_table::{Direction, Family, Limits, ModalTable, TableFile};
+use ringtire::modal_table::{Direction, Limits, ModalTable, TableFile};
 use ringtire::{Frame, TireParams};
 use ringtire_diagnose::frf::measured_from_frfs;
 use ringtire_diagnose::{DiagnoseOptions, Measured, TireModel, diagnose};
@@ -85,8 +85,8 @@ const FRF_DEFAULT_NOISE: f64 = 0.002;
 
 /// The measured data as read, before any check.
 enum Input {
-    /// A modal-table CSV: its text and the parsed table with its markers.
-    Table { text: String, file: TableFile },
+    /// A modal-table CSV: the parsed table with its markers and row lines.
+    Table { file: TableFile },
     /// FRFs identified into a modal table, with the table's relative frequency noise.
     Frfs { measured: Measured, noise: f64 },
 }
@@ -101,7 +101,7 @@ fn read_input(path: &Path, notes: &mut Vec<String>) -> Result<Input> {
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let name = path.display().to_string();
     match TableFile::from_csv_str(&text, &name) {
-        Ok(file) => Ok(Input::Table { text, file }),
+        Ok(file) => Ok(Input::Table { file }),
         Err(table_err) => from_frfs(&[path.to_path_buf()], notes)
             .map(|(measured, noise)| Input::Frfs { measured, noise })
             .map_err(|frf_err| {
@@ -121,33 +121,8 @@ fn check_identified(
     limits: &Limits,
     notes: &mut Vec<String>,
 ) -> Result<()> {
-    let row = |pressure_pa, speed_mps, n: Option<usize>, family, direction, freq_hz, z: f64| {
-        ringtire::ModalRow {
-            pressure_pa,
-            speed_mps,
-            n: n.map(|n| n as u32),
-            family,
-            direction,
-            freq_hz,
-            damping_ratio: z.is_finite().then_some(z),
-        }
-    };
-    let table = ModalTable {
-        rows: m
-            .rows
-            .iter()
-            .map(|r| {
-                let (p, v, n, f, d) = (r.pressure_pa, r.speed_mps, r.n, r.family, r.direction);
-                let (f, d) = (Family::from_code(f), Direction::from_sign(d));
-                row(p, v, Some(n), f, d, r.freq_hz, r.damping_ratio)
-            })
-            .chain(m.unassigned.iter().map(|r| {
-                let (p, v, n, f, d) = (r.pressure_pa, r.speed_mps, r.n, r.family, r.direction);
-                let (f, d) = (f.and_then(Family::from_code), Direction::from_sign(d));
-                row(p, v, n, f, d, r.freq_hz, r.damping_ratio)
-            }))
-            .collect(),
-    };
+    // Labelled rows, then the unassigned ones: the order the message describes.
+    let table = m.to_table();
     let source = || {
         format!(
             "{}: the modal table identified from the FRFs (labelled rows sorted by pressure, speed, frequency, then the unlabelled)",
@@ -202,7 +177,6 @@ pub fn rotating_to_fixed(t: &TableFile, p: &TireParams) -> Result<ModalTable> {
 /// frequencies are in the rotating frame at speed, converted to the fixed frame (said in
 /// `notes`).
 fn table_measured(
-    text: &str,
     file: &TableFile,
     frame: Frame,
     params: &TireParams,
@@ -217,9 +191,14 @@ fn table_measured(
             "{}: rotating-frame frequencies converted to the fixed frame (f ± n·Ω/2π, Ω = speed / R) for the diagnosis",
             file.file
         ));
-        return Ok(Measured::from_csv_str(&fixed.to_csv_string(), &file.file)?);
+        // The converted rows keep the lines of the file they were read from.
+        let fixed = TableFile {
+            table: fixed,
+            ..file.clone()
+        };
+        return Ok(Measured::from_table_file(&fixed)?);
     }
-    Ok(Measured::from_csv_str(text, &file.file)?)
+    Ok(Measured::from_table_file(file)?)
 }
 
 pub fn run(a: &DiagnoseArgs) -> Result<()> {
@@ -227,7 +206,7 @@ pub fn run(a: &DiagnoseArgs) -> Result<()> {
     let mut notes = Vec::new();
     let input = read_input(&a.data, &mut notes)?;
     let table = match &input {
-        Input::Table { file, .. } => Some(file),
+        Input::Table { file } => Some(file),
         Input::Frfs { .. } => None,
     };
     let frame = match table {
@@ -245,8 +224,8 @@ pub fn run(a: &DiagnoseArgs) -> Result<()> {
         ..Limits::default()
     };
     let (measured, from_frf) = match input {
-        Input::Table { text, file } => (
-            table_measured(&text, &file, frame, &params, &limits, &mut notes)?,
+        Input::Table { file } => (
+            table_measured(&file, frame, &params, &limits, &mut notes)?,
             None,
         ),
         Input::Frfs { measured, noise } => {

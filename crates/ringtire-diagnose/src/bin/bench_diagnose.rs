@@ -6,6 +6,7 @@
 use std::time::Instant;
 
 use ringtire_diagnose::synth::{Hidden, generate};
+use ringtire_diagnose::table::{Direction, Family};
 use ringtire_diagnose::{DiagnoseOptions, Measured, ModalRow, diagnose};
 
 /// The table of `case`'s truth at `pressures` for n = 1..=`n_max`, both families, with a
@@ -16,17 +17,20 @@ fn table(case: &ringtire_diagnose::synth::SynthCase, pressures: &[f64], n_max: u
     let mut rows: Vec<ModalRow> = Vec::new();
     for &p in pressures {
         for m in truth.modes(p, 0.0) {
-            if m.family != 0 && m.n >= 1 && m.n <= n_max {
+            if m.family != Family::Other && m.n >= 1 && m.n <= n_max {
                 rows.push(ModalRow {
                     pressure_pa: p,
                     speed_mps: 0.0,
                     n: m.n,
                     family: m.family,
-                    direction: 0,
+                    direction: Direction::Standing,
                     freq_hz: m.freq_hz
                         * (1.0
-                            + 0.004 * (((m.n * 7 + m.family as usize * 3) % 5) as f64 - 2.0) / 2.0),
+                            + 0.004
+                                * (((m.n * 7 + m.family.code() as usize * 3) % 5) as f64 - 2.0)
+                                / 2.0),
                     damping_ratio: 0.02,
+                    source: None,
                 });
             }
         }

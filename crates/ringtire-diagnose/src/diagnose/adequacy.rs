@@ -10,7 +10,7 @@ use super::selection::State;
 use crate::fitting::{FitOut, Problem};
 use crate::report::{ExtraModes, Finding, Gof, OutlierRow};
 use crate::stats;
-use crate::table::ModalRow;
+use crate::table::{Family, ModalRow};
 
 /// Goodness of fit, trends and extra modes of the baseline and of the final model.
 pub(super) struct Adequacy {
@@ -203,7 +203,7 @@ fn trend_test(rows: &[ModalRow], res: &[f64], noise: &NoiseChoice, alpha: f64) -
     let (pm, psd) = mean_sd(&ps);
     let several_p = distinct_pressures(rows).len() >= 2;
     let mut cols: Vec<Vec<f64>> = Vec::new();
-    for fam in [1u8, 2] {
+    for fam in [Family::InPhase, Family::AntiPhase] {
         let idx: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].family == fam).collect();
         if idx.len() < 6 {
             continue;

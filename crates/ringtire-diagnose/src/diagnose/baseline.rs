@@ -9,7 +9,7 @@ use crate::fitting::{FitOut, FreeParam, Problem, fit};
 use crate::model::{ModelKind, TireModel};
 use crate::report::OutlierRow;
 use crate::stats;
-use crate::table::{Measured, ModalRow};
+use crate::table::{Measured, ModalRow, row_name};
 
 /// Eq. 47 coefficient bounds: at most ±90 % change of the spring over 0.5 MPa.
 pub(crate) fn law_params(base: &TireModel, which: &[&str]) -> Vec<FreeParam> {
@@ -154,15 +154,16 @@ pub(super) fn fit_baseline(
         .iter()
         .map(|o| OutlierRow {
             measured_row: rows.struct_index[o.local],
-            row: rows.structural[o.local],
+            row: rows.structural[o.local].clone(),
             rel_error: o.rel_error,
             robust_z: o.robust_z,
         })
         .collect();
     for o in &outlier_rows {
         warnings.push(format!(
-            "measured row {} (p = {} Pa, n = {}, family {}, {} Hz) left out as an outlier: baseline residual {:+.3e}, robust z = {:.1}",
-            o.measured_row, o.row.pressure_pa, o.row.n, o.row.family, o.row.freq_hz, o.rel_error, o.robust_z
+            "{} (p = {} Pa, n = {}, family {}, {} Hz) left out as an outlier: baseline residual {:+.3e}, robust z = {:.1}",
+            row_name(o.row.source.as_ref(), "measured row", o.measured_row),
+            o.row.pressure_pa, o.row.n, o.row.family, o.row.freq_hz, o.rel_error, o.robust_z
         ));
     }
     let left: Vec<usize> = outlier_rows.iter().map(|o| o.measured_row).collect();

@@ -4,7 +4,7 @@
 use crate::causes::DataSummary;
 use crate::error::DiagnoseError;
 use crate::model::TireModel;
-use crate::table::{Measured, ModalRow, UnassignedRow, same};
+use crate::table::{Direction, Family, Measured, ModalRow, UnassignedRow, same};
 
 /// The rows of one diagnosis.
 #[derive(Clone)]
@@ -21,25 +21,17 @@ pub(super) struct Rows {
 impl Rows {
     pub fn split(measured: &Measured) -> Rows {
         let struct_index: Vec<usize> = (0..measured.rows.len())
-            .filter(|&i| measured.rows[i].family != 0)
+            .filter(|&i| measured.rows[i].family != Family::Other)
             .collect();
         let extras: Vec<UnassignedRow> = measured
             .rows
             .iter()
-            .filter(|r| r.family == 0)
-            .map(|r| UnassignedRow {
-                pressure_pa: r.pressure_pa,
-                speed_mps: r.speed_mps,
-                n: Some(r.n),
-                family: Some(0),
-                direction: r.direction,
-                freq_hz: r.freq_hz,
-                damping_ratio: r.damping_ratio,
-            })
-            .chain(measured.unassigned.iter().copied())
+            .filter(|r| r.family == Family::Other)
+            .map(UnassignedRow::from)
+            .chain(measured.unassigned.iter().cloned())
             .map(|mut x| {
                 if x.speed_mps == 0.0 {
-                    x.direction = 0;
+                    x.direction = Direction::Standing;
                 }
                 x
             })
@@ -61,7 +53,7 @@ impl Rows {
     ) -> Rows {
         let structural: Vec<ModalRow> = struct_index
             .iter()
-            .map(|&i| standing(measured.rows[i]))
+            .map(|&i| standing(measured.rows[i].clone()))
             .collect();
         let data = summarize(&structural, &extras);
         Rows {
@@ -79,7 +71,7 @@ impl Rows {
         base.harmonics = self
             .data
             .max_n
-            .max(self.extras.iter().filter_map(|x| x.n).max().unwrap_or(0))
+            .max(self.extras.iter().filter_map(|x| x.n()).max().unwrap_or(0))
             .max(1);
         base
     }
@@ -117,11 +109,11 @@ fn summarize(rows: &[ModalRow], extras: &[UnassignedRow]) -> DataSummary {
     // An extra that is not labelled family 0 and lies next to a labelled row of its order may
     // be the other member of a split pair.
     let doublet_extra = extras.iter().any(|x| {
-        x.family != Some(0)
+        x.family != Some(Family::Other)
             && rows.iter().any(|r| {
                 same(r.pressure_pa, x.pressure_pa)
                     && same(r.speed_mps, x.speed_mps)
-                    && x.n.is_none_or(|n| n == r.n)
+                    && x.n().is_none_or(|n| n == r.n)
                     && x.family.is_none_or(|f| f == r.family)
                     && ((r.freq_hz - x.freq_hz) / x.freq_hz).abs() < crate::fitting::EXTRA_WINDOW
             })
@@ -131,7 +123,8 @@ fn summarize(rows: &[ModalRow], extras: &[UnassignedRow]) -> DataSummary {
         rows: rows.len(),
         has_doublets: has_doublets || doublet_extra,
         // An extra at n = 0 (or of unknown n) may be the wheel's torsion mode.
-        has_n0: rows.iter().any(|r| r.n == 0) || extras.iter().any(|x| x.n.is_none_or(|n| n == 0)),
+        has_n0: rows.iter().any(|r| r.n == 0)
+            || extras.iter().any(|x| x.n().is_none_or(|n| n == 0)),
         has_n1: rows.iter().any(|r| r.n == 1),
         max_n: rows.iter().map(|r| r.n).max().unwrap_or(0),
     }
@@ -151,14 +144,14 @@ pub(super) fn travelling_at_rest(measured: &Measured) -> usize {
                 .iter()
                 .map(|x| (x.speed_mps, x.direction)),
         )
-        .filter(|&(v, d)| v == 0.0 && d != 0)
+        .filter(|&(v, d)| v == 0.0 && d != Direction::Standing)
         .count()
 }
 
 /// `r` with direction 0 at speed 0 (see [`travelling_at_rest`]).
 fn standing(mut r: ModalRow) -> ModalRow {
     if r.speed_mps == 0.0 {
-        r.direction = 0;
+        r.direction = Direction::Standing;
     }
     r
 }

@@ -4,7 +4,7 @@ use super::data::distinct_pressures;
 use crate::causes::DataSummary;
 use crate::error::DiagnoseError;
 use crate::fitting::{FitOut, Problem};
-use crate::table::{ModalRow, UnassignedRow, same};
+use crate::table::{Direction, Family, ModalRow, UnassignedRow, same};
 
 /// Held-out folds. With ≥ 3 pressures two schemes are pooled: leave-one-pressure-out over the
 /// interior pressures (judges prediction at an unmeasured pressure) and the interleaved split of modes (judges interpolation over n
@@ -67,7 +67,7 @@ fn mode_folds(rows: &[ModalRow], extras: &[UnassignedRow], k_modes: usize) -> Ve
     // and every operating point, and no mode key or pressure is held out entirely; rows of one
     // doublet stay together. Extras: (their index + rank of the operating point) mod k.
     let k = k_modes.max(2);
-    let mut keys: Vec<(u8, usize, i8)> =
+    let mut keys: Vec<(Family, usize, Direction)> =
         rows.iter().map(|r| (r.family, r.n, r.direction)).collect();
     keys.sort();
     keys.dedup();
@@ -142,11 +142,11 @@ pub(super) fn make_folds(
             Problem::with_extras(
                 (0..ns)
                     .filter(|i| t.binary_search(i).is_err())
-                    .map(|i| rows[i])
+                    .map(|i| rows[i].clone())
                     .collect(),
                 (0..extras.len())
                     .filter(|e| t.binary_search(&(ns + e)).is_err())
-                    .map(|e| extras[e])
+                    .map(|e| extras[e].clone())
                     .collect(),
             )
         })

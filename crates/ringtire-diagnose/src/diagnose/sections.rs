@@ -24,7 +24,7 @@ pub(super) fn extra_section(
         .map(|(x, (b, e))| ExtraComparison {
             pressure_pa: x.pressure_pa,
             speed_mps: x.speed_mps,
-            n: x.n,
+            n: x.n(),
             family: x.family,
             direction: x.direction,
             freq_measured_hz: x.freq_hz,
@@ -105,21 +105,15 @@ pub(super) fn baseline_section(model: &TireModel, st: &State, full: &Problem) ->
         .iter()
         .zip(&full.rows)
         .filter(|(m, _)| m.rel_error.is_none())
-        .map(|(_, r)| *r)
+        .map(|(_, r)| r.clone())
         .collect();
     // Labelled family-0 extras (wheel, cavity) without a partner (the unassigned ones are in
     // the report's `extra_modes`).
     for (x, f) in full.extras.iter().zip(&extra_f) {
-        if let (None, Some(n), Some(family)) = (f, x.n, x.family) {
-            unmatched.push(ModalRow {
-                pressure_pa: x.pressure_pa,
-                speed_mps: x.speed_mps,
-                n,
-                family,
-                direction: x.direction,
-                freq_hz: x.freq_hz,
-                damping_ratio: x.damping_ratio,
-            });
+        if f.is_none()
+            && let Some(row) = ModalRow::from_core(&x.row, x.source.clone())
+        {
+            unmatched.push(row);
         }
     }
     let mut orphan = Vec::new();
@@ -143,6 +137,7 @@ pub(super) fn baseline_section(model: &TireModel, st: &State, full: &Problem) ->
                     direction: m.direction,
                     freq_hz: m.freq_hz,
                     damping_ratio: f64::NAN,
+                    source: None,
                 });
             }
         }

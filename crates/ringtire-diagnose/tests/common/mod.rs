@@ -25,8 +25,8 @@ pub fn prediction_error_vs_truth(case: &SynthCase, report: &Report) -> f64 {
         .measured
         .rows
         .iter()
-        .copied()
-        .filter(|r| r.family != 0)
+        .filter(|r| r.family != ringtire_diagnose::table::Family::Other)
+        .cloned()
         .collect();
     let prob = Problem::new(rows);
     let truth = prob.rel_errors(&case.truth);
