@@ -564,3 +564,118 @@ fn fit_pass(
         evaluations: evals + res.evaluations,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::table::CoreRow;
+
+    fn pred(direction: Direction, freq_hz: f64) -> PredMode {
+        PredMode {
+            n: 3,
+            family: Family::InPhase,
+            direction,
+            freq_hz,
+            structural_fraction: 1.0,
+        }
+    }
+
+    fn row(direction: Direction, freq_hz: f64) -> ModalRow {
+        ModalRow {
+            pressure_pa: 8e5,
+            speed_mps: 10.0,
+            n: 3,
+            family: Family::InPhase,
+            direction,
+            freq_hz,
+            damping_ratio: f64::NAN,
+            source: None,
+        }
+    }
+
+    fn extra(direction: Direction, freq_hz: f64) -> UnassignedRow {
+        UnassignedRow {
+            row: CoreRow {
+                pressure_pa: 8e5,
+                speed_mps: 10.0,
+                n: Some(3),
+                family: None,
+                direction,
+                freq_hz,
+                damping_ratio: None,
+            },
+            source: None,
+        }
+    }
+
+    /// The rule itself: same direction exact, standing row and travelling mode unresolved, a
+    /// travelling row never takes another direction.
+    #[test]
+    fn direction_match_table() {
+        use Direction::*;
+        for d in Direction::ALL {
+            assert_eq!(direction_match(d, d), Some(DirectionMatch::Exact));
+        }
+        assert_eq!(
+            direction_match(Standing, Forward),
+            Some(DirectionMatch::Unresolved)
+        );
+        assert_eq!(
+            direction_match(Standing, Backward),
+            Some(DirectionMatch::Unresolved)
+        );
+        for (m, p) in [
+            (Forward, Standing),
+            (Forward, Backward),
+            (Backward, Standing),
+            (Backward, Forward),
+        ] {
+            assert_eq!(direction_match(m, p), None, "{m:?} {p:?}");
+        }
+    }
+
+    /// A labelled standing row takes the standing mode of its key when there is one, and only
+    /// otherwise the travelling pair (a single row facing two modes: their mean, exact sums of
+    /// binary fractions).
+    #[test]
+    fn labelled_rows_fall_back_only_without_a_standing_mode() {
+        let travelling = vec![
+            pred(Direction::Backward, 95.0),
+            pred(Direction::Forward, 110.0),
+        ];
+        let mut with_standing = travelling.clone();
+        with_standing.push(pred(Direction::Standing, 100.0));
+        let p = Problem::new(vec![row(Direction::Standing, 99.0)]);
+        assert_eq!(p.partners(&[with_standing]), vec![Some(100.0)]);
+        assert_eq!(p.partners(&[travelling.clone()]), vec![Some(102.5)]);
+        // A forward row never takes the standing or the backward mode.
+        let only_other = vec![
+            pred(Direction::Standing, 100.0),
+            pred(Direction::Backward, 95.0),
+        ];
+        let p = Problem::new(vec![row(Direction::Forward, 99.0)]);
+        assert_eq!(p.partners(&[only_other]), vec![None]);
+    }
+
+    /// An extra labelled standing may take a travelling mode even where a standing mode of its
+    /// order exists (here claimed by a labelled row); a forward extra may not take a standing one.
+    #[test]
+    fn extras_take_either_match() {
+        let preds = vec![
+            pred(Direction::Standing, 100.0),
+            pred(Direction::Forward, 103.0),
+        ];
+        let p = Problem::with_extras(
+            vec![row(Direction::Standing, 100.0)],
+            vec![extra(Direction::Standing, 104.0)],
+        );
+        assert_eq!(p.partners(std::slice::from_ref(&preds)), vec![Some(100.0)]);
+        assert_eq!(
+            p.extra_partners(std::slice::from_ref(&preds)),
+            vec![Some(103.0)]
+        );
+        let p = Problem::with_extras(Vec::new(), vec![extra(Direction::Forward, 101.0)]);
+        let standing_only = vec![pred(Direction::Standing, 100.0)];
+        assert_eq!(p.extra_partners(&[standing_only]), vec![None]);
+    }
+}
