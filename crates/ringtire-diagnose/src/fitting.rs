@@ -647,7 +647,7 @@ mod tests {
         with_standing.push(pred(Direction::Standing, 100.0));
         let p = Problem::new(vec![row(Direction::Standing, 99.0)]);
         assert_eq!(p.partners(&[with_standing]), vec![Some(100.0)]);
-        assert_eq!(p.partners(&[travelling.clone()]), vec![Some(102.5)]);
+        assert_eq!(p.partners(&[travelling]), vec![Some(102.5)]);
         // A forward row never takes the standing or the backward mode.
         let only_other = vec![
             pred(Direction::Standing, 100.0),
