@@ -3,15 +3,15 @@
 //! labels) into a modal table; the diagnosis names the cause, and the extended model's point FRF
 //! is closer to the measured one than the baseline's (report.json `frf`).
 
-use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
-use ringtire::params::{DampingModel, OperatingPoint};
+mod frf_sets;
+
+use frf_sets::synthetic_frf_sets;
+use ringtire::params::DampingModel;
 use ringtire_diagnose::frf::measured_from_frfs;
 use ringtire_diagnose::synth::{Hidden, generate};
 use ringtire_diagnose::{DiagnoseOptions, diagnose};
 use ringtire_ident::ema::{EmaOptions, Estimator};
-use ringtire_ident::frf::{Direction, Point, Quantity, Ring};
 use ringtire_ident::lsce::LsceOptions;
-use ringtire_ident::synth::{add_noise, ring_points, synthesize};
 
 /// Modal damping of the synthetic FRFs (a hammer-test value).
 const ZETA: f64 = 0.02;
@@ -31,39 +31,7 @@ fn frf_input_is_identified_diagnosed_and_the_extended_frf_fits_better() {
     let mut pressures: Vec<f64> = case.measured.rows.iter().map(|r| r.pressure_pa).collect();
     pressures.sort_by(f64::total_cmp);
     pressures.dedup();
-    // 0-400 Hz covers n = 1..8 of both families of both tyres; 16 belt + 16 sidewall radial
-    // sensors resolve n ≤ 7 unaliased (the labeller's wave-number fit), drive point at 0°.
-    let freq: Vec<f64> = (0..=2048).map(|k| k as f64 * 400.0 / 2048.0).collect();
-    let mut resp = ring_points(Ring::Belt, Direction::Radial, 16, 0.0);
-    resp.extend(ring_points(Ring::Sidewall, Direction::Radial, 16, 0.0));
-    let opts = ModelOptions {
-        harmonics: 8,
-        frame: Frame::Fixed,
-        wheel: WheelBc::Fixed,
-        inextensible: true,
-    };
-    let sets: Vec<_> = pressures
-        .iter()
-        .enumerate()
-        .map(|(i, &p)| {
-            let op = OperatingPoint {
-                pressure_pa: p,
-                speed_mps: 0.0,
-            };
-            let mut s = synthesize(
-                &params,
-                &op,
-                &opts,
-                &freq,
-                &resp,
-                &[Point::belt_radial(0.0)],
-                Quantity::Accelerance,
-            )
-            .unwrap();
-            add_noise(&mut s, FRF_NOISE, 100 + i as u64);
-            s
-        })
-        .collect();
+    let sets = synthetic_frf_sets(&params, &pressures, FRF_NOISE, 100);
     let ema = EmaOptions {
         estimator: Estimator::Lsce,
         poles: LsceOptions {

@@ -2,14 +2,15 @@
 //! pressures give the same modal table and the same diagnosis report; the shipped 60 km/h
 //! example (belt-radial sensors only, rotating) is labelled well enough to diagnose.
 
-use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
-use ringtire::params::{DampingModel, OperatingPoint, TireParams};
+mod frf_sets;
+
+use frf_sets::synthetic_frf_sets;
+use ringtire::params::{DampingModel, TireParams};
 use ringtire_diagnose::frf::measured_from_frfs;
 use ringtire_diagnose::{DiagnoseOptions, TireModel, diagnose};
 use ringtire_ident::ema::EmaOptions;
-use ringtire_ident::frf::{Direction, FrfSet, Point, Quantity, Ring};
+use ringtire_ident::frf::FrfSet;
 use ringtire_ident::io::{parse_uff, write_uff_ascii};
-use ringtire_ident::synth::{add_noise, ring_points, synthesize};
 
 fn ema_options() -> EmaOptions {
     let mut o = EmaOptions::default();
@@ -22,37 +23,7 @@ fn one_multi_pressure_uff_equals_a_directory_of_per_pressure_files() {
     let mut params = TireParams::gl073a();
     params.damping.model = DampingModel::Modal;
     params.damping.zeta = 0.02;
-    let opts = ModelOptions {
-        harmonics: 8,
-        frame: Frame::Fixed,
-        wheel: WheelBc::Fixed,
-        inextensible: true,
-    };
-    let freq: Vec<f64> = (0..=2048).map(|k| k as f64 * 400.0 / 2048.0).collect();
-    let mut resp = ring_points(Ring::Belt, Direction::Radial, 16, 0.0);
-    resp.extend(ring_points(Ring::Sidewall, Direction::Radial, 16, 0.0));
-    let per_pressure: Vec<FrfSet> = [6e5, 8e5, 1e6]
-        .iter()
-        .enumerate()
-        .map(|(i, &p)| {
-            let op = OperatingPoint {
-                pressure_pa: p,
-                speed_mps: 0.0,
-            };
-            let mut s = synthesize(
-                &params,
-                &op,
-                &opts,
-                &freq,
-                &resp,
-                &[Point::belt_radial(0.0)],
-                Quantity::Accelerance,
-            )
-            .unwrap();
-            add_noise(&mut s, 0.005, 40 + i as u64);
-            s
-        })
-        .collect();
+    let per_pressure = synthetic_frf_sets(&params, &[6e5, 8e5, 1e6], 0.005, 40);
     // Through the UFF writer and reader, as files on disk would go: one text per pressure,
     // and one text with every channel of every pressure (its ID lines carry the pressure).
     let files: Vec<FrfSet> = per_pressure
