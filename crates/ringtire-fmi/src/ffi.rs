@@ -203,6 +203,58 @@ unsafe fn guarded(
     }
 }
 
+/// [`guarded`] for an array getter `(vr, nvr, value)`: NULL `vr` or `value` with `nvr > 0` is an
+/// error naming the argument, then `body` with both as slices.
+unsafe fn get_array<T>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    body: impl FnOnce(&mut Component, &[fmi2ValueReference], &mut [T]) -> CallResult,
+) -> fmi2Status {
+    unsafe {
+        guarded(c, Call::Get, |comp| {
+            let vr = slice(vr, nvr).ok_or_else(|| null_arg("vr"))?;
+            let out = slice_mut(value, nvr).ok_or_else(|| null_arg("value"))?;
+            body(comp, vr, out)
+        })
+    }
+}
+
+/// [`guarded`] for an array setter `(vr, nvr, value)`, as [`get_array`].
+unsafe fn set_array<T>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    body: impl FnOnce(&mut Component, &[fmi2ValueReference], &[T]) -> CallResult,
+) -> fmi2Status {
+    unsafe {
+        guarded(c, Call::Set, |comp| {
+            let vr = slice(vr, nvr).ok_or_else(|| null_arg("vr"))?;
+            let v = slice(value, nvr).ok_or_else(|| null_arg("value"))?;
+            body(comp, vr, v)
+        })
+    }
+}
+
+/// [`guarded`] for a status getter `(s, value)`: NULL `value` is an error, then `body` with it.
+unsafe fn get_status<T>(
+    c: fmi2Component,
+    value: *mut T,
+    body: impl FnOnce(&mut Component, &mut T) -> CallResult,
+) -> fmi2Status {
+    unsafe {
+        guarded(c, Call::GetStatus, |comp| {
+            if value.is_null() {
+                return Err(null_arg("value"));
+            }
+            // SAFETY: non-null; the FMI caller passes a writable fmi2 value.
+            body(comp, &mut *value)
+        })
+    }
+}
+
 // ---------------------------------------------------------------- inquiry
 
 #[unsafe(no_mangle)]
@@ -386,9 +438,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::Get, |comp| {
-            let vr = slice(vr, nvr).ok_or_else(|| null_arg("vr"))?;
-            let out = slice_mut(value, nvr).ok_or_else(|| null_arg("value"))?;
+        get_array(c, vr, nvr, value, |comp, vr, out| {
             comp.inst.get_real(vr, out)
         })
     }
@@ -402,9 +452,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::Get, |comp| {
-            let vr = slice(vr, nvr).ok_or_else(|| null_arg("vr"))?;
-            let out = slice_mut(value, nvr).ok_or_else(|| null_arg("value"))?;
+        get_array(c, vr, nvr, value, |comp, vr, out| {
             comp.inst.get_integer(vr, out)
         })
     }
@@ -418,9 +466,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::Get, |comp| {
-            let vr = slice(vr, nvr).ok_or_else(|| null_arg("vr"))?;
-            let out = slice_mut(value, nvr).ok_or_else(|| null_arg("value"))?;
+        get_array(c, vr, nvr, value, |comp, vr, out| {
             comp.bool_scratch.clear();
             comp.bool_scratch.resize(nvr, false);
             comp.inst.get_boolean(vr, &mut comp.bool_scratch)?;
@@ -440,9 +486,7 @@ pub unsafe extern "C" fn fmi2GetString(
     value: *mut fmi2String,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::Get, |comp| {
-            let vr = slice(vr, nvr).ok_or_else(|| null_arg("vr"))?;
-            let out = slice_mut(value, nvr).ok_or_else(|| null_arg("value"))?;
+        get_array(c, vr, nvr, value, |comp, vr, out| {
             comp.inst.get_string(vr, &mut comp.string_scratch)?;
             comp.strings = comp.string_scratch.iter().map(|s| to_cstring(s)).collect();
             for (o, s) in out.iter_mut().zip(comp.strings.iter()) {
@@ -460,13 +504,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    unsafe {
-        guarded(c, Call::Set, |comp| {
-            let vr = slice(vr, nvr).ok_or_else(|| null_arg("vr"))?;
-            let v = slice(value, nvr).ok_or_else(|| null_arg("value"))?;
-            comp.inst.set_real(vr, v)
-        })
-    }
+    unsafe { set_array(c, vr, nvr, value, |comp, vr, v| comp.inst.set_real(vr, v)) }
 }
 
 #[unsafe(no_mangle)]
@@ -477,9 +515,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::Set, |comp| {
-            let vr = slice(vr, nvr).ok_or_else(|| null_arg("vr"))?;
-            let v = slice(value, nvr).ok_or_else(|| null_arg("value"))?;
+        set_array(c, vr, nvr, value, |comp, vr, v| {
             comp.inst.set_integer(vr, v)
         })
     }
@@ -493,9 +529,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::Set, |comp| {
-            let vr = slice(vr, nvr).ok_or_else(|| null_arg("vr"))?;
-            let v = slice(value, nvr).ok_or_else(|| null_arg("value"))?;
+        set_array(c, vr, nvr, value, |comp, vr, v| {
             comp.bool_scratch.clear();
             comp.bool_scratch.extend(v.iter().map(|b| *b != fmi2False));
             let b = std::mem::take(&mut comp.bool_scratch);
@@ -514,9 +548,7 @@ pub unsafe extern "C" fn fmi2SetString(
     value: *const fmi2String,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::Set, |comp| {
-            let vr = slice(vr, nvr).ok_or_else(|| null_arg("vr"))?;
-            let v = slice(value, nvr).ok_or_else(|| null_arg("value"))?;
+        set_array(c, vr, nvr, value, |comp, vr, v| {
             let mut s = Vec::with_capacity(nvr);
             for &p in v {
                 s.push(cstr(p).ok_or_else(|| null_arg("value[i] (or not UTF-8)"))?);
@@ -768,14 +800,9 @@ pub unsafe extern "C" fn fmi2GetStatus(
     value: *mut fmi2Status,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::GetStatus, |_| {
-            if value.is_null() {
-                return Err(null_arg("value"));
-            }
-            match s {
-                fmi2DoStepStatus => Err(no_status(s, "fmi2GetStatus")),
-                _ => Err(bad_kind(s, "fmi2GetStatus (only fmi2DoStepStatus)")),
-            }
+        get_status(c, value, |_, _| match s {
+            fmi2DoStepStatus => Err(no_status(s, "fmi2GetStatus")),
+            _ => Err(bad_kind(s, "fmi2GetStatus (only fmi2DoStepStatus)")),
         })
     }
 }
@@ -787,20 +814,15 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::GetStatus, |comp| {
-            if value.is_null() {
-                return Err(null_arg("value"));
+        get_status(c, value, |comp, value| match s {
+            fmi2LastSuccessfulTime => {
+                *value = comp.inst.last_successful_time();
+                Ok(())
             }
-            match s {
-                fmi2LastSuccessfulTime => {
-                    *value = comp.inst.last_successful_time();
-                    Ok(())
-                }
-                _ => Err(bad_kind(
-                    s,
-                    "fmi2GetRealStatus (only fmi2LastSuccessfulTime)",
-                )),
-            }
+            _ => Err(bad_kind(
+                s,
+                "fmi2GetRealStatus (only fmi2LastSuccessfulTime)",
+            )),
         })
     }
 }
@@ -812,10 +834,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::GetStatus, |_| {
-            if value.is_null() {
-                return Err(null_arg("value"));
-            }
+        get_status(c, value, |_, _| {
             // FMI 2.0 defines no integer status kind.
             Err(bad_kind(s, "fmi2GetIntegerStatus (FMI 2.0 defines none)"))
         })
@@ -829,21 +848,16 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::GetStatus, |comp| {
-            if value.is_null() {
-                return Err(null_arg("value"));
+        get_status(c, value, |comp, value| match s {
+            fmi2Terminated => {
+                *value = if comp.inst.wants_terminate() {
+                    fmi2True
+                } else {
+                    fmi2False
+                };
+                Ok(())
             }
-            match s {
-                fmi2Terminated => {
-                    *value = if comp.inst.wants_terminate() {
-                        fmi2True
-                    } else {
-                        fmi2False
-                    };
-                    Ok(())
-                }
-                _ => Err(bad_kind(s, "fmi2GetBooleanStatus (only fmi2Terminated)")),
-            }
+            _ => Err(bad_kind(s, "fmi2GetBooleanStatus (only fmi2Terminated)")),
         })
     }
 }
@@ -855,14 +869,9 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     value: *mut fmi2String,
 ) -> fmi2Status {
     unsafe {
-        guarded(c, Call::GetStatus, |_| {
-            if value.is_null() {
-                return Err(null_arg("value"));
-            }
-            match s {
-                fmi2PendingStatus => Err(no_status(s, "fmi2GetStringStatus")),
-                _ => Err(bad_kind(s, "fmi2GetStringStatus (only fmi2PendingStatus)")),
-            }
+        get_status(c, value, |_, _| match s {
+            fmi2PendingStatus => Err(no_status(s, "fmi2GetStringStatus")),
+            _ => Err(bad_kind(s, "fmi2GetStringStatus (only fmi2PendingStatus)")),
         })
     }
 }
