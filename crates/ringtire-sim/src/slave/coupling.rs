@@ -175,6 +175,21 @@ impl TireSlave {
         }
     }
 
+    /// The hub at the end of the step from `t_s` by `h_s` along `path`: the recorded hub motion,
+    /// the motion-in rows when the hub moved, the time and the hub outputs (the outputs, a
+    /// restore and the deferred accelerations see it).
+    pub(super) fn hub_at_step_end(&mut self, path: &HubPath, t_s: f64, h_s: f64) {
+        let (wx, wz, vz) = path.at(h_s);
+        self.hub_x_rel_m = wx;
+        self.hub_z_now_m = wz;
+        self.hub_vz_now_mps = vz;
+        if path.moving() {
+            self.set_hub_rows((wx, wz, vz));
+        }
+        self.time = t_s + h_s;
+        self.update_hub_outputs();
+    }
+
     /// Add `w` × the current modal coordinates of blocks n = 0, 1 to the sums.
     #[inline(always)]
     pub(super) fn add_hub_z(&self, acc: &mut HubMean, w: f64) {

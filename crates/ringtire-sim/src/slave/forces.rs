@@ -22,8 +22,6 @@ impl TireSlave {
     /// need the loads of the state's step).
     pub(super) fn const_forces_at_wx(&mut self) {
         let i = self.inputs;
-        let motion_in = self.cfg.coupling == HubCoupling::MotionIn;
-        let hub = self.hub_springs();
         let (wx, wz, vz) = (self.hub_x_rel_m, self.hub_z_now_m, self.hub_vz_now_mps);
         let key = [
             i.belt_load_radial_n,
@@ -35,26 +33,9 @@ impl TireSlave {
         .map(f64::to_bits);
         if self.force_const_key == Some(key) {
             // only the motion-in wheel terms of n = 1 moved: those rows (same operations as
-            // below) and that block's group columns
-            if motion_in && self.blocks.len() > 1 && self.blocks[1].n == 1 {
-                let b = &self.blocks[1];
-                let (fo, nf) = (b.force_offset, b.ring_dim + b.wheel_dim);
-                let rows = if hub.is_some() { nf } else { b.ring_dim };
-                for r in 0..rows {
-                    let kx = b.k_full[r * nf + b.ring_dim];
-                    let kz = b.k_full[r * nf + b.ring_dim + 1];
-                    let cz = b.c_full[r * nf + b.ring_dim + 1];
-                    self.force_const[fo + r] =
-                        self.force_const_no_hub[r] - (kx * wx + kz * wz + cz * vz);
-                }
-                let g = &mut self.groups;
-                if let Some((gi, l)) = g.lane(1) {
-                    let fc = &mut g.force_const_cols[gi * GW * GL..(gi + 1) * GW * GL];
-                    for c in 0..b.input_cols {
-                        fc[c * GL + l] = self.force_const[fo + c];
-                    }
-                }
-            }
+            // below) and that block's group columns (`force` is rewritten from `force_const`
+            // below)
+            self.set_hub_rows((wx, wz, vz));
         } else {
             self.const_forces_all();
             self.force_const_key = Some(key);

@@ -75,15 +75,7 @@ impl TireSlave {
             self.add_hub_x(&mut acc, 0.5 * h);
         }
         self.z_valid = false;
-        let (wx, wz, vz) = path.at(h_s);
-        self.hub_x_rel_m = wx;
-        self.hub_z_now_m = wz;
-        self.hub_vz_now_mps = vz;
-        if moving {
-            self.set_hub_rows((wx, wz, vz));
-        }
-        self.time = t_s + h_s;
-        self.update_hub_outputs();
+        self.hub_at_step_end(&path, t_s, h_s);
         if self.cfg.coupling == HubCoupling::MotionIn {
             let [fx, fz, my] = self.hub_mean_forces::<F>(&acc, &path, h_s);
             self.outputs.fx_hub_n = fx;

@@ -191,16 +191,7 @@ impl TireSlave {
                 ),
             });
         }
-        // the hub at the step's end: outputs, restore and the deferred accelerations see it
-        let (wx, wz, vz) = path.at(h_s);
-        self.hub_x_rel_m = wx;
-        self.hub_z_now_m = wz;
-        self.hub_vz_now_mps = vz;
-        if moving {
-            self.set_hub_rows((wx, wz, vz));
-        }
-        self.time = t_s + h_s;
-        self.update_hub_outputs();
+        self.hub_at_step_end(&path, t_s, h_s);
         if let Some([fx, fz, my]) = mean {
             self.outputs.fx_hub_n = fx;
             self.outputs.fz_hub_n = fz;
