@@ -145,10 +145,12 @@ impl FrfIdentification {
 }
 
 /// FRF input: every operating point of `sets` through the identification module
-/// (`ringtire_ident::ema::identify_all`: LSCE / LSCF / pLSCF poles, stabilisation, LSFD shapes,
+/// (`ringtire_ident::ema::identify_any`: per operating point; LSCE / LSCF / pLSCF poles, stabilisation, LSFD shapes,
 /// labels) into a modal table, plus the belt-radial drive-point FRF of each standing operating
 /// point (converted to receptance |H|/ω^k, m/N) for the measured-vs-model overlays. Unlabelled
-/// modes are dropped and counted (the diagnosis compares labelled modes). Rows are sorted by
+/// modes are dropped and counted (the diagnosis compares labelled modes). Each row carries its
+/// identification uncertainty (`Measured::freq_rel_sigma`: the scatter of the mode's poles over
+/// the model orders relative to its frequency), the noise the diagnosis uses when none is given. Rows are sorted by
 /// pressure, speed and frequency, the FRFs by pressure: the result does not depend on how the
 /// operating points are spread over files (one file per pressure or one file with all).
 pub fn measured_from_frfs(
@@ -173,11 +175,13 @@ pub fn measured_from_frfs(
         summaries: Vec::new(),
     };
     let mut rel_var_sum = 0.0;
+    // Relative 1-σ frequency uncertainty of each row of `table`.
+    let mut rel_sigma: Vec<f64> = Vec::new();
     for set in sets {
         set.validate().map_err(bad)?;
         for sub in ringtire_ident::ema::split_operating_points(set) {
             let (p, v) = (sub.channels[0].pressure_pa, sub.channels[0].speed_mps);
-            let r = ringtire_ident::ema::identify(&sub, opts)
+            let r = ringtire_ident::ema::identify_any(&sub, opts)
                 .map_err(|e| bad(format!("identification at {p} Pa, {v} m/s failed: {e}")))?;
             info.operating_points += 1;
             info.poles += r.table.rows.len();
@@ -185,8 +189,10 @@ pub fn measured_from_frfs(
             for (row, sp) in r.table.rows.iter().zip(&r.selected) {
                 if row.n.is_some() && row.family.is_some() {
                     info.labelled += 1;
-                    rel_var_sum += (sp.freq_std_hz / sp.pole.freq_hz).powi(2);
+                    let rel = sp.freq_std_hz / sp.pole.freq_hz;
+                    rel_var_sum += rel * rel;
                     table.rows.push(row.clone());
+                    rel_sigma.push(rel);
                 } else {
                     info.unlabelled += 1;
                 }
@@ -217,14 +223,22 @@ pub fn measured_from_frfs(
     if info.labelled > 0 {
         info.freq_rel_std = (rel_var_sum / info.labelled as f64).sqrt();
     }
-    table.rows.sort_by(|a, b| {
+    let mut order: Vec<usize> = (0..table.rows.len()).collect();
+    order.sort_by(|&i, &j| {
+        let (a, b) = (&table.rows[i], &table.rows[j]);
         a.pressure_pa
             .total_cmp(&b.pressure_pa)
             .then(a.speed_mps.total_cmp(&b.speed_mps))
             .then(a.freq_hz.total_cmp(&b.freq_hz))
     });
+    table.rows = order.iter().map(|&i| table.rows[i].clone()).collect();
+    let rel_sigma: Vec<f64> = order.iter().map(|&i| rel_sigma[i]).collect();
     frfs.sort_by(|a, b| a.pressure_pa.total_cmp(&b.pressure_pa));
     let mut measured = Measured::from_table(&table, "FRF identification", "")?;
     measured.frfs = frfs;
+    // Every kept row is labelled, so the measured rows are the table's rows in order.
+    if measured.rows.len() == rel_sigma.len() {
+        measured.freq_rel_sigma = rel_sigma;
+    }
     Ok((measured, info))
 }

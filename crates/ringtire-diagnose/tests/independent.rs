@@ -142,6 +142,7 @@ fn run_frf(case: &Case) -> Outcome {
                 f_lower: 20.0,
                 ..Default::default()
             },
+            spatial_harmonics: true,
             ..Default::default()
         };
         let (measured, _) = measured_from_frfs(&[set], &ema).map_err(|e| e.to_string())?;

@@ -231,6 +231,54 @@ pub fn label_shape(shape: &Shape, speed_mps: f64, opts: &LabelOptions) -> ModeLa
     }
 }
 
+/// Labels a mode of known wave number `n` from its travelling-wave coefficients (c₊ of
+/// e^{−inφ}, c₋ of e^{+inφ}) on the main ring (belt if measured, else sidewall) and, when
+/// both rings are measured, on the sidewall (`side`): direction and family by the same rules as
+/// [`label_shape`] (module docs). `n_quality` (0..1) is how well the mode explains its data;
+/// below `min_quality` the mode gets no n.
+pub fn label_harmonic(
+    n: usize,
+    main: (Complex64, Complex64),
+    side: Option<(Complex64, Complex64)>,
+    n_quality: f64,
+    speed_mps: f64,
+    opts: &LabelOptions,
+) -> ModeLabel {
+    let (bp, bm) = main;
+    let t = bp.norm_sqr() + bm.norm_sqr();
+    let ff = if t > 0.0 { bp.norm_sqr() / t } else { 0.5 };
+    let labelled = n_quality >= opts.min_quality;
+    let direction = if speed_mps == 0.0 || n == 0 || !labelled {
+        mode_class::Direction::Standing
+    } else if ff > 1.0 - opts.direction_threshold {
+        mode_class::Direction::Forward
+    } else if ff < opts.direction_threshold {
+        mode_class::Direction::Backward
+    } else {
+        mode_class::Direction::Standing
+    };
+    let (mut family, mut fq) = (None, 0.0);
+    if let (Some((sp, sm)), true) = (side, labelled) {
+        let ip = bp.conj() * sp + bm.conj() * sm;
+        if ip.norm() > 0.0 {
+            fq = ip.re.abs() / ip.norm();
+            family = Some(if ip.re > 0.0 {
+                Family::InPhase
+            } else {
+                Family::AntiPhase
+            });
+        }
+    }
+    ModeLabel {
+        n: labelled.then_some(n),
+        family,
+        direction,
+        n_quality,
+        family_quality: fq,
+        forward_fraction: ff,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

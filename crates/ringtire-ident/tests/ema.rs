@@ -4,7 +4,7 @@ mod common;
 use common::*;
 use ringtire::modal::{ModeKey, structural_frequencies};
 use ringtire::params::{OperatingPoint, TireParams};
-use ringtire_ident::ema::{EmaOptions, Estimator, identify};
+use ringtire_ident::ema::{EmaOptions, Estimator, identify, identify_any};
 use ringtire_ident::lsce::LsceOptions;
 use ringtire_ident::synth::add_noise;
 
@@ -222,4 +222,33 @@ fn poly_reference_lscf_reduces_to_lscf_and_finds_modes_with_two_references() {
             .fold(f64::MAX, f64::min);
         assert!(best < 1e-3, "{k:?}: {best:e}");
     }
+}
+
+fn harmonic_opts(max_order: usize) -> EmaOptions {
+    EmaOptions {
+        spatial_harmonics: true,
+        harmonic_max_order: max_order,
+        ..opts(Estimator::Lsce, max_order)
+    }
+}
+
+// Identification per wave number: on the axisymmetric model each n lives in its own
+// projection, so the family-2 cluster n = 1..5 (170-195 Hz, modal overlap) is no longer one
+// problem. Clean FRFs: the same 1e-5 / 1 % as the global path (IRF truncation only), every
+// true mode once and nothing else (the 16 radial sensors see no n = 0 motion of the
+// in-extensible ring). At 5 % noise all 16 modes, with the global path's 5 % tolerances
+// (0.3 % in f, 25 % in ζ), where the global path does not resolve that cluster.
+#[test]
+fn spatial_harmonics_resolve_every_mode_and_invent_none() {
+    let p = TireParams::gl073a();
+    let op = nominal();
+    let want = truth(&p, &op);
+    let clean = gl073a_frfs(&p, &op, &axis(400.0, 2048), &[0.0]);
+    let r = identify_any(&clean, &harmonic_opts(30)).unwrap();
+    check(&r, &want, 1e-5, 1e-2, 0.02);
+    assert_eq!(r.table.rows.len(), want.len(), "{:?}", r.table.rows);
+    let mut noisy = clean.clone();
+    add_noise(&mut noisy, 0.05, 2);
+    let r = identify_any(&noisy, &harmonic_opts(30)).unwrap();
+    check(&r, &want, 3e-3, 0.25, 0.02);
 }
