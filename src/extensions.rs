@@ -27,8 +27,22 @@ pub struct Extensions {
     pub hub_compliance: Option<HubCompliance>,
 }
 
-/// Cavity model: per harmonic n ≥ 1 one acoustic (c, s) pair `a` with, per unit belt length,
-/// kinetic energy ½·m·ȧ², potential ½·m·(n·c/R_cav)²·a² and coupling ½·k·(a − u_r)².
+/// Cavity model, per harmonic n ≥ 1 one acoustic (c, s) pair `a`, in one of two forms chosen by
+/// `gas_law` (MODEL.md §11):
+///
+/// * `gas_law = 0`, fixed resonator: per unit belt length kinetic energy ½·m·ȧ², potential
+///   ½·m·(n·c/R_cav)²·a² and coupling ½·k·(a − u_r)², none of them pressure dependent.
+/// * `gas_law = 1`, the air of the torus as an adiabatic 1-D duct: density ρ ∝ p_abs and bulk
+///   modulus γ·p_abs with p_abs = p + [`ATMOSPHERIC_PRESSURE_PA`], so the speed of sound c does not
+///   depend on the pressure while the air mass and the coupling both scale with
+///   s = (p + p_atm)/(p0 + p_atm), p0 the tyre's Eq. 47 reference pressure (the pressure at which
+///   `cav_k` is quoted, as the sidewall springs are). In belt-radial units the duct is
+///   ½·s·m_n·ȧ² + ½·s·k·(a − u_r)² with m_n = k·(R_cav/(n·c))²: no air spring of its own (a static
+///   belt wave only moves the air around the ring) and the uncoupled cavity mode at n·c/R_cav.
+///   Assembled in the coordinate b = a·√(m_n/m) whose modal mass is m, so k = 0 stays regular:
+///   ½·s·m·ḃ² + ½·s·[m·ω_n²·b² − 2·ω_n·√(k·m)·b·u_r + k·u_r²], ω_n = n·c/R_cav; `cav_m` then only
+///   scales the acoustic coordinate and no frequency depends on it.
+///
 /// The air is taken to co-rotate with the tyre (no Coriolis term on the air), so in the fixed
 /// frame cavity waves split by ±nΩ like the structure.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -41,8 +55,69 @@ pub struct Cavity {
     pub radius_m: f64,
     /// `cav_m`: acoustic modal mass per unit belt length [kg/m]. Default 1.0.
     pub modal_mass_kg_per_m: f64,
-    /// `cav_k`: belt-cavity coupling stiffness per unit belt length [N/m²]. Default 2e4 (weak).
+    /// `cav_k`: belt-cavity coupling stiffness per unit belt length [N/m²] (gas law: at p0).
+    /// Default 2e4 (weak).
     pub coupling_n_per_m2: f64,
+    /// `cav_gas`: 0 the fixed resonator, 1 the adiabatic gas duct (see the type). Default 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub gas_law: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// Atmospheric pressure that turns the gauge inflation pressure into the absolute pressure of
+/// the cavity gas [Pa].
+pub const ATMOSPHERIC_PRESSURE_PA: f64 = 101_325.0;
+
+/// The cavity's terms of one harmonic block, already multiplied by the block's length factor:
+/// M_aa on the acoustic pair, K_aa, K_au (acoustic × belt u_r, symmetric) and K_uu (added to u_r).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CavityTerms {
+    /// Mass of each acoustic coordinate [kg].
+    pub m_aa: f64,
+    /// Stiffness of each acoustic coordinate [N/m].
+    pub k_aa: f64,
+    /// Stiffness between an acoustic coordinate and the belt u_r of the same trig [N/m].
+    pub k_au: f64,
+    /// Stiffness added to each belt u_r coordinate [N/m].
+    pub k_uu: f64,
+}
+
+impl Cavity {
+    /// Terms of harmonic `n` ≥ 1 at gauge pressure `pressure_pa` [Pa] for a tyre of Eq. 47
+    /// reference pressure `reference_pressure_pa` [Pa]; `length` = f·R, the factor that turns
+    /// per-unit-length energies into the block's (π·R for n ≥ 1, MODEL.md §5).
+    pub fn terms(
+        &self,
+        n: usize,
+        pressure_pa: f64,
+        reference_pressure_pa: f64,
+        length: f64,
+    ) -> CavityTerms {
+        let wc = n as f64 * self.speed_of_sound_mps / self.radius_m;
+        if self.gas_law == 0.0 {
+            let mc = length * self.modal_mass_kg_per_m;
+            let kc = length * self.coupling_n_per_m2;
+            return CavityTerms {
+                m_aa: mc,
+                k_aa: mc * wc * wc + kc,
+                k_au: -kc,
+                k_uu: kc,
+            };
+        }
+        let s = (pressure_pa + ATMOSPHERIC_PRESSURE_PA)
+            / (reference_pressure_pa + ATMOSPHERIC_PRESSURE_PA);
+        let (m, k) = (self.modal_mass_kg_per_m, self.coupling_n_per_m2);
+        let ls = length * s;
+        CavityTerms {
+            m_aa: ls * m,
+            k_aa: ls * m * wc * wc,
+            k_au: -ls * wc * (k * m).sqrt(),
+            k_uu: ls * k,
+        }
+    }
 }
 
 impl Default for Cavity {
@@ -52,6 +127,7 @@ impl Default for Cavity {
             radius_m: 0.455,
             modal_mass_kg_per_m: 1.0,
             coupling_n_per_m2: 2.0e4,
+            gas_law: 0.0,
         }
     }
 }

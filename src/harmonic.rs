@@ -349,14 +349,12 @@ fn build_mgk(
     {
         let a = next;
         let r = params.geometry.belt_radius_m;
-        let wc = nf * cav.speed_of_sound_mps / cav.radius_m;
-        let mc = f * r * cav.modal_mass_kg_per_m;
-        let kc = f * r * cav.coupling_n_per_m2;
-        add_pair(&mut m, true, a, a, mc, 0.0);
-        add_pair(&mut k, true, a, a, mc * wc * wc + kc, 0.0);
-        add_pair(&mut k, true, a, ur, -kc, 0.0);
-        add_pair(&mut k, true, ur, a, -kc, 0.0);
-        add_pair(&mut k, true, ur, ur, kc, 0.0);
+        let t = cav.terms(n, p, params.pressure_law.reference_pressure_pa, f * r);
+        add_pair(&mut m, true, a, a, t.m_aa, 0.0);
+        add_pair(&mut k, true, a, a, t.k_aa, 0.0);
+        add_pair(&mut k, true, a, ur, t.k_au, 0.0);
+        add_pair(&mut k, true, ur, a, t.k_au, 0.0);
+        add_pair(&mut k, true, ur, ur, t.k_uu, 0.0);
     }
     if let Some(nu) = &params.extensions.nonuniformity {
         let v: [f64; 2] = if pair {

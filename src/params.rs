@@ -594,6 +594,11 @@ pub const SYMBOL_INFO: &[SymbolInfo] = &[
         doc: "belt-cavity coupling per length (extensions.cavity.coupling_n_per_m2)",
     },
     SymbolInfo {
+        name: "cav_gas",
+        unit: "-",
+        doc: "cavity form: 0 fixed resonator, 1 adiabatic gas duct whose air mass and coupling scale with (p + 101325 Pa)/(p0 + 101325 Pa) (extensions.cavity.gas_law)",
+    },
+    SymbolInfo {
         name: "eta_s",
         unit: "-",
         doc: "sidewall pre-tension T_s = eta_s p b R_s (extensions.sidewall_pretension.eta_s)",
@@ -983,6 +988,12 @@ impl TireParams {
                 c.modal_mass_kg_per_m,
             )?;
             nonneg("extensions.cavity.coupling_n_per_m2", c.coupling_n_per_m2)?;
+            chk(
+                "extensions.cavity.gas_law",
+                c.gas_law,
+                c.gas_law == 0.0 || c.gas_law == 1.0,
+                "must be 0 (fixed resonator) or 1 (gas duct)",
+            )?;
         }
         if let Some(q) = &e.pressure_nonlinearity {
             fin("extensions.pressure_nonlinearity.aa2", q.aa2)?;
@@ -1137,6 +1148,7 @@ impl TireParams {
                     .get_or_insert_with(Cavity::default)
                     .coupling_n_per_m2
             }
+            "cav_gas" => &mut e.cavity.get_or_insert_with(Cavity::default).gas_law,
             "eta_s" => {
                 &mut e
                     .sidewall_pretension

@@ -273,3 +273,119 @@ fn quadratic_pressure_law_changes_trend_but_not_p0() {
         assert!(trend(&p, n, 1) < trend(&base, n, 1) - 0.05, "n={n}");
     }
 }
+
+/// Eigenvalues ω² of K φ = ω² M φ for a diagonal mass matrix (the blocks' masses are lumped).
+fn omega_squared(m: &nalgebra::DMatrix<f64>, k: &nalgebra::DMatrix<f64>) -> Vec<f64> {
+    let d = m.nrows();
+    let a = nalgebra::DMatrix::from_fn(d, d, |i, j| k[(i, j)] / (m[(i, i)] * m[(j, j)]).sqrt());
+    let mut w2: Vec<f64> = a.symmetric_eigen().eigenvalues.iter().copied().collect();
+    w2.sort_by(f64::total_cmp);
+    w2
+}
+
+/// The gas form (`cav_gas` = 1) is the air of the torus as an adiabatic 1-D duct, written here a
+/// second way: the air's own circumferential displacement ξ = X·sin nθ (no belt-radial
+/// equivalent, no rescaled coordinate), density ρ = p_abs/(R_air·T), bulk modulus B = γ·p_abs,
+/// section A at mean radius R_c, of which the width w of belt moves the wall, so per radian
+/// ½ρA R_c ξ̇² and ½B/(A R_c)·(A ξ' + w R u_r)², integrated over the circumference. Added to the
+/// core's structure without cavity, it must give the core's eigenvalues at every pressure: the
+/// p_abs scaling of mass and coupling, c = √(B/ρ), and the coordinate change of `Cavity::terms`.
+#[test]
+fn gas_cavity_is_the_adiabatic_duct() {
+    use ringtire::harmonic::{DofKind, Trig, assemble};
+    let (gamma, r_air, temp_k) = (1.4f64, 287.05, 300.0);
+    let (r_c, area, width) = (0.452, 0.35 * 0.396, 0.3);
+    let p_atm = ringtire::extensions::ATMOSPHERIC_PRESSURE_PA;
+    let base = undamped();
+    let r = base.geometry.belt_radius_m;
+    let p0 = base.pressure_law.reference_pressure_pa;
+    let c = (gamma * r_air * temp_k).sqrt();
+    let mut gas = base.clone();
+    for (s, v) in [
+        ("cav_gas", 1.0),
+        ("cav_c", c),
+        ("cav_R", r_c),
+        ("cav_m", 0.7), // scales the acoustic coordinate only
+        (
+            "cav_k",
+            gamma * (p0 + p_atm) * width * width * r / (area * r_c),
+        ),
+    ] {
+        gas.set_symbol(s, v).unwrap();
+    }
+    let ext = ModelOptions {
+        inextensible: false,
+        ..opts(4)
+    };
+    for p in [0.3e6, 0.8e6, 1.1e6] {
+        let op = OperatingPoint {
+            pressure_pa: p,
+            speed_mps: 0.0,
+        };
+        let (rho, bulk) = ((p + p_atm) / (r_air * temp_k), gamma * (p + p_atm));
+        for n in 1..=4 {
+            let nf = n as f64;
+            let s = assemble(&base, &op, &ext, n);
+            let d = s.m.nrows();
+            let mut m = nalgebra::DMatrix::zeros(d + 2, d + 2);
+            let mut k = nalgebra::DMatrix::zeros(d + 2, d + 2);
+            m.view_mut((0, 0), (d, d)).copy_from(&s.m);
+            k.view_mut((0, 0), (d, d)).copy_from(&s.k);
+            for (x, trig) in [(d, Trig::Cos), (d + 1, Trig::Sin)] {
+                let u = s
+                    .dofs
+                    .iter()
+                    .position(|f| f.kind == DofKind::BeltR && f.trig == trig)
+                    .unwrap();
+                m[(x, x)] = PI * rho * area * r_c;
+                k[(x, x)] = PI * bulk * area * nf * nf / r_c;
+                k[(x, u)] = PI * bulk * nf * width * r / r_c;
+                k[(u, x)] = k[(x, u)];
+                k[(u, u)] += PI * bulk * width * width * r * r / (area * r_c);
+            }
+            let duct = omega_squared(&m, &k);
+            let g = assemble(&gas, &op, &ext, n);
+            let core = omega_squared(&g.m, &g.k);
+            assert_eq!(duct.len(), core.len());
+            // same matrices up to a congruence: a symmetric eigensolver's error is ~ε·‖A‖ per
+            // eigenvalue (‖A‖ = the largest, an extensional mode ~1e6 times the lowest), so
+            // 1e-12 of the largest plus 1e-9 relative for the rounding of the two assemblies
+            let scale = duct.last().copied().unwrap();
+            for (a, b) in duct.iter().zip(&core) {
+                assert!(
+                    (a - b).abs() < 1e-9 * a.abs() + 1e-12 * scale,
+                    "p={p} n={n}: {a} vs {b}"
+                );
+            }
+        }
+    }
+}
+
+/// Without coupling, the gas form's cavity mode sits at n·c/(2πR_c) exactly, at every pressure
+/// (an ideal gas's speed of sound does not depend on it), and it is labelled a cavity mode.
+#[test]
+fn gas_cavity_uncoupled_mode_at_nc_over_2pi_rc_at_every_pressure() {
+    let mut p = undamped();
+    for (s, v) in [("cav_gas", 1.0), ("cav_k", 0.0), ("cav_c", 343.0)] {
+        p.set_symbol(s, v).unwrap();
+    }
+    let r_c = p.extensions.cavity.as_ref().unwrap().radius_m;
+    for pressure in [0.2e6, 0.8e6, 1.2e6] {
+        let op = OperatingPoint {
+            pressure_pa: pressure,
+            speed_mps: 0.0,
+        };
+        let ms = modes(&p, &op, &opts(4));
+        for n in 1..=4 {
+            let cav: Vec<f64> = ms
+                .iter()
+                .filter(|m| m.n == n && m.label.contains("cavity"))
+                .map(|m| m.freq_hz)
+                .collect();
+            let f = n as f64 * 343.0 / (2.0 * PI * r_c);
+            assert_eq!(cav.len(), 1, "n={n}");
+            // uncoupled: the eigenvalue solver's rounding only
+            assert!((cav[0] / f - 1.0).abs() < 1e-9, "{} vs {f}", cav[0]);
+        }
+    }
+}

@@ -70,6 +70,8 @@ fn symbols_table_is_complete_and_round_trips() {
         // a valid nearby value for every symbol (positive ones scaled, angles shifted)
         let nv = if *s == "chi" || *s == "zeta" {
             0.5 * v.max(0.01)
+        } else if *s == "cav_gas" {
+            1.0 // a switch: 0 or 1
         } else if v == 0.0 {
             0.25
         } else {
@@ -152,6 +154,16 @@ fn extension_symbols_enable_their_extension_with_neutral_defaults() {
     p.set_symbol("cav_k", 1e4).unwrap();
     let c = p.extensions.cavity.as_ref().unwrap();
     assert_eq!((c.speed_of_sound_mps, c.coupling_n_per_m2), (343.0, 1e4));
+    // the cavity form is a switch: absent = 0 (fixed resonator) and not written back, so
+    // parameter files without it read and write as before; anything but 0 or 1 names the field
+    assert_eq!(c.gas_law, 0.0);
+    assert!(!p.to_toml_string().contains("gas_law"));
+    let e = p.set_symbol("cav_gas", 0.5).unwrap_err().to_string();
+    assert!(e.contains("extensions.cavity.gas_law"), "{e}");
+    let mut g = p.clone();
+    g.set_symbol("cav_gas", 1.0).unwrap();
+    assert!(g.to_toml_string().contains("gas_law = 1.0"));
+    assert_eq!(TireParams::from_toml_str(&g.to_toml_string()).unwrap(), g);
     p.set_symbol("BB2", 1e-7).unwrap();
     assert!(p.extensions.pressure_nonlinearity.is_some());
     assert!(matches!(

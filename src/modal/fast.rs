@@ -215,7 +215,7 @@ pub(super) fn sym_eigenvalues<const N: usize>(a: &mut [[f64; N]; N]) -> Option<[
 /// the phase-changed coordinates of [`harmonic`] reduced to (V, V_s) = (u_θ, u_sθ) amplitudes
 /// (u_r = −nV, MODEL.md §5.4), plus the wheel coordinate (x* at n = 1, γ at n = 0; hub compliance or
 /// wheel free) and the cavity amplitude a (n ≥ 1), with the terms of `harmonic::assemble`:
-/// cavity ½k(a − u_r)² + ½m(nc/R_cav)²a² (per length, ×πR), wheel springs k_sr2, k_sθ2 (+ hub).
+/// cavity `Cavity::terms` (per length, ×πR), wheel springs k_sr2, k_sθ2 (+ hub).
 /// A nonuniformity (Δm, k at θ0) splits the cos/sin pair: rotating the angle origin to θ0
 /// (which leaves the axisymmetric part unchanged) puts Δm on u_θ of one member (shape A) and
 /// Δm, k on u_r of the other (shape B: n²Δm, n²k on V), each solved as its own real system.
@@ -244,7 +244,7 @@ pub(super) fn inextensible_static(
         sys.add_wheel(params, &c, n, omega);
     }
     if let (Some(cav), true) = (e.cavity.as_ref(), n >= 1) {
-        sys.add_cavity(params.geometry.belt_radius_m, cav, c.f, n);
+        sys.add_cavity(params, cav, c.f, n, op.pressure_pa);
     }
     if spinning {
         return spinning_modes(
@@ -353,21 +353,32 @@ impl Reduced {
         self.d += 1;
     }
 
-    /// The cavity amplitude a (n ≥ 1): ½k(a − u_r)² + ½m(nc/R_cav)²a² per length, × the
-    /// factor `f` and the belt radius `belt_radius_m`.
-    fn add_cavity(&mut self, belt_radius_m: f64, cav: &Cavity, f: f64, n: usize) {
+    /// The cavity amplitude a (n ≥ 1): the terms of `Cavity::terms` (fixed resonator
+    /// ½k(a − u_r)² + ½m(nc/R_cav)²a², or the gas duct) at gauge pressure `pressure_pa`, with
+    /// the length factor `f` × the belt radius.
+    fn add_cavity(
+        &mut self,
+        params: &TireParams,
+        cav: &Cavity,
+        f: f64,
+        n: usize,
+        pressure_pa: f64,
+    ) {
         let nf = n as f64;
         let d = self.d;
-        let r = belt_radius_m;
-        let wc = nf * cav.speed_of_sound_mps / cav.radius_m;
-        let mc = f * r * cav.modal_mass_kg_per_m;
-        let kc = f * r * cav.coupling_n_per_m2;
-        self.mm[d] = mc;
-        self.kk[d][d] = mc * wc * wc + kc;
-        // −k·a·u_r with u_r = −nV
-        self.kk[0][d] = nf * kc;
-        self.kk[d][0] = nf * kc;
-        self.kk[0][0] += nf * nf * kc;
+        let r = params.geometry.belt_radius_m;
+        let t = cav.terms(
+            n,
+            pressure_pa,
+            params.pressure_law.reference_pressure_pa,
+            f * r,
+        );
+        self.mm[d] = t.m_aa;
+        self.kk[d][d] = t.k_aa;
+        // K_au·a·u_r with u_r = −nV
+        self.kk[0][d] = -nf * t.k_au;
+        self.kk[d][0] = -nf * t.k_au;
+        self.kk[0][0] += nf * nf * t.k_uu;
         self.extra[d] = 2;
         self.d += 1;
     }

@@ -264,6 +264,7 @@ pub const TIRE_PARAMS: &[(&str, u32)] = &[
     ("cav_R", 532),
     ("cav_m", 533),
     ("cav_k", 534),
+    ("cav_gas", 543),
     ("eta_s", 535),
     ("nu_m", 536),
     ("nu_angle", 537),
