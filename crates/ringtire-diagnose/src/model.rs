@@ -29,10 +29,11 @@ use crate::error::DiagnoseError;
 /// Which structural model is evaluated: the identification's type.
 pub use ringtire_ident::fit::ModelKind;
 
-/// Air-cavity extension: one acoustic mode per harmonic n ≥ 1 at ω = n·c/R_cav, coupled to the
-/// belt radial displacement by the spring energy ½k(a − u_r)² (N/m², per unit belt length), as
-/// in the core's `extensions::Cavity`. Nearly pressure independent by
-/// construction; it repels the structural modes of the same n.
+/// Air-cavity extension: one acoustic mode per harmonic n ≥ 1 near ω = n·c/R_cav, coupled to the
+/// belt radial displacement, as in the core's `extensions::Cavity` (MODEL.md §11): either
+/// the fixed resonator (`gas_law` = 0: spring energy ½k(a − u_r)², N/m² per unit belt length, no
+/// pressure dependence) or the adiabatic gas duct (`gas_law` = 1: air mass and coupling ∝
+/// p + p_atm, uncoupled mode exactly at n·c/R_cav). It repels the structural modes of the same n.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Cavity {
     /// Speed of sound in the cavity air, m/s (symbol `cav_c`).
@@ -41,8 +42,10 @@ pub struct Cavity {
     pub r: f64,
     /// Modal air mass per unit length, kg/m (symbol `cav_m`).
     pub m: f64,
-    /// Belt-radial to cavity coupling stiffness, N/m² (symbol `cav_k`).
+    /// Belt-radial to cavity coupling stiffness, N/m² (symbol `cav_k`; gas duct: at p0).
     pub k: f64,
+    /// Form: 0 fixed resonator, 1 gas duct (symbol `cav_gas`).
+    pub gas_law: f64,
 }
 
 /// Local belt irregularity (splice, valve, sensor) at material angle `angle`: point mass `m` (kg)
@@ -157,6 +160,7 @@ pub const SYMBOLS: &[&SymbolInfo] = &[
     SymbolInfo::named("cav_R"),
     SymbolInfo::named("cav_m"),
     SymbolInfo::named("cav_k"),
+    SymbolInfo::named("cav_gas"),
     SymbolInfo::named("AA2"),
     SymbolInfo::named("BB2"),
     SymbolInfo::named("CC2"),
@@ -174,6 +178,7 @@ const DEFAULT_CAVITY: Cavity = Cavity {
     r: 0.45,
     m: 0.5,
     k: 0.0,
+    gas_law: 0.0,
 };
 const DEFAULT_NU: Nonuniformity = Nonuniformity {
     m: 0.0,
@@ -276,6 +281,7 @@ impl TireModel {
             "cav_R" => e.cavity.get_or_insert(DEFAULT_CAVITY).r = v,
             "cav_m" => e.cavity.get_or_insert(DEFAULT_CAVITY).m = v,
             "cav_k" => e.cavity.get_or_insert(DEFAULT_CAVITY).k = v,
+            "cav_gas" => e.cavity.get_or_insert(DEFAULT_CAVITY).gas_law = v,
             "AA2" => e.pressure_nonlinearity.get_or_insert([0.0; 4])[0] = v,
             "BB2" => e.pressure_nonlinearity.get_or_insert([0.0; 4])[1] = v,
             "CC2" => e.pressure_nonlinearity.get_or_insert([0.0; 4])[2] = v,
@@ -325,6 +331,7 @@ impl TireModel {
             "cav_R" => e.cavity.ok_or_else(off)?.r,
             "cav_m" => e.cavity.ok_or_else(off)?.m,
             "cav_k" => e.cavity.ok_or_else(off)?.k,
+            "cav_gas" => e.cavity.ok_or_else(off)?.gas_law,
             "AA2" => e.pressure_nonlinearity.ok_or_else(off)?[0],
             "BB2" => e.pressure_nonlinearity.ok_or_else(off)?[1],
             "CC2" => e.pressure_nonlinearity.ok_or_else(off)?[2],
@@ -414,7 +421,7 @@ impl TireModel {
         }
         let e = &params.extensions;
         let enabled = |s: &str| match s {
-            "cav_c" | "cav_R" | "cav_m" | "cav_k" => e.cavity.is_some(),
+            "cav_c" | "cav_R" | "cav_m" | "cav_k" | "cav_gas" => e.cavity.is_some(),
             "AA2" | "BB2" | "CC2" | "DD2" => e.pressure_nonlinearity.is_some(),
             "eta_s" => e.sidewall_pretension.is_some(),
             "nu_m" | "nu_angle" | "nu_k" => e.nonuniformity.is_some(),
@@ -763,6 +770,7 @@ mod tests {
             ("cav_R", 0.3),
             ("cav_m", 0.4),
             ("cav_k", 1e5),
+            ("cav_gas", 1.0),
             ("AA2", 1e-6),
             ("BB2", -2e-7),
             ("CC2", 3e-7),

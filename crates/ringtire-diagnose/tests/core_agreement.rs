@@ -30,6 +30,11 @@ fn extension_cases() -> Vec<(&'static str, Vec<(&'static str, f64)>)> {
         ),
         ("cavity_off", vec![("cav_k", 0.0)]),
         (
+            "cavity_gas",
+            vec![("cav_gas", 1.0), ("cav_c", 330.0), ("cav_k", 1e6)],
+        ),
+        ("cavity_gas_off", vec![("cav_gas", 1.0), ("cav_k", 0.0)]),
+        (
             "pressure_nonlinearity",
             vec![("AA2", 5e-6), ("BB2", -1e-6), ("CC2", 2e-6), ("DD2", 1e-6)],
         ),
