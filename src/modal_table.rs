@@ -568,6 +568,39 @@ fn check_rows(
         }
     }
     if let Some((i2, i1)) = first_swapped_family(rows) {
+        // One row of the crossing out of line with its own family (a typing or unit error of
+        // that row) is named itself; both out of line, or neither (a whole table labelled the
+        // other way round), is a swap of the labels.
+        let lone = match (out_of_line(rows, i2), out_of_line(rows, i1)) {
+            (Some(own), None) => Some((i2, i1, own)),
+            (None, Some(own)) => Some((i1, i2, own)),
+            _ => None,
+        };
+        if let Some((bad, other, (lo, hi))) = lone {
+            let r = &rows[bad];
+            let code = |i: usize| rows[i].family.map_or(0, Family::code);
+            let near = [lo, hi]
+                .into_iter()
+                .flatten()
+                .map(|j| format!("{} Hz at n = {}", rows[j].freq_hz, rows[j].n.unwrap_or(0)))
+                .collect::<Vec<_>>()
+                .join(", ");
+            return Err(refuse(
+                bad,
+                (
+                    "freq_Hz",
+                    short_number(r.freq_hz),
+                    format!(
+                        "out of line with the other family-{} modes at this operating point ({near}) and on the wrong side of family {} at {} Hz ({}) for n = {}: a typing or unit error in this row?",
+                        code(bad),
+                        code(other),
+                        rows[other].freq_hz,
+                        at(other),
+                        r.n.unwrap_or(0)
+                    ),
+                ),
+            ));
+        }
         return Err(refuse(
             i2,
             (
@@ -667,6 +700,72 @@ fn damping_warning(r: &ModalRow) -> Option<String> {
     Some(format!(
         "damping_ratio = {z} is unusually high for a tire mode (> {HIGH_DAMPING_RATIO})"
     ))
+}
+
+/// Nearest rows below and above `n` (by n) of `family` at the operating point and direction of
+/// `r`, other than `r`'s own n.
+fn family_neighbours(
+    rows: &[ModalRow],
+    r: &ModalRow,
+    family: Family,
+) -> (Option<usize>, Option<usize>) {
+    let Some(n) = r.n else {
+        return (None, None);
+    };
+    let (mut lo, mut hi): (Option<usize>, Option<usize>) = (None, None);
+    for (j, q) in rows.iter().enumerate() {
+        let (Some(m), Some(f)) = (q.n, q.family) else {
+            continue;
+        };
+        if f != family
+            || q.direction != r.direction
+            || q.pressure_pa != r.pressure_pa
+            || q.speed_mps != r.speed_mps
+        {
+            continue;
+        }
+        if m < n && lo.is_none_or(|k| rows[k].n < Some(m)) {
+            lo = Some(j);
+        }
+        if m > n && hi.is_none_or(|k| rows[k].n > Some(m)) {
+            hi = Some(j);
+        }
+    }
+    (lo, hi)
+}
+
+/// The frequency of `family` at `r`'s n from its neighbours in n: linear between the nearest
+/// below and above, or the nearest one.
+fn family_curve(
+    rows: &[ModalRow],
+    (lo, hi): (Option<usize>, Option<usize>),
+    n: f64,
+) -> Option<f64> {
+    let at = |j: usize| (rows[j].n.unwrap_or(0) as f64, rows[j].freq_hz);
+    match (lo.map(at), hi.map(at)) {
+        (Some((n0, f0)), Some((n1, f1))) => Some(f0 + (f1 - f0) * (n - n0) / (n1 - n0)),
+        (Some((_, f)), None) | (None, Some((_, f))) => Some(f),
+        (None, None) => None,
+    }
+}
+
+/// Row `i` (family 1 or 2) lies closer (in log frequency) to the other family's modes at its n
+/// (interpolated from the neighbouring orders at its operating point) than to its own family's:
+/// Some(its own family's neighbours below and above) then.
+fn out_of_line(rows: &[ModalRow], i: usize) -> Option<(Option<usize>, Option<usize>)> {
+    let r = &rows[i];
+    let own = r.family?;
+    let other = match own {
+        Family::InPhase => Family::AntiPhase,
+        Family::AntiPhase => Family::InPhase,
+        Family::Other => return None,
+    };
+    let n = r.n? as f64;
+    let own_nb = family_neighbours(rows, r, own);
+    let c_own = family_curve(rows, own_nb, n)?;
+    let c_other = family_curve(rows, family_neighbours(rows, r, other), n)?;
+    let d = |c: f64| (r.freq_hz / c).ln().abs();
+    (c_own > 0.0 && c_other > 0.0 && d(c_other) < d(c_own)).then_some(own_nb)
 }
 
 /// The first (in file order) family-2 row below the highest family-1 row of its key, with that

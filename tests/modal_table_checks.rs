@@ -264,3 +264,49 @@ proptest! {
             }
     }
 }
+
+/// A crossing of the families caused by one wrong row is blamed on that row, not on its
+/// partner of the other family: a family-1 row multiplied by 5 (a typing error) is out of line
+/// with the family-1 modes at n − 1 and n + 1, its family-2 partner is not. A swap of one pair's
+/// labels (both out of line) and of the whole table (neither) stays "swapped?".
+#[test]
+fn a_wrong_row_is_named_itself_and_a_swap_stays_a_swap() {
+    let p = &tires()[0];
+    let base: Vec<ModalRow> = model_rows(p, 0.0, Frame::Fixed)
+        .into_iter()
+        .filter(|r| r.family.is_some_and(|f| f.code() != 0) && r.freq_hz < 400.0)
+        .collect();
+    let find = |rows: &[ModalRow], n: u32, fam: u8| {
+        rows.iter()
+            .position(|r| {
+                r.pressure_pa == 0.8e6 && r.n == Some(n) && r.family.map(|f| f.code()) == Some(fam)
+            })
+            .unwrap()
+    };
+    let refusal = |rows: Vec<ModalRow>| {
+        ModalTable { rows }
+            .check_plausible(&Limits::default())
+            .unwrap_err()
+            .to_string()
+    };
+    // (the rows are named by position: "row k:" counts from 1)
+    let i1 = find(&base, 3, 1);
+    let mut times5 = base.clone();
+    times5[i1].freq_hz *= 5.0;
+    let e = refusal(times5);
+    assert!(e.starts_with(&format!("row {}:", i1 + 1)), "{e}");
+    assert!(!e.contains("swapped"), "{e}");
+    let i2 = find(&base, 3, 2);
+    let mut one_pair = base.clone();
+    let (f1, f2) = (one_pair[i1].freq_hz, one_pair[i2].freq_hz);
+    one_pair[i1].freq_hz = f2;
+    one_pair[i2].freq_hz = f1;
+    assert!(refusal(one_pair).contains("swapped"));
+    let mut whole = base.clone();
+    for r in whole.iter_mut() {
+        r.family = r
+            .family
+            .map(|f| ringtire::modal_table::Family::from_code(3 - f.code()).unwrap());
+    }
+    assert!(refusal(whole).contains("swapped"));
+}
