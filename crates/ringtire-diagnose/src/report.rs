@@ -61,6 +61,11 @@ pub struct ExtraModes {
     pub unexplained_by_baseline: usize,
     /// Left without a partner by the final model.
     pub unexplained: usize,
+    /// Labelled structural rows (family 1 or 2, listed in `baseline.modes` with a null
+    /// prediction) for which the baseline / the final model has no mode: measured modes left
+    /// unexplained as well, counted here so that the counts and the verdict agree.
+    pub labelled_without_partner_baseline: usize,
+    pub labelled_without_partner: usize,
     /// Matching window (relative frequency distance).
     pub window_rel: f64,
     pub modes: Vec<ExtraComparison>,

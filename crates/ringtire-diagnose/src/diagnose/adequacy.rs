@@ -60,10 +60,14 @@ pub(super) fn assess(
         || gof_base.misfit
         || trend_base.misfit
         || extra_modes.unexplained_by_baseline > 0
+        || extra_modes.labelled_without_partner_baseline > 0
         || !outliers.is_empty();
     // (a cause that explains the data may still be the verdict: its signature, not the
     // scatter, raised the estimate; `none` needs a baseline within a plausible noise)
-    let ext_misses = gof_ext.misfit || trend_ext.misfit || extra_modes.unexplained > 0;
+    let ext_misses = gof_ext.misfit
+        || trend_ext.misfit
+        || extra_modes.unexplained > 0
+        || extra_modes.labelled_without_partner > 0;
     let explained = !findings.is_empty() && !ext_misses;
     let verdict = if explained {
         findings[0].effect.clone()
@@ -90,8 +94,13 @@ impl Adequacy {
     /// Why the data are `unexplained`: the misses of the baseline (no finding) or of the
     /// extended model.
     fn unexplained_reasons(&self, findings: &[Finding], outliers: &[OutlierRow]) -> Vec<String> {
-        let why = |g: &Gof, t: &Gof, unmatched: usize, who: &str| {
+        let why = |g: &Gof, t: &Gof, unmatched: usize, labelled: usize, who: &str| {
             let mut v = Vec::new();
+            if labelled > 0 {
+                v.push(format!(
+                    "{who} has no mode for {labelled} labelled row(s) (n, family, direction as given; null predictions in the mode table)"
+                ));
+            }
             if g.misfit {
                 v.push(format!(
                     "{who} misses the data beyond the noise: {}",
@@ -121,6 +130,7 @@ impl Adequacy {
                 &self.gof_base,
                 &self.trend_base,
                 self.extra_modes.unexplained_by_baseline,
+                self.extra_modes.labelled_without_partner_baseline,
                 "the baseline",
             ));
             out.push("no cause of the catalogue explains it (none passes the significance and held-out tests)".into());
@@ -130,6 +140,7 @@ impl Adequacy {
                 &self.gof_ext,
                 &self.trend_ext,
                 self.extra_modes.unexplained,
+                self.extra_modes.labelled_without_partner,
                 &format!("the model extended by {}", names.join(" + ")),
             ));
             out.push(format!(

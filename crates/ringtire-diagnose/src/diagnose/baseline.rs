@@ -125,7 +125,15 @@ pub(super) fn fit_baseline(
     let seed = Stream::Baseline.seed(opts.seed);
     let first = fit(base, &free, &full, 0, seed, opts.budget);
     let ns = rows.structural.len();
-    let outliers = screen_outliers(&rows.structural, &first.residuals[..ns], opts);
+    // A row the model has no mode for is not an outlier of the residuals (its penalty is no
+    // measured error): it stays, counted as a labelled row without partner.
+    let partnered: Vec<bool> = full
+        .partners(&full.predict(&first.model))
+        .iter()
+        .map(|f| f.is_some_and(f64::is_finite))
+        .collect();
+    let mut outliers = screen_outliers(&rows.structural, &first.residuals[..ns], opts);
+    outliers.retain(|o| partnered[o.local]);
     if outliers.is_empty() {
         return Ok(BaselineFit {
             rows,

@@ -15,8 +15,14 @@ pub(super) fn extra_section(
     baseline: &TireModel,
     extended: &TireModel,
 ) -> ExtraModes {
-    let pb = full.extra_partners(&full.predict(baseline));
-    let pe = full.extra_partners(&full.predict(extended));
+    let (preds_b, preds_e) = (full.predict(baseline), full.predict(extended));
+    let (pb, pe) = (full.extra_partners(&preds_b), full.extra_partners(&preds_e));
+    let without = |preds: &[Vec<crate::model::PredMode>]| {
+        full.partners(preds)
+            .iter()
+            .filter(|f| !f.is_some_and(|f| f.is_finite()))
+            .count()
+    };
     let modes: Vec<ExtraComparison> = full
         .extras
         .iter()
@@ -38,6 +44,8 @@ pub(super) fn extra_section(
         matched_by_extended: pe.iter().filter(|f| f.is_some()).count(),
         unexplained_by_baseline: pb.iter().filter(|f| f.is_none()).count(),
         unexplained: pe.iter().filter(|f| f.is_none()).count(),
+        labelled_without_partner_baseline: without(&preds_b),
+        labelled_without_partner: without(&preds_e),
         window_rel: crate::fitting::EXTRA_WINDOW,
         modes,
     }
