@@ -14,11 +14,15 @@
 //! unresolved split). A degenerate (axisymmetric) prediction serves every measured row of its key.
 //!
 //! Extra modes (measured rows of family 0 or with an empty `n`/`family`: cavity and wheel/hub
-//! peaks, the second member of a split doublet) are matched one-to-one, nearest relative
-//! frequency first, to the predicted modes that no labelled row claims (same `n` and `family`
+//! peaks, the second member of a split doublet) are matched nearest relative frequency first,
+//! one extra per predicted mode (two for a family-0 mode of n ≥ 1 at rest that no other mode of
+//! its key lies near: the model lists the cos/sin pair of an axisymmetric wheel or cavity mode
+//! once, and a table may write it as two rows), to the predicted modes that no labelled row claims (same `n` and `family`
 //! where given; the same direction, except that an extra of direction 0, standing or not resolved,
 //! may take a travelling mode: at speed a sensor ring that cannot tell the travel direction writes
-//! 0, and the model has no standing mode there but n = 0). A labelled row facing an unresolved doublet claims its nearer
+//! 0, and the model has no standing mode there but n = 0), and a ring mode (family 1 or 2) only
+//! if a labelled row of its (n, family) is at that operating point (the extra is then the pair's
+//! other member); family-0 modes (wheel, cavity) take any extra. A labelled row facing an unresolved doublet claims its nearer
 //! member; when an extra takes the other member the labelled row is compared with its own member
 //! instead of the doublet's mean. An extra with no free predicted mode within [`EXTRA_WINDOW`]
 //! gets the residual [`EXTRA_WINDOW`] (the model does not have that mode): the squared residual
@@ -154,7 +158,28 @@ impl Problem {
             if ex.is_empty() {
                 continue;
             }
-            let mut used = vec![false; pk.len()];
+            // Extras a predicted mode can take: two for a family-0 mode (wheel, cavity) of
+            // n >= 1 at rest with no other mode of its (n, family) within the window (an
+            // axisymmetric model lists a cos/sin pair once, and a table may write the pair as
+            // two rows), else one. A mode a labelled row claims takes none.
+            let v_k = self.ops[k].1;
+            let cap: Vec<u8> = (0..pk.len())
+                .map(|j| {
+                    let m = &pk[j];
+                    let pair = m.family == 0
+                        && m.n >= 1
+                        && m.direction == 0
+                        && v_k == 0.0
+                        && !pk.iter().enumerate().any(|(i, q)| {
+                            i != j
+                                && (q.n, q.family, q.direction) == (m.n, m.family, m.direction)
+                                && ((q.freq_hz - m.freq_hz) / m.freq_hz).abs() < EXTRA_WINDOW
+                        });
+                    if pair { 2 } else { 1 }
+                })
+                .collect();
+            let mut taken = vec![0u8; pk.len()];
+            let full = |taken: &[u8], j: usize| taken[j] >= cap[j];
             // (row, its claimed member, the other member) of rows facing an unresolved doublet.
             let mut halves: Vec<(usize, usize, usize)> = Vec::new();
             for (i, r) in self.rows.iter().enumerate() {
@@ -182,14 +207,25 @@ impl Problem {
                     let (a, b) = (key_modes[0], key_modes[1]);
                     let near = |j: usize| (pk[j].freq_hz - r.freq_hz).abs();
                     let (mine, other) = if near(a) <= near(b) { (a, b) } else { (b, a) };
-                    used[mine] = true;
+                    taken[mine] = cap[mine];
                     halves.push((i, mine, other));
                 } else {
-                    used[key_modes[rank.min(key_modes.len() - 1)]] = true;
+                    let j = key_modes[rank.min(key_modes.len() - 1)];
+                    taken[j] = cap[j];
                 }
             }
+            // (n, family) of the ring modes the table labels at this operating point: an extra
+            // may be the other member of such a pair, or a family-0 (wheel, cavity) mode, but
+            // not a ring mode the table labels nowhere here (a peak it could not assign is not
+            // a mode whose shape it would have recognised, and matching it there would let the
+            // fit move an otherwise unobserved mode onto any peak).
+            let labelled: Vec<(usize, u8)> = (0..self.rows.len())
+                .filter(|&i| self.row_op[i] == k)
+                .map(|i| (self.rows[i].n, self.rows[i].family))
+                .collect();
             let fits = |x: &UnassignedRow, m: &PredMode| {
                 m.freq_hz.is_finite()
+                    && (m.family == 0 || labelled.contains(&(m.n, m.family)))
                     && x.n.is_none_or(|n| n == m.n)
                     && x.family.is_none_or(|f| f == m.family)
                     && (x.direction == m.direction || (x.direction == 0 && m.direction != 0))
@@ -198,7 +234,7 @@ impl Problem {
             for &e in &ex {
                 let x = &self.extras[e];
                 for (j, m) in pk.iter().enumerate() {
-                    if used[j] || !fits(x, m) {
+                    if full(&taken, j) || !fits(x, m) {
                         continue;
                     }
                     let d = ((m.freq_hz - x.freq_hz) / x.freq_hz).abs();
@@ -209,8 +245,8 @@ impl Problem {
             }
             cand.sort_by(|a, b| a.0.total_cmp(&b.0));
             for (_, e, j) in cand {
-                if extra_f[e].is_none() && !used[j] {
-                    used[j] = true;
+                if extra_f[e].is_none() && !full(&taken, j) {
+                    taken[j] += 1;
                     extra_f[e] = Some(pk[j].freq_hz);
                 }
             }
@@ -222,13 +258,13 @@ impl Problem {
                 nearest[e] = pk
                     .iter()
                     .enumerate()
-                    .filter(|(j, m)| !used[*j] && fits(x, m))
+                    .filter(|(j, m)| !full(&taken, *j) && fits(x, m))
                     .map(|(_, m)| m.freq_hz)
                     .min_by(|a, b| (a - x.freq_hz).abs().total_cmp(&(b - x.freq_hz).abs()));
             }
             // A doublet resolved by an extra: the labelled row is compared with its own member.
             for (i, mine, other) in halves {
-                if used[other] {
+                if taken[other] > 0 {
                     row_f[i] = Some(pk[mine].freq_hz);
                 }
             }
