@@ -8,7 +8,8 @@
 //! warning.
 //!
 //! Noise σ (`choose_noise`), never the rms of the residuals of a model under test (that would
-//! absorb a model error): `--noise`; else the identification's per-mode uncertainty; else the
+//! absorb a model error): `--noise`; else the scatter of replicated rows (a model error moves
+//! every replicate alike); else the identification's per-mode uncertainty; else the
 //! roughness of the baseline residuals along n ([`crate::stats::roughness_noise`]: a smooth model error
 //! cancels in second differences); else an assumed hammer-test repeatability.
 //! - σ known: likelihood ratio Λ = (RSS_before − RSS_after)/σ² ~ χ²_q under "no effect"

@@ -2,7 +2,7 @@
 
 use super::{DiagnoseOptions, rms};
 use crate::stats;
-use crate::table::{Measured, ModalRow};
+use crate::table::{Measured, ModalRow, same};
 
 /// The noise level the tests use and where it comes from.
 pub(super) struct NoiseChoice {
@@ -29,11 +29,78 @@ pub const HAMMER_NOISE_MAX: f64 = 0.005;
 /// `unexplained` unless a cause explains them.
 pub const NOISE_IMPLAUSIBLE: f64 = 3.0 * HAMMER_NOISE_MAX;
 
-/// The noise level: `--noise` if given; else the rms of the per-row identification
-/// uncertainties when every structural row has one; else the roughness estimate of the
-/// baseline residuals ([`stats::roughness_noise`], robust to a smooth model error, with its own
-/// degrees of freedom); else `opts.default_noise` (too few modes for an estimate). Never below
-/// [`NOISE_FLOOR`] unless given; never the rms of the residuals, which would absorb a model error.
+/// Fewest degrees of freedom of a replicate estimate that is preferred to the others: with 5 the
+/// central 95 % of σ̂/σ is 0.41-1.60 (χ²₅); fewer leave the F tests almost without power.
+pub const REPLICATE_MIN_DOF: usize = 5;
+
+/// The scatter of replicated rows: σ² = Σ_groups Σ_rows (ln f − mean ln f)² / Σ_groups (k − 1).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct ReplicateNoise {
+    /// Relative 1-σ frequency noise.
+    pub sigma: f64,
+    /// Σ (k − 1): the χ² degrees of freedom of σ².
+    pub dof: usize,
+    /// Replicate groups (keys measured more often than they have modes).
+    pub groups: usize,
+}
+
+/// Modes a key (n, family, direction) has at one operating point: one for n = 0 (a single
+/// axisymmetric mode, which no irregularity splits) and for a travelling wave (direction ±1);
+/// two for n ≥ 1 with direction 0 (the doublet at rest, or the unresolved forward/backward pair
+/// at speed), whose rows are the two members, not replicates.
+fn modes_of_key(r: &ModalRow) -> usize {
+    if r.n == 0 || r.direction != 0 { 1 } else { 2 }
+}
+
+/// Replicate scatter of the structural rows: groups of rows with the same (pressure, speed, n,
+/// family, direction) that hold more rows than the key has modes ([`modes_of_key`] = 1) are
+/// repeated measurements of one mode, and their scatter about the group mean is measurement
+/// noise whatever the model: a model error moves every replicate of a group alike. Keys with
+/// two modes are left out (their rows may be the members of a split doublet, a physical
+/// effect). None when there are no replicates.
+pub(super) fn replicate_noise(structural: &[ModalRow]) -> Option<ReplicateNoise> {
+    let mut seen = vec![false; structural.len()];
+    let (mut ss, mut dof, mut groups) = (0.0, 0usize, 0usize);
+    for i in 0..structural.len() {
+        if seen[i] {
+            continue;
+        }
+        let r = &structural[i];
+        let group: Vec<usize> = (i..structural.len())
+            .filter(|&j| {
+                let q = &structural[j];
+                same(q.pressure_pa, r.pressure_pa)
+                    && same(q.speed_mps, r.speed_mps)
+                    && (q.n, q.family, q.direction) == (r.n, r.family, r.direction)
+            })
+            .collect();
+        for &j in &group {
+            seen[j] = true;
+        }
+        if modes_of_key(r) != 1 || group.len() < 2 {
+            continue;
+        }
+        let logs: Vec<f64> = group.iter().map(|&j| structural[j].freq_hz.ln()).collect();
+        let mean = logs.iter().sum::<f64>() / logs.len() as f64;
+        ss += logs.iter().map(|x| (x - mean).powi(2)).sum::<f64>();
+        dof += group.len() - 1;
+        groups += 1;
+    }
+    (dof > 0 && ss.is_finite()).then(|| ReplicateNoise {
+        sigma: (ss / dof as f64).sqrt(),
+        dof,
+        groups,
+    })
+}
+
+/// The noise level: `--noise` if given; else the scatter of replicated rows
+/// ([`replicate_noise`], measurement noise a model error cannot reach, with its degrees of
+/// freedom) when it has at least [`REPLICATE_MIN_DOF`]; else the rms of the per-row
+/// identification uncertainties when every structural row has one; else the roughness estimate
+/// of the baseline residuals ([`stats::roughness_noise`], robust to a smooth model error, with
+/// its own degrees of freedom); else `opts.default_noise` (too few modes for an estimate).
+/// Never below [`NOISE_FLOOR`] unless given; never the rms of the residuals, which would absorb
+/// a model error.
 pub(super) fn choose_noise(
     measured: &Measured,
     struct_index: &[usize],
@@ -61,6 +128,39 @@ pub(super) fn choose_noise(
             source: "given".into(),
             roughness: rough,
         };
+    }
+    let replicates = replicate_noise(structural);
+    if let Some(rep) = replicates {
+        if rep.dof >= REPLICATE_MIN_DOF {
+            if let Some(r) = rough
+                && r.sigma > 2.0 * rep.sigma.max(NOISE_FLOOR)
+            {
+                warnings.push(format!(
+                    "the residuals scatter from mode to mode by {} (roughness estimate), more than twice the scatter of the replicated rows {}: a misfit that is not smooth in n",
+                    pct(r.sigma),
+                    pct(rep.sigma)
+                ));
+            }
+            return NoiseChoice {
+                sigma: rep.sigma.max(NOISE_FLOOR),
+                known: false,
+                dof: rep.dof as f64,
+                source: format!(
+                    "replicates: scatter of {} repeatedly measured modes ({} dof) {} (floor {})",
+                    rep.groups,
+                    rep.dof,
+                    pct(rep.sigma),
+                    pct(NOISE_FLOOR)
+                ),
+                roughness: rough,
+            };
+        }
+        warnings.push(format!(
+            "{} replicated mode(s) give only {} degree(s) of freedom (fewer than {REPLICATE_MIN_DOF}): their scatter {} is not used as the noise",
+            rep.groups,
+            rep.dof,
+            pct(rep.sigma)
+        ));
     }
     let ident: Option<Vec<f64>> = (!measured.freq_rel_sigma.is_empty())
         .then(|| {
