@@ -21,8 +21,9 @@
 //! where given; the same direction, except that an extra of direction 0, standing or not resolved,
 //! may take a travelling mode: at speed a sensor ring that cannot tell the travel direction writes
 //! 0, and the model has no standing mode there but n = 0); an extra without `n` takes a ring
-//! mode (family 1 or 2) only if a labelled row of its (n, family) is at that operating point (the
-//! extra is then the pair's other member); family-0 modes (wheel, cavity) take any extra. A labelled row facing an unresolved doublet claims its nearer
+//! mode (family 1 or 2) only if a labelled row of its (n, family), or an extra of its n, is at
+//! that operating point (the extra is then another member of an observed order); family-0 modes
+//! (wheel, cavity) take any extra. A labelled row facing an unresolved doublet claims its nearer
 //! member; when an extra takes the other member the labelled row is compared with its own member
 //! instead of the doublet's mean. An extra with no free predicted mode within [`EXTRA_WINDOW`]
 //! gets the residual [`EXTRA_WINDOW`] (the model does not have that mode): the squared residual
@@ -214,15 +215,22 @@ impl Problem {
                     taken[j] = cap[j];
                 }
             }
-            // (n, family) of the ring modes the table labels at this operating point. An extra
+            // (n, family) of the ring modes the table labels at this operating point (by a
+            // labelled row, or by an extra's n). An extra
             // with its n given may be any mode of that n; one without n may be a family-0
             // (wheel, cavity) mode or the other member of a labelled pair, but not a ring mode
             // the table labels nowhere here (a peak whose order it could not tell is not a ring
             // shape it would have recognised, and matching it there would let the fit move an
             // otherwise unobserved mode onto any peak).
+            // An extra with n given but no family observes both families of that n.
             let labelled: Vec<(usize, u8)> = (0..self.rows.len())
                 .filter(|&i| self.row_op[i] == k)
                 .map(|i| (self.rows[i].n, self.rows[i].family))
+                .chain(
+                    ex.iter()
+                        .filter_map(|&e| self.extras[e].n)
+                        .flat_map(|n| [(n, 1), (n, 2)]),
+                )
                 .collect();
             let fits = |x: &UnassignedRow, m: &PredMode| {
                 m.freq_hz.is_finite()
