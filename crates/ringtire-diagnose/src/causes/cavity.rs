@@ -144,8 +144,9 @@ mod tests {
                 let f = n as f64 * c / (2.0 * PI * r_cav);
                 // k = 0: only the eigensolver's rounding separates them
                 assert!(
-                    ms.iter()
-                        .any(|x| x.n == n && x.family == 0 && (x.freq_hz / f - 1.0).abs() < 1e-9),
+                    ms.iter().any(|x| x.n == n
+                        && x.family == ringtire::Family::Other
+                        && (x.freq_hz / f - 1.0).abs() < 1e-9),
                     "p={p} n={n}: no mode at {f} Hz"
                 );
             }
@@ -179,7 +180,7 @@ mod tests {
             let f0 = base
                 .modes(p, 0.0)
                 .iter()
-                .find(|x| x.n == n && x.family == 1)
+                .find(|x| x.n == n && x.family == ringtire::Family::InPhase)
                 .unwrap()
                 .freq_hz;
             let omega = 2.0 * PI * f0;
