@@ -127,9 +127,8 @@ impl ModalTable {
                     pressure_pa: op.pressure_pa,
                     speed_mps: op.speed_mps,
                     n: Some(m.n as u32),
-                    // `Mode` carries the codes 0, 1, 2 and -1, 0, 1.
-                    family: Family::from_code(m.family),
-                    direction: Direction::from_sign(m.direction),
+                    family: Some(m.family),
+                    direction: m.direction,
                     freq_hz: m.freq_hz,
                     damping_ratio: Some(m.damping_ratio),
                 })

@@ -3,7 +3,7 @@
 //! Both are written in the modal-table format (`crate::modal_table`) and in JSON reports as
 //! integer codes: family 1 in phase, 2 anti-phase, 0 other; direction 0 standing, +1 forward,
 //! −1 backward. The enums carry those codes ([`Family::code`], [`Direction::code`]), serialise as
-//! them, and [`Display`](std::fmt::Display) writes them, so a message or a file reads as before.
+//! them, and [`Display`](std::fmt::Display) writes them, so a message or a file shows the code.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -96,17 +96,6 @@ impl Direction {
             0 => Some(Direction::Standing),
             1 => Some(Direction::Forward),
             _ => None,
-        }
-    }
-
-    /// The direction of the sign of `s` (negative backward, zero standing, positive forward): the
-    /// direction of a signed code such as `Mode::direction`, total where [`Direction::from_code`]
-    /// is not.
-    pub const fn from_sign(s: i8) -> Self {
-        match s {
-            ..=-1 => Direction::Backward,
-            0 => Direction::Standing,
-            1.. => Direction::Forward,
         }
     }
 

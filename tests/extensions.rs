@@ -1,5 +1,6 @@
 //! Each extension moves the modes the way its physics says.
 
+use ringtire::Family;
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
 use ringtire::modal::{Mode, modes};
 use ringtire::params::{DampingModel, OperatingPoint, TireParams};
@@ -20,7 +21,7 @@ fn opts(n: usize) -> ModelOptions {
     }
 }
 
-fn of(ms: &[Mode], n: usize, family: u8) -> Vec<f64> {
+fn of(ms: &[Mode], n: usize, family: Family) -> Vec<f64> {
     ms.iter()
         .filter(|m| m.n == n && m.family == family)
         .map(|m| m.freq_hz)
@@ -63,7 +64,7 @@ fn cavity_adds_one_mode_per_n_near_nc_over_2pi_r_and_is_pressure_independent() {
             (low.freq_hz / cav[0].freq_hz - 1.0).abs() < 0.01,
             "cavity mode almost pressure independent"
         );
-        assert_eq!(cav[0].family, 0);
+        assert_eq!(cav[0].family, Family::Other);
     }
     assert!(
         ms.iter().all(|m| m.n != 0 || !m.label.contains("cavity")),
@@ -78,7 +79,7 @@ fn cavity_repels_structural_mode_of_same_n() {
     let f21 = of(
         &modes(&base, &OperatingPoint::nominal(&base), &opts(2)),
         2,
-        1,
+        Family::InPhase,
     )[0];
     let r_cav = 0.455;
     let gap = |k: f64| -> f64 {
@@ -124,11 +125,11 @@ fn nonuniformity_splits_doublets() {
     let msk = modes(&pk, &op, &opts(6));
     // n = 1 of the in-extensible rings is a rigid translation: a point mass is seen isotropically
     // (|u(θ0)|² = c² + s²), so only the mass of the doublet changes, not its degeneracy.
-    let f1 = of(&ms, 1, 1);
+    let f1 = of(&ms, 1, Family::InPhase);
     assert_eq!(f1.len(), 1);
-    assert!(f1[0] < of(&ms0, 1, 1)[0]);
+    assert!(f1[0] < of(&ms0, 1, Family::InPhase)[0]);
     for n in 2..=6 {
-        for fam in [1u8, 2] {
+        for fam in [Family::InPhase, Family::AntiPhase] {
             let f0 = of(&ms0, n, fam);
             assert_eq!(f0.len(), 1, "uniform tyre: one standing doublet");
             let f = of(&ms, n, fam);
@@ -197,7 +198,7 @@ fn hub_compliance_changes_only_n0_and_n1() {
     stiff.set_symbol("k_hub", 1e12).unwrap();
     let st = modes(&stiff, &op, &opts(1));
     for n in 0..=1 {
-        for fam in [1u8, 2] {
+        for fam in [Family::InPhase, Family::AntiPhase] {
             let a = of(&fixed, n, fam)[0];
             let b = of(&st, n, fam)[0];
             assert!((b / a - 1.0).abs() < 1e-4, "n={n} fam={fam}: {a} vs {b}");
@@ -206,7 +207,7 @@ fn hub_compliance_changes_only_n0_and_n1() {
 }
 
 /// Frequency change between 0.3 and 0.8 MPa of (n, family).
-fn trend(p: &TireParams, n: usize, fam: u8) -> f64 {
+fn trend(p: &TireParams, n: usize, fam: Family) -> f64 {
     let lo = of(
         &modes(
             p,
@@ -240,7 +241,7 @@ fn sidewall_pretension_steepens_the_pressure_trend() {
     let mut p = base.clone();
     p.set_symbol("eta_s", 0.5).unwrap();
     for n in 2..=6 {
-        for fam in [1u8, 2] {
+        for fam in [Family::InPhase, Family::AntiPhase] {
             let (t0, t1) = (trend(&base, n, fam), trend(&p, n, fam));
             assert!(t1 > t0 + 0.05, "n={n} fam={fam}: {t0} -> {t1}");
         }
@@ -270,6 +271,9 @@ fn quadratic_pressure_law_changes_trend_but_not_p0() {
     }
     for n in 1..=6 {
         // stiffer at 0.3 MPa ⇒ smaller rise from 0.3 to 0.8 MPa
-        assert!(trend(&p, n, 1) < trend(&base, n, 1) - 0.05, "n={n}");
+        assert!(
+            trend(&p, n, Family::InPhase) < trend(&base, n, Family::InPhase) - 0.05,
+            "n={n}"
+        );
     }
 }

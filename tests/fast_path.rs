@@ -3,6 +3,7 @@
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
 use ringtire::modal::{ModeKey, modes, structural_frequencies};
 use ringtire::params::{DampingModel, OperatingPoint, TireParams};
+use ringtire::{Direction, Family};
 
 fn compare(p: &TireParams, op: &OperatingPoint, opts: &ModelOptions) {
     let mut q = p.clone();
@@ -82,8 +83,8 @@ fn fast_path_rejects_invalid_input_without_panicking() {
     p.belt.mass_per_length_kg_per_m = f64::NAN;
     let mut out = vec![ModeKey {
         n: 0,
-        family: 0,
-        direction: 0,
+        family: Family::Other,
+        direction: Direction::Standing,
         freq_hz: 1.0,
     }];
     structural_frequencies(

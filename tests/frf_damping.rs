@@ -2,6 +2,7 @@
 
 use nalgebra::DMatrix;
 use num_complex::Complex;
+use ringtire::Family;
 use ringtire::frf::{Excitation, FrfKind, FrfModel, ResponsePoint};
 use ringtire::harmonic::{
     DofKind, Frame, ModelOptions, WheelBc, assemble, belt_load_vector, output_row,
@@ -205,7 +206,7 @@ fn frf_peaks_at_the_modes() {
     .unwrap();
     let f3 = modes(&p, &op, &opts)
         .into_iter()
-        .find(|m| m.n == 3 && m.family == 1)
+        .find(|m| m.n == 3 && m.family == Family::InPhase)
         .unwrap()
         .freq_hz;
     let lines: Vec<f64> = (0..401).map(|i| f3 - 2.0 + 0.01 * i as f64).collect();
@@ -294,7 +295,7 @@ fn damped_fixed_frame_is_rotating_frame_shifted_by_n_omega() {
         let mag = 2.0 * PI * m.freq_hz;
         C64::new(
             -m.damping_ratio * mag,
-            m.direction as f64 * mag * (1.0 - m.damping_ratio.powi(2)).sqrt(),
+            f64::from(m.direction.code()) * mag * (1.0 - m.damping_ratio.powi(2)).sqrt(),
         )
     };
     let fixed = modes(&p, &op, &fix);

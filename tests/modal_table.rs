@@ -202,7 +202,6 @@ fn family_and_direction_codes_round_trip() {
         assert_eq!(d.code(), code);
         assert_eq!(Direction::from_code(code), Some(d));
         assert_eq!(Direction::try_from(code), Ok(d));
-        assert_eq!(Direction::from_sign(code), d);
         assert_eq!(i8::from(d), code);
         assert_eq!(d.to_string(), code.to_string());
         assert_eq!(Direction::from_table_text(&d.to_string()), Some(d));
@@ -213,8 +212,6 @@ fn family_and_direction_codes_round_trip() {
         );
     }
     assert_eq!(Direction::from_table_text("+1"), Some(Direction::Forward));
-    assert_eq!(Direction::from_sign(-7), Direction::Backward);
-    assert_eq!(Direction::from_sign(9), Direction::Forward);
     for bad in [3u8, 255] {
         assert_eq!(Family::from_code(bad), None);
         assert!(serde_json::from_str::<Family>(&bad.to_string()).is_err());

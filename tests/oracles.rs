@@ -4,6 +4,7 @@ use ringtire::closed_form::{eq39, rotating};
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
 use ringtire::modal::{Mode, modes};
 use ringtire::params::{DampingModel, OperatingPoint, TireParams};
+use ringtire::{Direction, Family};
 
 /// MODEL.md §7.1: (n, f_n1, f_n2, V/Vs 1, V/Vs 2), printed to 0.01 Hz / 0.01.
 const D71: [(usize, f64, f64, f64, f64); 9] = [
@@ -24,7 +25,7 @@ fn undamped() -> TireParams {
     p
 }
 
-fn fam(ms: &[Mode], n: usize, family: u8, direction: i8) -> Vec<f64> {
+fn fam(ms: &[Mode], n: usize, family: Family, direction: Direction) -> Vec<f64> {
     ms.iter()
         .filter(|m| m.n == n && m.family == family && m.direction == direction)
         .map(|m| m.freq_hz)
@@ -72,8 +73,8 @@ fn inextensible_full_model_equals_eq39() {
     let ms = modes(&p, &OperatingPoint::nominal(&p), &opts);
     for n in 0..=8 {
         let e = eq39(&p, 0.8e6, n);
-        let f1 = fam(&ms, n, 1, 0);
-        let f2 = fam(&ms, n, 2, 0);
+        let f1 = fam(&ms, n, Family::InPhase, Direction::Standing);
+        let f2 = fam(&ms, n, Family::AntiPhase, Direction::Standing);
         assert_eq!(f1.len(), 1, "n={n} family 1: {f1:?}");
         assert_eq!(f2.len(), 1, "n={n} family 2: {f2:?}");
         assert!(
@@ -110,14 +111,14 @@ fn rotating_60kmh_matches_closed_form_both_frames() {
         let ms = modes(&p, &op, &opts);
         for n in 1..=8 {
             let e = eq39(&p, 0.8e6, n);
-            for (family, f0) in [(1u8, e.f1_hz), (2u8, e.f2_hz)] {
+            for (family, f0) in [(Family::InPhase, e.f1_hz), (Family::AntiPhase, e.f2_hz)] {
                 let cf = rotating(f0, n, omega);
                 let (b, f) = match frame {
                     Frame::Rotating => (cf.rot_backward_hz, cf.rot_forward_hz),
                     Frame::Fixed => (cf.fixed_backward_hz, cf.fixed_forward_hz),
                 };
-                let fw = fam(&ms, n, family, 1);
-                let bw = fam(&ms, n, family, -1);
+                let fw = fam(&ms, n, family, Direction::Forward);
+                let bw = fam(&ms, n, family, Direction::Backward);
                 assert_eq!(fw.len(), 1, "{frame:?} n={n} fam={family} fwd {fw:?}");
                 assert_eq!(bw.len(), 1, "{frame:?} n={n} fam={family} bwd {bw:?}");
                 assert!(
@@ -256,8 +257,8 @@ fn full_inextensible_model_matches_eq39_at_every_pressure() {
         );
         for n in 0..=8 {
             let e = eq39(&p, pr, n);
-            let f1 = fam(&ms, n, 1, 0)[0];
-            let f2 = fam(&ms, n, 2, 0)[0];
+            let f1 = fam(&ms, n, Family::InPhase, Direction::Standing)[0];
+            let f2 = fam(&ms, n, Family::AntiPhase, Direction::Standing)[0];
             assert!(
                 ((f1 - e.f1_hz) / e.f1_hz).abs() < 1e-9 && ((f2 - e.f2_hz) / e.f2_hz).abs() < 1e-9,
                 "p={pr} n={n}"
@@ -266,7 +267,7 @@ fn full_inextensible_model_matches_eq39_at_every_pressure() {
     }
 }
 
-fn max_err_vs_eq39(p: &TireParams, family: u8) -> f64 {
+fn max_err_vs_eq39(p: &TireParams, family: Family) -> f64 {
     let opts = ModelOptions {
         harmonics: 8,
         frame: Frame::Rotating,
@@ -277,9 +278,13 @@ fn max_err_vs_eq39(p: &TireParams, family: u8) -> f64 {
     (1..=8)
         .map(|n| {
             let e = eq39(p, 0.8e6, n);
-            let f = fam(&ms, n, family, 0);
+            let f = fam(&ms, n, family, Direction::Standing);
             assert_eq!(f.len(), 1, "n={n} family {family}: {f:?}");
-            let r = if family == 1 { e.f1_hz } else { e.f2_hz };
+            let r = if family == Family::InPhase {
+                e.f1_hz
+            } else {
+                e.f2_hz
+            };
             ((f[0] - r) / r).abs()
         })
         .fold(0.0, f64::max)
@@ -298,7 +303,10 @@ fn extensible_model_converges_to_eq39_as_1_over_ea() {
         let mut p = undamped();
         p.set_symbol("EA", ea).unwrap();
         p.set_symbol("EsAs", ea).unwrap();
-        let (m1, m2) = (max_err_vs_eq39(&p, 1), max_err_vs_eq39(&p, 2));
+        let (m1, m2) = (
+            max_err_vs_eq39(&p, Family::InPhase),
+            max_err_vs_eq39(&p, Family::AntiPhase),
+        );
         // 2-digit table values: ±3 % covers rounding (half a unit in the 2nd digit is ≤ 1.2 %)
         assert!(
             (m1 / e1 - 1.0).abs() < 0.03,
@@ -334,7 +342,11 @@ fn chi_convention_is_immaterial_at_large_ea() {
     let op = OperatingPoint::nominal(&p1);
     let (a, b) = (modes(&p1, &op, &opts), modes(&p0, &op, &opts));
     let mut worst = 0.0f64;
-    for (x, y) in a.iter().zip(b.iter()).filter(|(x, _)| x.family != 0) {
+    for (x, y) in a
+        .iter()
+        .zip(b.iter())
+        .filter(|(x, _)| x.family.is_structural())
+    {
         assert_eq!((x.n, x.family), (y.n, y.family));
         worst = worst.max(((x.freq_hz - y.freq_hz) / x.freq_hz).abs());
     }
@@ -361,7 +373,7 @@ fn rotating_extensible_ea_1e12_close_to_reduction() {
     };
     let a: Vec<Mode> = modes(&p, &op, &full)
         .into_iter()
-        .filter(|m| m.family != 0 && m.n >= 1)
+        .filter(|m| m.family.is_structural() && m.n >= 1)
         .collect();
     let b: Vec<Mode> = modes(&p, &op, &red)
         .into_iter()
@@ -446,7 +458,7 @@ fn spinning_tension_only_rings_d76() {
             got.iter().map(|m| m.freq_hz).collect::<Vec<_>>()
         );
         for m in got {
-            assert_eq!(m.direction, 1);
+            assert_eq!(m.direction, Direction::Forward);
             assert!(
                 ((m.freq_hz - want) / want).abs() < 1e-9,
                 "n={n}: {} vs {want}",
@@ -458,23 +470,23 @@ fn spinning_tension_only_rings_d76() {
 }
 
 /// MODEL.md §7.3 (60 km/h, in-extensible, wheel fixed): (n, family, rot bwd, rot fwd, fixed bwd, fixed fwd) [Hz].
-const D73: [(usize, u8, f64, f64, f64, f64); 16] = [
-    (1, 1, 58.69, 50.52, 54.61, 54.61),
-    (1, 2, 174.67, 166.51, 170.59, 170.59),
-    (2, 1, 67.43, 60.90, 59.27, 69.07),
-    (2, 2, 183.34, 176.81, 175.18, 184.97),
-    (3, 1, 80.88, 75.98, 68.64, 88.23),
-    (3, 2, 187.58, 182.68, 175.34, 194.93),
-    (4, 1, 97.08, 93.24, 80.75, 109.56),
-    (4, 2, 191.65, 187.81, 175.33, 204.13),
-    (5, 1, 113.76, 110.62, 93.36, 131.02),
-    (5, 2, 197.16, 194.02, 176.75, 214.42),
-    (6, 1, 129.53, 126.88, 105.04, 151.37),
-    (6, 2, 205.18, 202.53, 180.69, 227.01),
-    (7, 1, 143.48, 141.19, 114.91, 169.76),
-    (7, 2, 216.57, 214.28, 188.00, 242.85),
-    (8, 1, 155.39, 153.38, 122.75, 186.03),
-    (8, 2, 231.63, 229.62, 198.98, 262.26),
+const D73: [(usize, Family, f64, f64, f64, f64); 16] = [
+    (1, Family::InPhase, 58.69, 50.52, 54.61, 54.61),
+    (1, Family::AntiPhase, 174.67, 166.51, 170.59, 170.59),
+    (2, Family::InPhase, 67.43, 60.90, 59.27, 69.07),
+    (2, Family::AntiPhase, 183.34, 176.81, 175.18, 184.97),
+    (3, Family::InPhase, 80.88, 75.98, 68.64, 88.23),
+    (3, Family::AntiPhase, 187.58, 182.68, 175.34, 194.93),
+    (4, Family::InPhase, 97.08, 93.24, 80.75, 109.56),
+    (4, Family::AntiPhase, 191.65, 187.81, 175.33, 204.13),
+    (5, Family::InPhase, 113.76, 110.62, 93.36, 131.02),
+    (5, Family::AntiPhase, 197.16, 194.02, 176.75, 214.42),
+    (6, Family::InPhase, 129.53, 126.88, 105.04, 151.37),
+    (6, Family::AntiPhase, 205.18, 202.53, 180.69, 227.01),
+    (7, Family::InPhase, 143.48, 141.19, 114.91, 169.76),
+    (7, Family::AntiPhase, 216.57, 214.28, 188.00, 242.85),
+    (8, Family::InPhase, 155.39, 153.38, 122.75, 186.03),
+    (8, Family::AntiPhase, 231.63, 229.62, 198.98, 262.26),
 ];
 
 #[test]
@@ -507,8 +519,13 @@ fn rotation_table_d73_and_exact_splits() {
         },
     );
     for &(n, family, rb, rf, fb, ff) in &D73 {
-        let one = |ms: &[Mode], d: i8| fam(ms, n, family, d)[0];
-        let (grb, grf, gfb, gff) = (one(&rot, -1), one(&rot, 1), one(&fix, -1), one(&fix, 1));
+        let one = |ms: &[Mode], d: Direction| fam(ms, n, family, d)[0];
+        let (grb, grf, gfb, gff) = (
+            one(&rot, Direction::Backward),
+            one(&rot, Direction::Forward),
+            one(&fix, Direction::Backward),
+            one(&fix, Direction::Forward),
+        );
         for (g, w) in [(grb, rb), (grf, rf), (gfb, fb), (gff, ff)] {
             assert!(
                 (g - w).abs() <= 0.005 + 1e-9,

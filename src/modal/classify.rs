@@ -2,10 +2,14 @@
 
 use super::C64;
 use crate::harmonic::{DofKind, HarmonicBlock, Trig};
+use crate::mode_class::Family;
 use nalgebra::DVector;
 
 /// Family and optional special kind of a mode from its real-coordinate shape.
-pub(crate) fn classify(block: &HarmonicBlock, shape: &DVector<C64>) -> (u8, Option<&'static str>) {
+pub(crate) fn classify(
+    block: &HarmonicBlock,
+    shape: &DVector<C64>,
+) -> (Family, Option<&'static str>) {
     // kinetic-energy shares (diagonal of M)
     let mut e_ring = 0.0;
     let mut e_wheel = 0.0;
@@ -20,10 +24,10 @@ pub(crate) fn classify(block: &HarmonicBlock, shape: &DVector<C64>) -> (u8, Opti
     }
     let tot = e_ring + e_wheel + e_cav;
     if e_cav > 0.5 * tot {
-        return (0, Some("cavity"));
+        return (Family::Other, Some("cavity"));
     }
     if e_wheel > 0.5 * tot {
-        return (0, Some("wheel"));
+        return (Family::Other, Some("wheel"));
     }
     let full = match &block.reduction {
         Some(t) => t.map(|v| C64::new(v, 0.0)) * shape,
@@ -56,7 +60,7 @@ pub(crate) fn classify(block: &HarmonicBlock, shape: &DVector<C64>) -> (u8, Opti
     let (nb, db) = ext(0, 1);
     let (ns, ds) = ext(2, 3);
     if nb + ns > 0.5 * (db + ds) {
-        return (0, Some("extensional"));
+        return (Family::Other, Some("extensional"));
     }
     let mut ip = 0.0;
     for x in 0..2 {
@@ -64,5 +68,10 @@ pub(crate) fn classify(block: &HarmonicBlock, shape: &DVector<C64>) -> (u8, Opti
             ip += (b.conj() * sd).re;
         }
     }
-    (if ip >= 0.0 { 1 } else { 2 }, None)
+    let family = if ip >= 0.0 {
+        Family::InPhase
+    } else {
+        Family::AntiPhase
+    };
+    (family, None)
 }

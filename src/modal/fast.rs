@@ -6,6 +6,7 @@
 use super::ModeKey;
 use crate::extensions::{Cavity, Nonuniformity};
 use crate::harmonic::{Coeffs, Frame, ModelOptions, coeffs};
+use crate::mode_class::{Direction, Family};
 use crate::params::{OperatingPoint, TireParams};
 use nalgebra::{Matrix2, Matrix4, SMatrix};
 
@@ -219,8 +220,8 @@ pub(super) fn sym_eigenvalues<const N: usize>(a: &mut [[f64; N]; N]) -> Option<[
 /// A nonuniformity (Δm, k at θ0) splits the cos/sin pair: rotating the angle origin to θ0
 /// (which leaves the axisymmetric part unchanged) puts Δm on u_θ of one member (shape A) and
 /// Δm, k on u_r of the other (shape B: n²Δm, n²k on V), each solved as its own real system.
-/// Labels as the shape classifier of `modes`: family 0 when the wheel or the cavity alone
-/// holds more than half of Σ M_ii x_i², else 1 if V·V_s ≥ 0 (belt and sidewall in phase), 2.
+/// Labels as the shape classifier of `modes`: `Family::Other` when the wheel or the cavity alone
+/// holds more than half of Σ M_ii x_i², else in phase if V·V_s ≥ 0, else anti-phase.
 /// Spinning (Ω ≠ 0, n ≥ 1) adds the gyroscopic terms (belt, sidewall, wheel; the cavity air
 /// co-rotates without Coriolis) and goes through [`spinning_modes`]; n = 0 has none after the
 /// reduction. `false` (nothing pushed) when not applicable or not solvable here.
@@ -414,7 +415,7 @@ fn static_modes(
         let mmin = mm[..d].iter().fold(f64::INFINITY, |s, v| s.min(*v));
         (kmax / mmin).sqrt()
     };
-    let mut found = [(0.0f64, 0u8, 0.0f64); 8];
+    let mut found = [(0.0f64, Family::Other, 0.0f64); 8];
     let mut len = 0;
     for &(dm, dk) in members {
         let mut mv = *mm;
@@ -458,7 +459,7 @@ fn static_modes(
             ModeKey {
                 n,
                 family,
-                direction: 0,
+                direction: Direction::Standing,
                 freq_hz,
             },
             share,
@@ -527,7 +528,7 @@ fn spinning_modes(
         let mmin = mm[..d].iter().fold(f64::INFINITY, |s, x| s.min(*x));
         (kmax / mmin).sqrt() + nf * omega.abs()
     };
-    let mut found = [(0.0f64, 0u8, 0i8, 0.0f64); 8];
+    let mut found = [(0.0f64, Family::Other, Direction::Standing, 0.0f64); 8];
     let mut len = 0;
     for col in 0..2 * d {
         let mu = cm[col][col];
@@ -556,7 +557,11 @@ fn spinning_modes(
         found[len] = (
             wf.abs() / (2.0 * PI),
             family,
-            if wf > 0.0 { 1 } else { -1 },
+            if wf > 0.0 {
+                Direction::Forward
+            } else {
+                Direction::Backward
+            },
             share,
         );
         len += 1;
@@ -578,17 +583,17 @@ fn spinning_modes(
 }
 
 /// Structural share and family from the kinetic energies [ring, wheel, cavity] and the sign
-/// of V·V_s, by the rules of `classify`: family 0 when the cavity or the wheel alone holds
-/// more than half, else 1 (in phase, V·V_s ≥ 0) or 2.
-fn label(e: [f64; 3], in_phase: f64) -> (f64, u8) {
+/// of V·V_s, by the rules of `classify`: `Family::Other` when the cavity or the wheel alone holds
+/// more than half, else in phase (V·V_s ≥ 0) or anti-phase.
+fn label(e: [f64; 3], in_phase: f64) -> (f64, Family) {
     let tot = e[0] + e[1] + e[2];
     let share = if tot > 0.0 { e[0] / tot } else { 1.0 };
     let family = if e[2] > 0.5 * tot || e[1] > 0.5 * tot {
-        0
+        Family::Other
     } else if in_phase >= 0.0 {
-        1
+        Family::InPhase
     } else {
-        2
+        Family::AntiPhase
     };
     (share, family)
 }
@@ -794,8 +799,9 @@ fn extensible_spinning_roots(
 }
 
 /// Pushes the modes of the roots ω (rad/s, signed when spinning) of harmonic n in ascending
-/// frequency: family by rank within each travel direction (1, 2, then 0), the fixed frame
-/// shifted by nΩ, roots below 1e-6·`scale` (rigid-body) dropped. `false` on a non-finite root.
+/// frequency: family by rank within each travel direction (in phase, anti-phase, then other),
+/// the fixed frame shifted by nΩ, roots below 1e-6·`scale` (rigid-body) dropped. `false` on a
+/// non-finite root.
 fn push_roots(
     roots: &mut [f64],
     n: usize,
@@ -818,33 +824,36 @@ fn push_roots(
         if !w.is_finite() {
             return false;
         }
-        let direction: i8 = if standing {
+        // standing roots are the positive ones: ranked with the forward ones
+        let backward = if standing {
             if w <= 0.0 {
                 continue;
             }
-            0
-        } else if w > 0.0 {
-            1
+            false
         } else {
-            -1
+            w <= 0.0
         };
-        let rank = if direction >= 0 {
-            &mut fwd_rank
-        } else {
+        let rank = if backward {
             &mut bwd_rank
+        } else {
+            &mut fwd_rank
         };
         *rank += 1;
-        let family = if *rank <= 2 { *rank } else { 0 };
+        let family = match *rank {
+            1 => Family::InPhase,
+            2 => Family::AntiPhase,
+            _ => Family::Other,
+        };
         let wf = if standing { w } else { w + shift };
         if wf.abs() < 1e-6 * scale {
             continue;
         }
         let direction = if standing {
-            0
+            Direction::Standing
         } else if wf > 0.0 {
-            1
+            Direction::Forward
         } else {
-            -1
+            Direction::Backward
         };
         out.push(ModeKey {
             n,

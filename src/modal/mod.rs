@@ -4,10 +4,10 @@
 //! so harmonic n ≥ 1 is solved in complex form z = q_c + i·q_s (αI + βJ ↦ α − iβ), halving the
 //! size. A root λ with Im λ > 0 is then a wave ∝ cos(nθ − ωt), i.e. **forward** (travelling with
 //! +θ, the spin direction, MODEL.md §4); Im λ < 0 is backward. At Ω = 0 both signs are the same standing
-//! doublet and are reported once (direction 0). Directions are those of the block's frame: in
+//! doublet and are reported once ([`Direction::Standing`]). Directions are those of the block's frame: in
 //! the fixed frame λ̃ = λ + inΩ (exact, MODEL.md §6), so a rotating-frame backward wave slower than nΩ
 //! travels forward in space and is reported as forward there. n = 0, and blocks broken by the nonuniformity
-//! extension, are solved in real form (direction 0).
+//! extension, are solved in real form (standing).
 //! [`modes`] uses the complex state-space form and a Schur decomposition (handles damping,
 //! fixed frame, wheel free). [`structural_frequencies`] (fitter fast path, undamped) uses the
 //! Hermitian-definite linearisation of the gyroscopic problem when K ≻ 0 and falls back to
@@ -17,14 +17,15 @@
 //! ratio ζ = −Re λ/|λ|. Rigid-body (zero) modes, |λ| below 1e-6 of the block's frequency scale,
 //! are **skipped**.
 //!
-//! Labels: family 0 if more than half of the kinetic energy is in wheel or cavity coordinates
+//! Labels: [`Family::Other`] if more than half of the kinetic energy is in wheel or cavity coordinates
 //! (label "wheel"/"cavity"), or if the mode is mainly extensional (|u_r + u_θ'|² large: the
-//! ring-stretching modes of the extensible model, label "extensional"); otherwise family 1 if
-//! belt and sidewall move in phase (Re⟨u_belt, u_side⟩ ≥ 0, Eq. 40 with corrected signs) and 2
-//! if in anti-phase.
+//! ring-stretching modes of the extensible model, label "extensional"); otherwise
+//! [`Family::InPhase`] if belt and sidewall move in phase (Re⟨u_belt, u_side⟩ ≥ 0, Eq. 40 with
+//! corrected signs) and [`Family::AntiPhase`] if not.
 
 use crate::error::ModelError;
 use crate::harmonic::{Frame, HarmonicBlock, ModelOptions, assemble};
+use crate::mode_class::{Direction, Family};
 use crate::params::{OperatingPoint, TireParams};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex;
@@ -36,10 +37,12 @@ type C64 = Complex<f64>;
 pub struct Mode {
     /// Harmonic number n.
     pub n: usize,
-    /// 1 = belt and sidewall in phase, 2 = anti-phase, 0 = wheel, cavity or extensional mode.
-    pub family: u8,
-    /// 0 standing (Ω = 0, n = 0, or symmetry broken), +1 forward (with +θ), −1 backward.
-    pub direction: i8,
+    /// Belt and sidewall in phase or in anti-phase; [`Family::Other`] for a wheel, cavity or
+    /// extensional mode.
+    pub family: Family,
+    /// Standing (Ω = 0, n = 0, or symmetry broken), forward (with +θ) or backward, in the
+    /// block's frame.
+    pub direction: Direction,
     /// Natural frequency |λ|/2π [Hz] in the block's frame.
     pub freq_hz: f64,
     /// Damping ratio −Re λ/|λ| [-].
@@ -57,9 +60,9 @@ pub struct ModeKey {
     /// Harmonic number.
     pub n: usize,
     /// Family as in [`Mode`].
-    pub family: u8,
+    pub family: Family,
     /// Direction as in [`Mode`].
-    pub direction: i8,
+    pub direction: Direction,
     /// Frequency [Hz].
     pub freq_hz: f64,
 }
@@ -128,15 +131,15 @@ pub fn block_modes(block: &HarmonicBlock) -> Result<Vec<Mode>, ModelError> {
         if !mag.is_finite() || mag < 1e-6 * (scale + n as f64 * block.omega_rad_s.abs()) {
             continue;
         }
-        let direction: i8 = if standing {
+        let direction = if standing {
             if lam.im <= 0.0 {
                 continue;
             }
-            0
+            Direction::Standing
         } else if lam.im > 0.0 {
-            1
+            Direction::Forward
         } else {
-            -1
+            Direction::Backward
         };
         // real-coordinate shape
         let mut shape = DVector::<C64>::zeros(dim);
@@ -151,13 +154,13 @@ pub fn block_modes(block: &HarmonicBlock) -> Result<Vec<Mode>, ModelError> {
         normalise(&mut shape);
         let (family, kind) = classify(block, &shape);
         let dir_s = match direction {
-            1 => " fwd",
-            -1 => " bwd",
-            _ => "",
+            Direction::Forward => " fwd",
+            Direction::Backward => " bwd",
+            Direction::Standing => "",
         };
         let label = match kind {
             Some(k) => format!("n{n} {k}{dir_s}"),
-            None => format!("n{n} f{family}{dir_s}"),
+            None => format!("n{n} f{}{dir_s}", family.code()),
         };
         out.push(Mode {
             n,

@@ -13,7 +13,7 @@ pub struct StructuralMode {
     pub key: ModeKey,
     /// Share of the modal kinetic energy (diagonal of M, as the family classifier weighs it) in
     /// the belt and sidewall coordinates [-]: 1 without wheel or cavity DOFs, < 0.5 for a wheel
-    /// or cavity mode (family 0).
+    /// or cavity mode (`Family::Other`).
     pub structural_fraction: f64,
 }
 

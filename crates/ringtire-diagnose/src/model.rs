@@ -496,8 +496,8 @@ impl TireModel {
                         keys.iter()
                             .map(|m| PredMode {
                                 n: m.key.n,
-                                family: Family::from_code(m.key.family).unwrap_or(Family::Other),
-                                direction: Direction::from_sign(m.key.direction),
+                                family: m.key.family,
+                                direction: m.key.direction,
                                 freq_hz: m.key.freq_hz,
                                 structural_fraction: m.structural_fraction,
                             })
@@ -626,9 +626,9 @@ pub(crate) struct System {
 mod tests {
     use super::*;
 
-    fn find(ms: &[PredMode], n: usize, fam: u8) -> f64 {
+    fn find(ms: &[PredMode], n: usize, fam: Family) -> f64 {
         ms.iter()
-            .find(|m| m.n == n && m.family.code() == fam)
+            .find(|m| m.n == n && m.family == fam)
             .map(|m| m.freq_hz)
             .unwrap_or(f64::NAN)
     }
@@ -646,14 +646,14 @@ mod tests {
         ];
         for n in 0..=8 {
             assert!(
-                (find(&ms, n, 1) - f1[n]).abs() < 0.006,
+                (find(&ms, n, Family::InPhase) - f1[n]).abs() < 0.006,
                 "n={n} fam1 {}",
-                find(&ms, n, 1)
+                find(&ms, n, Family::InPhase)
             );
             assert!(
-                (find(&ms, n, 2) - f2[n]).abs() < 0.006,
+                (find(&ms, n, Family::AntiPhase) - f2[n]).abs() < 0.006,
                 "n={n} fam2 {}",
-                find(&ms, n, 2)
+                find(&ms, n, Family::AntiPhase)
             );
         }
     }
@@ -670,8 +670,14 @@ mod tests {
             193.82, 209.08, 214.71, 217.75, 220.24, 222.93, 226.22, 230.41,
         ];
         for n in 1..=8 {
-            assert!((find(&ms, n, 1) - f1[n - 1]).abs() < 0.006, "n={n}");
-            assert!((find(&ms, n, 2) - f2[n - 1]).abs() < 0.006, "n={n}");
+            assert!(
+                (find(&ms, n, Family::InPhase) - f1[n - 1]).abs() < 0.006,
+                "n={n}"
+            );
+            assert!(
+                (find(&ms, n, Family::AntiPhase) - f2[n - 1]).abs() < 0.006,
+                "n={n}"
+            );
         }
     }
 
@@ -680,15 +686,15 @@ mod tests {
     fn rotation_split_matches_table_7_3() {
         let t = TireModel::gl073a();
         let ms = t.modes(8e5, 60.0 / 3.6);
-        let get = |n: usize, fam: u8, dir: i8| {
+        let get = |n: usize, fam: Family, dir: Direction| {
             ms.iter()
-                .find(|m| m.n == n && m.family.code() == fam && m.direction.code() == dir)
+                .find(|m| m.n == n && m.family == fam && m.direction == dir)
                 .unwrap()
                 .freq_hz
         };
-        assert!((get(8, 1, -1) - 122.75).abs() < 0.006);
-        assert!((get(8, 1, 1) - 186.03).abs() < 0.006);
-        assert!((get(3, 2, 1) - 194.93).abs() < 0.006);
+        assert!((get(8, Family::InPhase, Direction::Backward) - 122.75).abs() < 0.006);
+        assert!((get(8, Family::InPhase, Direction::Forward) - 186.03).abs() < 0.006);
+        assert!((get(3, Family::AntiPhase, Direction::Forward) - 194.93).abs() < 0.006);
     }
 
     /// MODEL.md §7.5: free wheel (k_hub = 0) with m_w = 100 kg, I_w = 10 kg m² gives 76.28/181.57 Hz at
@@ -719,7 +725,7 @@ mod tests {
         t.set_symbol("k_hub", 1e12).unwrap();
         let ext = t.modes(6e5, 0.0);
         for n in 0..=8 {
-            for fam in [1, 2] {
+            for fam in [Family::InPhase, Family::AntiPhase] {
                 let (a, b) = (find(&base, n, fam), find(&ext, n, fam));
                 assert!(((a - b) / a).abs() < 1e-4, "n={n} fam={fam} {a} {b}");
             }
@@ -742,7 +748,7 @@ mod tests {
                 .collect();
             assert_eq!(fs.len(), 2);
             assert!((fs[0] - fs[1]).abs() > 1e-3 * fs[0], "n={n} {fs:?}");
-            assert!(fs.iter().all(|&f| f < find(&base, n, 1)));
+            assert!(fs.iter().all(|&f| f < find(&base, n, Family::InPhase)));
         }
         assert_eq!(
             ms.iter()
@@ -806,8 +812,8 @@ mod tests {
         let b = t.beam_params(5e5);
         for n in 0..=8 {
             let (f1, f2) = b.frequencies(n);
-            assert_eq!(find(&ms, n, 1), f1);
-            assert_eq!(find(&ms, n, 2), f2);
+            assert_eq!(find(&ms, n, Family::InPhase), f1);
+            assert_eq!(find(&ms, n, Family::AntiPhase), f2);
         }
         assert_eq!(b.k_r1_n_per_m2, t.springs(5e5)[0]);
     }

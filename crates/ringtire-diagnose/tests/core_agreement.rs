@@ -10,7 +10,7 @@
 
 use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
 use ringtire::params::DampingModel;
-use ringtire::{OperatingPoint, TireParams};
+use ringtire::{Direction, Family, OperatingPoint, TireParams};
 use ringtire_diagnose::model::SYMBOLS;
 use ringtire_diagnose::{ModelKind, TireModel};
 
@@ -60,7 +60,7 @@ fn core_modes(
     model: &TireModel,
     pressure: f64,
     speed: f64,
-) -> Vec<(usize, u8, i8, f64)> {
+) -> Vec<(usize, Family, Direction, f64)> {
     let mut q = p.clone();
     q.damping.model = DampingModel::None;
     let opts = ModelOptions {
@@ -91,18 +91,18 @@ fn core_modes(
 fn assert_same(
     ctx: &str,
     mine: &TireModel,
-    core: &[(usize, u8, i8, f64)],
+    core: &[(usize, Family, Direction, f64)],
     pressure: f64,
     speed: f64,
     tol: f64,
 ) {
-    let mut a: Vec<(usize, u8, i8, f64)> = mine
+    let mut a: Vec<(usize, Family, Direction, f64)> = mine
         .modes(pressure, speed)
         .iter()
-        .map(|m| (m.n, m.family.code(), m.direction.code(), m.freq_hz))
+        .map(|m| (m.n, m.family, m.direction, m.freq_hz))
         .collect();
     let mut b = core.to_vec();
-    let key = |x: &(usize, u8, i8, f64)| (x.0, x.1, x.2);
+    let key = |x: &(usize, Family, Direction, f64)| (x.0, x.1, x.2);
     a.sort_by(|x, y| key(x).cmp(&key(y)).then(x.3.total_cmp(&y.3)));
     b.sort_by(|x, y| key(x).cmp(&key(y)).then(x.3.total_cmp(&y.3)));
     assert_eq!(a.len(), b.len(), "{ctx}: diagnose {a:?}\ncore {b:?}");

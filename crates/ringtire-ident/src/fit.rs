@@ -37,6 +37,7 @@ use ringtire::harmonic::{Frame, ModelOptions, WheelBc};
 use ringtire::modal::{ModeKey, modes, structural_frequencies};
 use ringtire::modal_table::{Limits, MAX_HARMONICS, ModalRow, ModalTable};
 use ringtire::params::{OperatingPoint, TireParams};
+use ringtire::{Direction, Family};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use thiserror::Error;
@@ -457,16 +458,16 @@ impl<'a> Objective<'a> {
                 for n in 0..=self.opts.harmonics {
                     let (f1, f2) = beam.frequencies(n);
                     // The beam has no rotation effects: it predicts every direction alike.
-                    for direction in [-1i8, 0, 1] {
+                    for direction in Direction::ALL {
                         out.push(ModeKey {
                             n,
-                            family: 1,
+                            family: Family::InPhase,
                             direction,
                             freq_hz: f1,
                         });
                         out.push(ModeKey {
                             n,
-                            family: 2,
+                            family: Family::AntiPhase,
                             direction,
                             freq_hz: f2,
                         });

@@ -11,7 +11,7 @@
 //! that pressure and speed (the fit does this per operating point).
 
 use ringtire::modal::{Mode, ModeKey};
-use ringtire::modal_table::{Direction, ModalRow};
+use ringtire::modal_table::{Direction, Family, ModalRow};
 
 /// One measured row paired with one predicted mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,8 +38,8 @@ pub struct MatchResult {
 /// What the matcher needs from a prediction.
 pub trait PredictedMode {
     fn n(&self) -> usize;
-    fn family(&self) -> u8;
-    fn direction(&self) -> i8;
+    fn family(&self) -> Family;
+    fn direction(&self) -> Direction;
     fn freq_hz(&self) -> f64;
 }
 
@@ -47,10 +47,10 @@ impl PredictedMode for Mode {
     fn n(&self) -> usize {
         self.n
     }
-    fn family(&self) -> u8 {
+    fn family(&self) -> Family {
         self.family
     }
-    fn direction(&self) -> i8 {
+    fn direction(&self) -> Direction {
         self.direction
     }
     fn freq_hz(&self) -> f64 {
@@ -62,10 +62,10 @@ impl PredictedMode for ModeKey {
     fn n(&self) -> usize {
         self.n
     }
-    fn family(&self) -> u8 {
+    fn family(&self) -> Family {
         self.family
     }
-    fn direction(&self) -> i8 {
+    fn direction(&self) -> Direction {
         self.direction
     }
     fn freq_hz(&self) -> f64 {
@@ -75,8 +75,8 @@ impl PredictedMode for ModeKey {
 
 fn compatible<P: PredictedMode>(row: &ModalRow, p: &P) -> bool {
     row.n.is_none_or(|n| n as usize == p.n())
-        && row.family.is_none_or(|f| f.code() == p.family())
-        && (row.direction == Direction::Standing || row.direction.code() == p.direction())
+        && row.family.is_none_or(|f| f == p.family())
+        && (row.direction == Direction::Standing || row.direction == p.direction())
 }
 
 /// Pairs measured rows with predicted modes (see the module docs).
@@ -129,7 +129,6 @@ pub fn match_generic<P: PredictedMode>(measured: &[ModalRow], predicted: &[P]) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ringtire::modal_table::Family;
 
     fn row(n: Option<u32>, family: Option<u8>, f: f64) -> ModalRow {
         ModalRow {
@@ -142,11 +141,11 @@ mod tests {
             damping_ratio: None,
         }
     }
-    fn key(n: usize, family: u8, f: f64) -> ModeKey {
+    fn key(n: usize, family: Family, f: f64) -> ModeKey {
         ModeKey {
             n,
             family,
-            direction: 0,
+            direction: Direction::Standing,
             freq_hz: f,
         }
     }
@@ -154,10 +153,10 @@ mod tests {
     #[test]
     fn labels_then_nearest_frequency_one_to_one() {
         let pred = [
-            key(1, 1, 54.6),
-            key(1, 2, 170.6),
-            key(2, 1, 64.0),
-            key(2, 2, 180.0),
+            key(1, Family::InPhase, 54.6),
+            key(1, Family::AntiPhase, 170.6),
+            key(2, Family::InPhase, 64.0),
+            key(2, Family::AntiPhase, 180.0),
         ];
         let meas = [
             row(Some(2), Some(1), 65.0),  // -> 2

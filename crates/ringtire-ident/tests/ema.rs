@@ -4,6 +4,7 @@ mod common;
 use common::*;
 use ringtire::modal::{ModeKey, structural_frequencies};
 use ringtire::params::{OperatingPoint, TireParams};
+use ringtire::{Direction, Family};
 use ringtire_ident::ema::{EmaOptions, Estimator, identify};
 use ringtire_ident::lsce::LsceOptions;
 use ringtire_ident::synth::add_noise;
@@ -12,7 +13,7 @@ use ringtire_ident::synth::add_noise;
 fn truth(p: &TireParams, op: &OperatingPoint) -> Vec<ModeKey> {
     let mut k = Vec::new();
     structural_frequencies(p, op, &model_options(), &mut k);
-    k.retain(|m| m.n >= 1 && m.family >= 1);
+    k.retain(|m| m.n >= 1 && m.family.is_structural());
     k
 }
 
@@ -37,8 +38,8 @@ fn check(r: &ringtire_ident::ema::EmaResult, want: &[ModeKey], ftol: f64, ztol: 
             .iter()
             .filter(|row| {
                 row.n == Some(k.n as u32)
-                    && row.family.map(|f| f.code()) == Some(k.family)
-                    && row.direction.code() == k.direction
+                    && row.family == Some(k.family)
+                    && row.direction == k.direction
             })
             .min_by(|a, b| {
                 (a.freq_hz - k.freq_hz)
@@ -93,7 +94,7 @@ fn lsce_recovers_gl073a_modes_exact_and_noisy() {
     let resolved: Vec<ModeKey> = want
         .iter()
         .copied()
-        .filter(|k| k.family == 1 || k.n >= 6)
+        .filter(|k| k.family == Family::InPhase || k.n >= 6)
         .collect();
     check(&r, &resolved, 3e-3, 0.25, 0.02);
 }
@@ -128,14 +129,17 @@ fn spinning_tire_forward_backward_split_and_direction_labels() {
     };
     let mut want: Vec<ModeKey> = truth(&p, &op)
         .into_iter()
-        .filter(|k| k.family == 1)
+        .filter(|k| k.family == Family::InPhase)
         .collect();
     // n = 8 on 16 equally spaced sensors: e^{±i8φ} coincide, the direction is unobservable.
     want.iter_mut()
         .filter(|k| k.n == 1 || k.n == 8)
-        .for_each(|k| k.direction = 0);
+        .for_each(|k| k.direction = Direction::Standing);
     want.dedup_by(|a, b| a.n == b.n && a.family == b.family && a.direction == b.direction);
-    assert!(want.iter().any(|k| k.direction == 1) && want.iter().any(|k| k.direction == -1));
+    assert!(
+        want.iter().any(|k| k.direction == Direction::Forward)
+            && want.iter().any(|k| k.direction == Direction::Backward)
+    );
     let set = gl073a_frfs(&p, &op, &axis(400.0, 2048), &[0.0]);
     let mut o = opts(Estimator::Lsce, 50);
     o.poles.f_upper = Some(260.0);
@@ -144,8 +148,9 @@ fn spinning_tire_forward_backward_split_and_direction_labels() {
     // both directions), a third of the half-power bandwidth: both poles are identified, but
     // their LSFD shapes mix and the n = 7 wave-number fit explains only about 60 % of its
     // shape, at the labelling threshold. Its frequency is required, its label is not.
-    let (overlapped, clear): (Vec<ModeKey>, Vec<ModeKey>) =
-        want.iter().partition(|k| k.n == 7 && k.direction == 1);
+    let (overlapped, clear): (Vec<ModeKey>, Vec<ModeKey>) = want
+        .iter()
+        .partition(|k| k.n == 7 && k.direction == Direction::Forward);
     check(&r, &clear, 3e-3, 0.3, 0.02);
     for k in overlapped {
         let best = r
@@ -214,7 +219,10 @@ fn poly_reference_lscf_reduces_to_lscf_and_finds_modes_with_two_references() {
     // less accurate than LSCE; family 1 n = 1..7 frequencies are required within 1e-3.
     let set = gl073a_frfs(&p, &op, &axis(400.0, 2048), &[0.0, 100.0]);
     let r = identify(&set, &opts(Estimator::Plscf, 45)).unwrap();
-    for k in truth(&p, &op).iter().filter(|k| k.family == 1 && k.n <= 7) {
+    for k in truth(&p, &op)
+        .iter()
+        .filter(|k| k.family == Family::InPhase && k.n <= 7)
+    {
         let best = r
             .selected
             .iter()

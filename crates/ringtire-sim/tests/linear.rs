@@ -349,7 +349,7 @@ fn hammer_fft_peaks_at_core_eigenfrequencies() {
     };
     let mut pred: Vec<f64> = ringtire::modal::modes(&p, &op, &opts)
         .iter()
-        .filter(|m| m.n >= 1 && (m.family == 1 || m.family == 2) && m.freq_hz < 300.0)
+        .filter(|m| m.n >= 1 && m.family.is_structural() && m.freq_hz < 300.0)
         .map(|m| m.freq_hz)
         .collect();
     pred.sort_by(|a, b| a.partial_cmp(b).unwrap());

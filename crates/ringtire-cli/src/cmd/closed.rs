@@ -10,14 +10,14 @@ use ringtire::{Frame, OperatingPoint, TireParams, WheelBc};
 
 use super::modes::ModesRequest;
 
-fn row(op: &OperatingPoint, n: usize, family: u8, direction: i8, f: f64) -> ModalRow {
+fn row(op: &OperatingPoint, n: usize, family: Family, direction: Direction, f: f64) -> ModalRow {
     // The closed forms are conservative: no damping ratio is computed (empty CSV field).
     ModalRow {
         pressure_pa: op.pressure_pa,
         speed_mps: op.speed_mps,
         n: Some(n as u32),
-        family: Family::from_code(family),
-        direction: Direction::from_sign(direction),
+        family: Some(family),
+        direction,
         freq_hz: f,
         damping_ratio: None,
     }
@@ -54,12 +54,12 @@ pub fn closed_form_rows(
     let mut rows = Vec::new();
     for n in 0..=req.harmonics {
         let e = eq39(params, op.pressure_pa, n);
-        for (fam, f0) in [(1u8, e.f1_hz), (2u8, e.f2_hz)] {
+        for (fam, f0) in [(Family::InPhase, e.f1_hz), (Family::AntiPhase, e.f2_hz)] {
             if !(f0.is_finite() && f0 > 0.0) {
                 continue; // rigid-body root (e.g. a zero stiffness): the full model skips it too
             }
             if omega == 0.0 || n == 0 {
-                rows.push(row(op, n, fam, 0, f0));
+                rows.push(row(op, n, fam, Direction::Standing, f0));
                 continue;
             }
             let r = rotating(f0, n, omega);
@@ -67,7 +67,7 @@ pub fn closed_form_rows(
                 Frame::Fixed => (r.fixed_forward_hz, r.fixed_backward_hz),
                 Frame::Rotating => (r.rot_forward_hz, r.rot_backward_hz),
             };
-            for (direction, f) in [(-1, bwd), (1, fwd)] {
+            for (direction, f) in [(Direction::Backward, bwd), (Direction::Forward, fwd)] {
                 if let Some((d, f)) = signed_branch(direction, f) {
                     rows.push(row(op, n, fam, d, f));
                 }
@@ -80,11 +80,11 @@ pub fn closed_form_rows(
 
 /// (direction, |f|) of a branch derived for `direction` with signed frequency `f_hz` [Hz]: a
 /// negative frequency is the opposite-direction wave at |f| (complex conjugate); `None` at 0.
-pub fn signed_branch(direction: i8, f_hz: f64) -> Option<(i8, f64)> {
+pub fn signed_branch(direction: Direction, f_hz: f64) -> Option<(Direction, f64)> {
     if f_hz > 0.0 {
         Some((direction, f_hz))
     } else if f_hz < 0.0 {
-        Some((-direction, -f_hz))
+        Some((direction.reversed(), -f_hz))
     } else {
         None
     }
@@ -118,9 +118,9 @@ pub fn beam_rows_with(beam: &BeamParams, op: &OperatingPoint, harmonics: usize) 
     let mut rows = Vec::new();
     for n in 1..=harmonics {
         let (f1, f2) = beam.frequencies(n);
-        for (fam, f) in [(1u8, f1), (2u8, f2)] {
+        for (fam, f) in [(Family::InPhase, f1), (Family::AntiPhase, f2)] {
             if f.is_finite() && f > 0.0 {
-                rows.push(row(op, n, fam, 0, f));
+                rows.push(row(op, n, fam, Direction::Standing, f));
             }
         }
     }
@@ -202,9 +202,7 @@ mod tests {
                     };
                     let best = full
                         .iter()
-                        .filter(|m| {
-                            m.n == n && m.family == fam.code() && m.direction == r.direction.code()
-                        })
+                        .filter(|m| m.n == n && m.family == fam && m.direction == r.direction)
                         .map(|m| (m.freq_hz - r.freq_hz).abs())
                         .fold(f64::INFINITY, f64::min);
                     assert!(
@@ -234,9 +232,10 @@ mod tests {
 
     #[test]
     fn negative_branch_is_the_opposite_wave() {
-        assert_eq!(signed_branch(1, -2.5), Some((-1, 2.5)));
-        assert_eq!(signed_branch(-1, -2.5), Some((1, 2.5)));
-        assert_eq!(signed_branch(1, 3.0), Some((1, 3.0)));
-        assert_eq!(signed_branch(1, 0.0), None);
+        use Direction::{Backward, Forward};
+        assert_eq!(signed_branch(Forward, -2.5), Some((Backward, 2.5)));
+        assert_eq!(signed_branch(Backward, -2.5), Some((Forward, 2.5)));
+        assert_eq!(signed_branch(Forward, 3.0), Some((Forward, 3.0)));
+        assert_eq!(signed_branch(Forward, 0.0), None);
     }
 }

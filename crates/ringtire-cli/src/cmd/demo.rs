@@ -14,12 +14,10 @@ use crate::args::{DemoArgs, ModesMethod, Scenario};
 use crate::cmd::{closed, frf, modes, pack, simulate};
 use crate::common;
 
-fn family_freqs(rows: &[ModalRow], n: u32, family: u8) -> Option<f64> {
+fn family_freqs(rows: &[ModalRow], n: u32, family: Family) -> Option<f64> {
     rows.iter()
         .filter(|r| {
-            r.n == Some(n)
-                && r.family == Family::from_code(family)
-                && r.direction == Direction::Standing
+            r.n == Some(n) && r.family == Some(family) && r.direction == Direction::Standing
         })
         .map(|r| r.freq_hz)
         .next()
@@ -173,12 +171,12 @@ fn modal_table_step(d: &mut Demo) -> Result<()> {
     );
     let mut max_dev: f64 = 0.0;
     for n in 0..=8u32 {
-        let c1 = family_freqs(&cf, n, 1);
-        let c2 = family_freqs(&cf, n, 2);
-        let f1 = family_freqs(&full, n, 1);
-        let f2 = family_freqs(&full, n, 2);
-        let b1 = family_freqs(&beam, n, 1);
-        let b2 = family_freqs(&beam, n, 2);
+        let c1 = family_freqs(&cf, n, Family::InPhase);
+        let c2 = family_freqs(&cf, n, Family::AntiPhase);
+        let f1 = family_freqs(&full, n, Family::InPhase);
+        let f2 = family_freqs(&full, n, Family::AntiPhase);
+        let b1 = family_freqs(&beam, n, Family::InPhase);
+        let b2 = family_freqs(&beam, n, Family::AntiPhase);
         let (r1, r2) = crate::reference::EQ39_GL073A_0P8MPA[n as usize];
         for (got, want) in [(c1, r1), (c2, r2)] {
             if let Some(g) = got {
@@ -276,33 +274,38 @@ fn modes_chart(d: &Demo, full: &[ModalRow], cf: &[ModalRow], beam: &[ModalRow]) 
         "circumferential order n [-]",
         "natural frequency [Hz]",
     );
-    let pts = |rows: &[ModalRow], fam: u8| -> Vec<(f64, f64)> {
+    let pts = |rows: &[ModalRow], fam: Family| -> Vec<(f64, f64)> {
         (0..=8u32)
             .filter_map(|n| family_freqs(rows, n, fam).map(|f| (n as f64, f)))
             .collect()
     };
-    let curves: [(&str, &[ModalRow], u8, Style); 6] = [
+    let curves: [(&str, &[ModalRow], Family, Style); 6] = [
         (
             "ring, full model, family 1 (in phase)",
             full,
-            1,
+            Family::InPhase,
             Style::LineAndPoints,
         ),
         (
             "ring, full model, family 2 (anti-phase)",
             full,
-            2,
+            Family::AntiPhase,
             Style::LineAndPoints,
         ),
-        ("ring, Eq. 39, family 1", cf, 1, Style::Points),
-        ("ring, Eq. 39, family 2", cf, 2, Style::Points),
+        ("ring, Eq. 39, family 1", cf, Family::InPhase, Style::Points),
+        (
+            "ring, Eq. 39, family 2",
+            cf,
+            Family::AntiPhase,
+            Style::Points,
+        ),
         (
             "beam Eq. 1 (Table 2 beam values), family 1",
             beam,
-            1,
+            Family::InPhase,
             Style::Line,
         ),
-        ("beam Eq. 1, family 2", beam, 2, Style::Line),
+        ("beam Eq. 1, family 2", beam, Family::AntiPhase, Style::Line),
     ];
     for (label, rows, fam, style) in curves {
         chart.series.push(Series::new(label, pts(rows, fam), style));

@@ -190,7 +190,7 @@ fn first_extensional_hz(p: &TireParams, op: &ringtire::OperatingPoint) -> Option
     let modes = ringtire::modal::try_modes(&bare, op, &opts).ok()?;
     modes
         .iter()
-        .filter(|m| m.family == 0)
+        .filter(|m| m.family == Family::Other)
         .map(|m| m.freq_hz)
         .reduce(f64::min)
 }

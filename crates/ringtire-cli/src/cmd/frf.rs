@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use num_complex::Complex;
 use ringtire::frf::{Excitation, FrfKind, FrfModel, ResponsePoint};
-use ringtire::{DofKind, Frame, ModelOptions, OperatingPoint, TireParams, WheelBc};
+use ringtire::{DofKind, Family, Frame, ModelOptions, OperatingPoint, TireParams, WheelBc};
 use ringtire_plot::{Chart, Series, Style};
 
 use crate::args::{FrfArgs, WheelArg};
@@ -19,7 +19,7 @@ pub struct FrfResult {
     pub angles_deg: Vec<f64>,
     pub h: Vec<Vec<Complex<f64>>>,
     /// Undamped-family modal frequencies in the band (n, family, f) for the markers.
-    pub modes: Vec<(usize, u8, f64)>,
+    pub modes: Vec<(usize, Family, f64)>,
 }
 
 pub struct FrfRequest {
@@ -99,7 +99,7 @@ pub fn compute(params: &TireParams, r: &FrfRequest) -> Result<FrfResult> {
     let h = model.eval(&freqs, FrfKind::Receptance);
     let modes = ringtire::modal::try_modes(params, &op, &opts)?
         .into_iter()
-        .filter(|m| m.family != 0 && m.freq_hz >= r.fmin_hz && m.freq_hz <= r.fmax_hz)
+        .filter(|m| m.family.is_structural() && m.freq_hz >= r.fmin_hz && m.freq_hz <= r.fmax_hz)
         .map(|m| (m.n, m.family, m.freq_hz))
         .collect();
     Ok(FrfResult {
@@ -163,7 +163,7 @@ pub fn charts(res: &FrfResult, title: &str) -> Vec<Chart> {
         ));
     }
     // Mark family-1/2 modes once per (n, family).
-    let mut seen: Vec<(usize, u8)> = Vec::new();
+    let mut seen: Vec<(usize, Family)> = Vec::new();
     for &(n, fam, f) in &res.modes {
         if !seen.contains(&(n, fam)) {
             seen.push((n, fam));

@@ -27,7 +27,7 @@ fn main() {
     };
     let mut truth: Vec<ModeKey> = Vec::new();
     structural_frequencies(&p, &op, &mo, &mut truth);
-    truth.retain(|k| k.n >= 1 && k.family >= 1);
+    truth.retain(|k| k.n >= 1 && k.family.is_structural());
     let freq: Vec<f64> = (1..=4096).map(|i| i as f64 * 400.0 / 4096.0).collect();
     let resp = ring_points(Ring::Belt, Direction::Radial, 16, 0.0);
     let set = synthesize(
@@ -85,7 +85,7 @@ fn main() {
                 pressure_pa: 8e5,
                 speed_mps: 0.0,
                 n: Some(k.n as u32),
-                family: ringtire::Family::from_code(k.family),
+                family: Some(k.family),
                 direction: ringtire::Direction::Standing,
                 freq_hz: k.freq_hz,
                 damping_ratio: None,

@@ -324,11 +324,11 @@ fn synth(args: &SynthArgs) -> Result<Value, String> {
     };
     let rows = keys
         .iter()
-        .filter(|m| m.n >= 1 && m.family >= 1)
+        .filter(|m| m.n >= 1 && m.family.is_structural())
         .map(|m| ModalRow {
             n: Some(m.n as u32),
-            family: ringtire::Family::from_code(m.family),
-            direction: ringtire::Direction::from_sign(m.direction),
+            family: Some(m.family),
+            direction: m.direction,
             freq_hz: m.freq_hz,
             ..at_op.clone()
         })

@@ -48,13 +48,13 @@ pub fn model_table(p: &TireParams, ops: &[OperatingPoint]) -> ModalTable {
     for op in ops {
         let mut keys: Vec<ModeKey> = Vec::new();
         structural_frequencies(p, op, &model_options(), &mut keys);
-        for k in keys.iter().filter(|k| k.n >= 1 && k.family >= 1) {
+        for k in keys.iter().filter(|k| k.n >= 1 && k.family.is_structural()) {
             rows.push(ModalRow {
                 pressure_pa: op.pressure_pa,
                 speed_mps: op.speed_mps,
                 n: Some(k.n as u32),
-                family: ringtire::Family::from_code(k.family),
-                direction: ringtire::Direction::from_sign(k.direction),
+                family: Some(k.family),
+                direction: k.direction,
                 freq_hz: k.freq_hz,
                 damping_ratio: None,
             });
