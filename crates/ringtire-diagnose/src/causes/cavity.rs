@@ -83,9 +83,11 @@ impl Cause for CavityCause {
         // c/R_cav and the coupling k at p0 (its pressure scaling is the gas law's, not free).
         // The resonator: only c/R_cav and k²/m are identifiable, up to the positive-definiteness
         // limit itself (k_max without its 0.8 margin): the measured tyre's springs may be
-        // stiffer than the base values, which allows more.
+        // stiffer than the base values, which allows more. The gas duct: its physical bound
+        // with the same margin, so a coupling at the bound (where the synthetic cases can draw
+        // it) stays inside the box when the jointly fitted baseline trades against it.
         let k_top = if Self::gas_form() {
-            Self::k_max_gas(base)
+            Self::k_max_gas(base) / 0.8
         } else {
             k_max_resonator(base) / 0.8
         };
