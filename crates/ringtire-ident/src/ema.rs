@@ -632,7 +632,7 @@ fn ring_groups(set: &FrfSet) -> Vec<RingGroup> {
 /// the travelling waves e^{∓inφ} of every unaliased n (n ≤ (distinct angles − 1)/2, all n at
 /// once, so a wave of one n does not leak into another on irregular spacing). On an
 /// axisymmetric tyre a mode of wave number n lives in the projections of that n only, so each
-/// n is identified on its own few channels ([`fit_modes`], orders up to
+/// n is identified on its own few channels (`fit_modes`, orders up to
 /// `harmonic_max_order`: the n-th mode of each family and the out-of-band residue, not the
 /// whole band's modes): modes of different n at the same frequency (the anti-phase family is
 /// nearly n-independent) are no longer merged into one pole, and n is that of the projection.

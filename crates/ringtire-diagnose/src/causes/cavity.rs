@@ -3,7 +3,7 @@
 //! structure-cavity peaks at 120 and 240 Hz (n = 1, 2) that its model lacks (docs/MODEL.md §9
 //! item 9). Two forms of the core's `extensions::Cavity` (MODEL.md §11):
 //! * default, the fixed resonator (`cav_gas` = 0): nearly pressure independent;
-//! * with [`GAS_FORM_ENV`] = 1, the air of the torus as an adiabatic gas duct (`cav_gas` = 1):
+//! * with `RINGTIRE_DIAGNOSE_CAVITY_GAS` = 1, the air of the torus as an adiabatic gas duct (`cav_gas` = 1):
 //!   the mode at n·c/(2πR_cav) whatever the pressure (an ideal gas's speed of sound does not
 //!   depend on it), air mass and coupling both ∝ p + p_atm, so the repulsion grows with the
 //!   inflation pressure.
@@ -40,7 +40,7 @@ fn k_max_resonator(base: &TireModel) -> f64 {
 
 impl CavityCause {
     /// Whether the cause uses the gas duct (`cav_gas` = 1) rather than the fixed resonator:
-    /// [`GAS_FORM_ENV`] = `1`.
+    /// the environment variable `RINGTIRE_DIAGNOSE_CAVITY_GAS` = `1`.
     pub fn gas_form() -> bool {
         std::env::var(GAS_FORM_ENV).is_ok_and(|v| v == "1")
     }
