@@ -195,31 +195,12 @@ pub fn label_shape(shape: &Shape, speed_mps: f64, opts: &LabelOptions) -> ModeLa
     };
     let n = (main.quality >= opts.min_quality).then_some(main.n);
     let ff = main.forward_fraction();
-    let direction = if speed_mps == 0.0 || main.n == 0 || n.is_none() {
-        mode_class::Direction::Standing
-    } else if ff > 1.0 - opts.direction_threshold {
-        mode_class::Direction::Forward
-    } else if ff < opts.direction_threshold {
-        mode_class::Direction::Backward
-    } else {
-        mode_class::Direction::Standing
-    };
+    let direction = direction_of(ff, speed_mps == 0.0 || main.n == 0 || n.is_none(), opts);
     let (mut family, mut fq) = (None, 0.0);
     if let (Some(bf), Some(n), true) = (belt_fit, n, sa.len() >= 2) {
-        {
-            let rad: Vec<f64> = sa.iter().map(|a| a.to_radians()).collect();
-            let (_, sp, sm) = fit_n(&rad, &sv, n);
-            let (bp, bm) = bf.c();
-            let ip = bp.conj() * sp + bm.conj() * sm;
-            if ip.norm() > 0.0 {
-                fq = ip.re.abs() / ip.norm();
-                family = Some(if ip.re > 0.0 {
-                    Family::InPhase
-                } else {
-                    Family::AntiPhase
-                });
-            }
-        }
+        let rad: Vec<f64> = sa.iter().map(|a| a.to_radians()).collect();
+        let (_, sp, sm) = fit_n(&rad, &sv, n);
+        (family, fq) = family_of(bf.c(), (sp, sm));
     }
     ModeLabel {
         n,
@@ -228,6 +209,40 @@ pub fn label_shape(shape: &Shape, speed_mps: f64, opts: &LabelOptions) -> ModeLa
         n_quality: main.quality,
         family_quality: fq,
         forward_fraction: ff,
+    }
+}
+
+/// Travel direction from the forward fraction `ff` of the main ring's shape; `standing` forces
+/// a standing label (at rest, n = 0, or no n).
+fn direction_of(ff: f64, standing: bool, opts: &LabelOptions) -> mode_class::Direction {
+    if standing {
+        mode_class::Direction::Standing
+    } else if ff > 1.0 - opts.direction_threshold {
+        mode_class::Direction::Forward
+    } else if ff < opts.direction_threshold {
+        mode_class::Direction::Backward
+    } else {
+        mode_class::Direction::Standing
+    }
+}
+
+/// Family from the travelling-wave coefficients (c₊, c₋) of the belt and the sidewall: the
+/// sign of the real part of their inner product (in phase > 0), and |Re|/|·| as its quality.
+/// None when either shape is zero.
+fn family_of(
+    (bp, bm): (Complex64, Complex64),
+    (sp, sm): (Complex64, Complex64),
+) -> (Option<Family>, f64) {
+    let ip = bp.conj() * sp + bm.conj() * sm;
+    if ip.norm() > 0.0 {
+        let family = if ip.re > 0.0 {
+            Family::InPhase
+        } else {
+            Family::AntiPhase
+        };
+        (Some(family), ip.re.abs() / ip.norm())
+    } else {
+        (None, 0.0)
     }
 }
 
@@ -248,27 +263,11 @@ pub fn label_harmonic(
     let t = bp.norm_sqr() + bm.norm_sqr();
     let ff = if t > 0.0 { bp.norm_sqr() / t } else { 0.5 };
     let labelled = n_quality >= opts.min_quality;
-    let direction = if speed_mps == 0.0 || n == 0 || !labelled {
-        mode_class::Direction::Standing
-    } else if ff > 1.0 - opts.direction_threshold {
-        mode_class::Direction::Forward
-    } else if ff < opts.direction_threshold {
-        mode_class::Direction::Backward
-    } else {
-        mode_class::Direction::Standing
+    let direction = direction_of(ff, speed_mps == 0.0 || n == 0 || !labelled, opts);
+    let (family, fq) = match (side, labelled) {
+        (Some(side), true) => family_of(main, side),
+        _ => (None, 0.0),
     };
-    let (mut family, mut fq) = (None, 0.0);
-    if let (Some((sp, sm)), true) = (side, labelled) {
-        let ip = bp.conj() * sp + bm.conj() * sm;
-        if ip.norm() > 0.0 {
-            fq = ip.re.abs() / ip.norm();
-            family = Some(if ip.re > 0.0 {
-                Family::InPhase
-            } else {
-                Family::AntiPhase
-            });
-        }
-    }
     ModeLabel {
         n: labelled.then_some(n),
         family,
