@@ -98,22 +98,16 @@ pub(super) fn fit_baseline(
         .collect();
     let mut outliers = screen_outliers(&rows.structural, &first.residuals[..ns], opts);
     outliers.retain(|o| partnered[o.index]);
-    if outliers.is_empty() {
-        return Ok(BaselineFit {
-            rows,
-            free,
-            full,
-            fit: first,
-            outliers: Vec::new(),
-        });
-    }
-    if !few_enough(outliers.len(), ns) {
+    let too_many = !few_enough(outliers.len(), ns);
+    if !outliers.is_empty() && too_many {
         warnings.push(format!(
             "{} of {} rows lie far outside the spread of the baseline residuals (robust z > {}); too many to leave out as outliers, so they are kept: check the labels (n, family) and units",
             outliers.len(),
             ns,
             opts.outlier_z
         ));
+    }
+    if outliers.is_empty() || too_many {
         return Ok(BaselineFit {
             rows,
             free,
